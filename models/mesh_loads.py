@@ -43,6 +43,7 @@ from .stress import EPS_UT, planar_state, traction  # noqa: F401  (planar_state 
 
 CONTACT_MODES = ("auto", "all")
 MAP_PARALLELIZATION = "serial"
+BATCH = 16
 _CACHE_SIZE = 16
 _FUNCTION_CACHE: OrderedDict = OrderedDict()
 _KERNEL_CACHE: dict = {}
@@ -82,21 +83,49 @@ def element_kernel(friction: str, contact: str = "auto") -> ca.Function:
     return _KERNEL_CACHE[key]
 
 
+def batch_kernel(friction: str, contact: str = "auto", batch: int = 16) -> ca.Function:
+    """:func:`element_kernel` applied to ``batch`` elements and summed, as one SX Function.
+
+    Inputs ``c`` (3 x batch), ``nu`` (3 x batch), ``A`` (1 x batch), then the state inputs of
+    :func:`element_kernel`; output ``dFM`` (6) summed over the batch. Zero-area padding
+    elements contribute nothing. Batching divides the per-call overhead of the serial map
+    (broadcast copies of the 12 state inputs, 6 outputs written and summed per call) by
+    ``batch``; measured on 21 376 triangles, 2-core Xeon at 2.1 GHz: batch 1 about 1.9 ms,
+    4 about 1.2 ms, 16 about 0.9-1.0 ms, 32 and 64 slower again (code size).
+    """
+    key = (friction, contact, batch)
+    if key not in _KERNEL_CACHE:
+        kern = element_kernel(friction, contact)
+        c = ca.SX.sym("c", 3, batch)
+        nu = ca.SX.sym("nu", 3, batch)
+        A = ca.SX.sym("A", 1, batch)
+        st = [ca.SX.sym("Uc", 3), ca.SX.sym("Omega", 3), ca.SX.sym("x_c"), ca.SX.sym("mp", 5)]
+        acc = ca.SX.zeros(6)
+        for j in range(batch):
+            acc += kern(c[:, j], nu[:, j], A[0, j], *st)
+        _KERNEL_CACHE[key] = ca.Function(
+            f"lim_batch{batch}_{friction}_{contact}", [c, nu, A, *st], [acc],
+            ["c", "nu", "A", "Uc", "Omega", "x_c", "mp"], ["dFM"])
+    return _KERNEL_CACHE[key]
+
+
 def mesh_loads_function(mesh: TriMesh, friction: str, jit: bool = False,
                         contact: str = "auto") -> ca.Function:
     """CasADi Function ``(Uc[3], Omega[3], x_c, mp[5]) -> (F[3], M[3])`` of the mesh loads.
 
     Units: ``Uc`` [m/s], ``Omega`` [rad/s], ``x_c`` [m], ``mp`` SI; ``F`` [N], ``M`` [N m] about
-    ``(x_c, 0, 0)``, body axes. The per-element kernel (:func:`element_kernel`) is mapped
-    ``serial`` over the elements with the state inputs broadcast and the element sum done by
-    the map (``reduce_out``); the mesh data (centroids, normals, areas) are embedded as
-    constants. Measured on a 19 208-triangle mesh (2 cores): constants and data-as-inputs
-    evaluate equally fast in the virtual machine (~15 ms), but passing numpy data as inputs
-    costs another ~15 ms of conversion per call, and with JIT the embedded constants are
-    compiled in (~2 ms per call); ``unroll`` is 2x slower, ``thread`` 60x slower.
+    ``(x_c, 0, 0)``, body axes. The per-element kernel (:func:`element_kernel`), taken
+    :data:`BATCH` elements at a time (:func:`batch_kernel`), is mapped ``serial`` over the
+    elements with the state inputs broadcast and the sum done by the map (``reduce_out``);
+    the mesh data (centroids, normals, areas; zero-area padding to a multiple of the batch)
+    are embedded as constants. Measured on a 19 208-triangle mesh (2 cores): constants and
+    data-as-inputs evaluate equally fast in the virtual machine (~15 ms), but passing numpy
+    data as inputs costs another ~15 ms of conversion per call, and with JIT the embedded
+    constants are compiled in; ``unroll`` is 2x slower, ``thread`` 60x slower, and the pip
+    build of CasADi has no OpenMP.
 
     ``jit=True`` compiles the whole Function to machine code (:data:`JIT_OPTIONS`: the
-    ``shell`` compiler, gcc ``-O3 -march=native``); compilation takes ~1.5 s per 20 000
+    ``shell`` compiler, gcc ``-O3 -march=native``); compilation takes ~2 s per 20 000
     triangles, once per cache entry. Cached per (mesh content digest, friction, jit, contact),
     at most 16 entries (least recently used dropped).
     """
@@ -106,15 +135,18 @@ def mesh_loads_function(mesh: TriMesh, friction: str, jit: bool = False,
         _FUNCTION_CACHE.move_to_end(key)
         return _FUNCTION_CACHE[key]
     n = mesh.n_faces
-    kern = element_kernel(friction, contact)
-    # inputs 3..6 (state, x_c, mp) are the same for all elements; output 0 is summed
-    mapped = kern.map(f"lim_mesh_map_{n}", MAP_PARALLELIZATION, n, [3, 4, 5, 6], [0])
+    nb = -(-n // BATCH)
+    kern = batch_kernel(friction, contact, BATCH)
+    # inputs 3..6 (state, x_c, mp) are the same for all batches; output 0 is summed
+    mapped = kern.map(f"lim_mesh_map_{nb}x{BATCH}", MAP_PARALLELIZATION, nb, [3, 4, 5, 6], [0])
     Uc = ca.MX.sym("Uc", 3)
     Om = ca.MX.sym("Omega", 3)
     xc = ca.MX.sym("x_c")
     mp = ca.MX.sym("mp", 5)
-    C, Nu, A = mesh.element_arrays
-    out = mapped(ca.DM(C), ca.DM(Nu), ca.DM(A[None, :]), Uc, Om, xc, mp)
+    pad = nb * BATCH - n
+    C, Nu, A = (np.pad(np.atleast_2d(v), ((0, 0), (0, pad))) for v in mesh.element_arrays)
+    C[0, n:] = C[0, 0]          # padding: an existing point, zero area
+    out = mapped(ca.DM(C), ca.DM(Nu), ca.DM(A), Uc, Om, xc, mp)
     opts = _jit_options() if jit else {}
     f = ca.Function(f"mesh_loads_{friction}_{contact}", [Uc, Om, xc, mp], [out[:3], out[3:]],
                     ["Uc", "Omega", "x_c", "mp"], ["F", "M"], opts)

@@ -40,7 +40,7 @@ def traction(P, nu, U_c, Omega, x_c, mp, friction: str, smooth: float = 0.0):
     if friction != "none":
         Ut = U - un * nu
         st = tangential_stress(sn, friction, mp[2], mp[3], mp[4], smooth)
-        t = t - st * Ut / ca.sqrt(ca.dot(Ut, Ut) + EPS_UT**2)
+        t = t - (st / ca.sqrt(ca.dot(Ut, Ut) + EPS_UT**2)) * Ut   # one division, not three
     return t, ca.cross(R, t), un
 
 
