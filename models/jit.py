@@ -36,3 +36,64 @@ def jit_options() -> dict:
     opts = dict(JIT_OPTIONS)
     opts["jit_options"] = dict(JIT_OPTIONS["jit_options"], directory=_JIT_DIR[0] + os.sep)
     return opts
+
+
+# -- compiled Functions cached on disk between runs ----------------------------------------------
+
+COMPILE_FLAGS = ("-O3", "-fPIC", "-shared")
+"""gcc flags of :func:`compiled` (no ``-march=native``: a cached library may be reused on
+another machine sharing the cache directory)."""
+_LOADED: dict = {}
+
+
+def cache_dir() -> str:
+    """Directory of the compiled-code cache: ``$LIMSTAB_CACHE``, else
+    ``$XDG_CACHE_HOME/limstab`` or ``~/.cache/limstab``."""
+    d = os.environ.get("LIMSTAB_CACHE")
+    if not d:
+        base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+        d = os.path.join(base, "limstab")
+    return d
+
+
+def compiled(fn, compiler: str = "gcc"):
+    """``fn`` (a casadi.Function) as a compiled shared library, cached on disk between runs.
+
+    The C code is generated (``Function.generate``), hashed with the CasADi version and the
+    flags, and compiled once per hash with ``gcc -O3``; later runs (and later calls in this
+    run) load the library (``casadi.external``) without compiling. The library is written to
+    a temporary name and renamed, so a concurrent or interrupted run never sees half a file.
+    The compiled Function evaluates only (no derivatives): use it where the integrator needs
+    values. Falls back to ``fn`` itself (the virtual machine) if no compiler works.
+    """
+    import hashlib
+    import subprocess
+
+    import casadi as ca
+
+    with tempfile.TemporaryDirectory(prefix="limstab_gen_") as tmp:
+        cwd = os.getcwd()
+        try:
+            os.chdir(tmp)
+            src = fn.generate(f"{fn.name()}.c", {"with_header": False})
+        finally:
+            os.chdir(cwd)
+        code = open(os.path.join(tmp, src)).read()
+        digest = hashlib.sha256((code + ca.__version__ + " ".join(COMPILE_FLAGS)).encode()
+                                ).hexdigest()[:24]
+        if digest in _LOADED:
+            return _LOADED[digest]
+        d = cache_dir()
+        lib = os.path.join(d, f"{fn.name()}_{digest}.so")
+        if not os.path.exists(lib):
+            try:
+                os.makedirs(d, exist_ok=True)
+                part = f"{lib}.{os.getpid()}.part"
+                subprocess.run([compiler, *COMPILE_FLAGS, os.path.join(tmp, src), "-o", part,
+                                "-lm"], check=True, capture_output=True)
+                os.replace(part, lib)
+            except (OSError, subprocess.CalledProcessError):
+                return fn
+    ext = ca.external(fn.name(), lib)
+    _LOADED[digest] = ext
+    return ext

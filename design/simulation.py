@@ -1,0 +1,284 @@
+"""The Cauchy problem: the full nonlinear motion with the exact loads (PHYSICS.md section 6).
+
+:func:`simulate` integrates the planar (3 DOF) or spatial (6 DOF) rigid-body equations of
+:mod:`models.motion` from an initial state until the body stops (speed below ``v_stop``),
+capsizes (``|alpha| > 90 deg``) or reaches the path limit, and classifies the motion.
+
+Integration: scipy's ``solve_ivp`` with ``LSODA`` (Adams / BDF with automatic stiffness
+switching, tolerances ``rtol``/``atol`` on the state scaled to O(1)) over the compiled CasADi
+right-hand side (generated C, compiled once and cached on disk between runs:
+:func:`models.jit.compiled`); terminal events locate the stop and capsizing. The loads are the symbolic
+patches with exact contact clipping: smooth in the state except where a contact boundary or
+the mixed-friction switch crosses a patch corner, so a high-order explicit method with error
+control would be accurate, but it is not cheap: an unstable slender body settles at
+``alpha = beta``, where the lee generator is exactly at the contact boundary, and the load has a
+kink there (the lee side loads and unloads). Measured on the unstable steel optimum cone in clay
+(planar, alpha0 = 0.5 deg, V0 = 600 m/s, 2-core Xeon): DOP853 90 000 load evaluations (20 s),
+RK45 23 000 (5 s), LSODA 2 500 (1.4 s, same depth to 1e-7), BDF 3 100, Radau 76 000. So LSODA,
+with the Jacobian of the right-hand side from CasADi (evaluated in the virtual machine: it is
+needed a few dozen times a run).
+
+Verdict (judged on the part of the path where ``V >= v_min``; below it the frozen-coefficient
+theory does not apply and little path is left, PHYSICS.md section 7):
+
+* ``capsized``: ``|alpha|`` exceeded 90 deg;
+* ``unstable``: ``|alpha|`` beyond the first body length of path grows above twice its
+  largest value over the first body length (``growth > 2``; in clay it may saturate near beta
+  and turn the path, without capsizing), or the depth falls below ``(1 - depth_loss) H`` of
+  rectilinear motion;
+* ``stable``: otherwise (``|alpha|`` decays, or stays within a factor 2).
+
+Angles [rad] inside, SI units; depth is the displacement of C along the initial velocity.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from models.jit import compiled
+from models.loads import DEFAULT_RESOLUTION, Resolution
+from models.medium import InputError, check_finite
+from models.motion import planar_rhs, spatial_rhs, with_jacobian
+
+__all__ = ["Trajectory", "simulate", "VERDICTS", "identified_eigenvalues"]
+
+VERDICTS = ("stable", "unstable", "capsized")
+
+
+@dataclass(frozen=True)
+class Trajectory:
+    """A simulated motion. Arrays over the output times: ``t`` [s], ``path`` [m] (arc length of
+    C), ``position`` (n x 3) [m] of C in the inertial frame (origin at the start), ``alpha``
+    [rad] (total angle of attack, signed in the planar case), ``q`` (``omega L / V``, planar
+    pitch rate; for 6 DOF the transverse rate magnitude), ``speed`` [m/s], ``depth`` [m] along
+    the initial velocity, ``lateral`` [m] normal to it; ``states`` the raw states. Scalars:
+    ``verdict``, ``capsized``, ``final_speed`` [m/s], ``max_alpha`` [rad], ``growth`` (envelope
+    ratio end/start of the judged path), ``judged_path`` [m], ``reason``."""
+
+    dof: int
+    t: np.ndarray = field(repr=False)
+    path: np.ndarray = field(repr=False)
+    position: np.ndarray = field(repr=False)
+    alpha: np.ndarray = field(repr=False)
+    q: np.ndarray = field(repr=False)
+    speed: np.ndarray = field(repr=False)
+    depth: np.ndarray = field(repr=False)
+    lateral: np.ndarray = field(repr=False)
+    states: np.ndarray = field(repr=False)
+    verdict: str
+    capsized: bool
+    final_speed: float
+    max_alpha: float
+    growth: float
+    judged_path: float
+    reason: str
+    n_rhs: int
+    n_jac: int
+    wall_time: float
+
+    @property
+    def final_depth(self) -> float:
+        return float(self.depth[-1])
+
+    def summary(self) -> dict:
+        """JSON-ready scalars (SI, angles in rad and deg)."""
+        return {"dof": self.dof, "depth": self.final_depth, "final_speed": self.final_speed,
+                "max_alpha": self.max_alpha, "max_alpha_deg": math.degrees(self.max_alpha),
+                "capsized": self.capsized, "verdict": self.verdict, "growth": self.growth,
+                "lateral": float(self.lateral[-1]), "path": float(self.path[-1]),
+                "time": float(self.t[-1]), "judged_path": self.judged_path,
+                "reason": self.reason, "rhs_evaluations": self.n_rhs,
+                "jacobian_evaluations": self.n_jac,
+                "wall_time": self.wall_time}
+
+
+def _quat_about(axis, angle):
+    axis = np.asarray(axis, float) / np.linalg.norm(axis)
+    return np.r_[math.cos(angle / 2), math.sin(angle / 2) * axis]
+
+
+def _rotation(qt):
+    w, x, y, z = qt / np.linalg.norm(qt)
+    return np.array([[w * w + x * x - y * y - z * z, 2 * (x * y - w * z), 2 * (x * z + w * y)],
+                     [2 * (x * y + w * z), w * w - x * x + y * y - z * z, 2 * (y * z - w * x)],
+                     [2 * (x * z - w * y), 2 * (y * z + w * x), w * w - x * x - y * y + z * z]])
+
+
+def simulate(body, medium, mass_props, V0: float, alpha0: float = 0.0, omega0: float = 0.0,
+             dof: int = 3, chi: float = 0.0, v_stop: float | None = None,
+             v_min: float | None = None, max_path: float | None = None,
+             rtol: float = 1e-8, atol: float = 1e-9, depth_H: float | None = None,
+             depth_loss: float = 0.05, res: Resolution = DEFAULT_RESOLUTION,
+             jit: bool = True, progress: bool = False, n_out: int = 4000) -> Trajectory:
+    """Integrate the motion from speed ``V0`` [m/s], angle of attack ``alpha0`` [rad] and pitch
+    rate ``omega0`` [rad/s] (planar state of PHYSICS.md section 1; for ``dof=6`` in the plane at
+    roll ``chi`` [rad]) until rest, capsizing or ``max_path`` [m].
+
+    ``v_stop`` [m/s] (default ``max(0.2, 1e-3 V0)``) ends the motion; ``v_min`` [m/s] bounds
+    the judged path (default ``v_stop``); ``depth_H`` [m] is the rectilinear depth for the
+    depth-loss test (skipped if None). ``rtol``/``atol`` are the integrator's tolerances on the
+    scaled state (lengths / L, velocities / V0, angles). ``progress`` prints the speed and the
+    path to stderr as the integration goes.
+    """
+    V0 = check_finite("motion.velocity", V0, 0.0, None, lo_open=True)
+    alpha0 = check_finite("motion.alpha", alpha0, -math.pi / 2, math.pi / 2, True, True)
+    omega0 = check_finite("motion.omega", omega0)
+    if dof not in (3, 6):
+        raise InputError(f"simulate.dof = {dof!r} must be 3 or 6")
+    L = float(body.length)
+    v_stop = max(0.2, 1e-3 * V0) if v_stop is None else check_finite(
+        "simulate.v_stop", v_stop, 0.0, V0, lo_open=True, hi_open=True)
+    v_min = v_stop if v_min is None else check_finite("simulate.v_min", v_min, 0.0, V0,
+                                                       hi_open=True)
+    max_path = 1e4 * L if max_path is None else check_finite("simulate.max_path", max_path,
+                                                             0.0, None, lo_open=True)
+    p, xc, mpar, m = body.params(), mass_props.x_c, medium.params(), mass_props.mass
+    # scaled state: lengths / L, velocities / V0, time unit L / V0
+    T = L / V0
+    if dof == 3:
+        f0 = planar_rhs(body, medium.friction, res)
+        f = compiled(f0) if jit else f0
+        J = mass_props.J
+        X0 = np.array([0, 0, 0, -V0 * math.cos(alpha0), -V0 * math.sin(alpha0), omega0])
+        scale = np.array([L, L, 1.0, V0, V0, V0 / L])
+
+        args = (p, xc, mpar, m, J)
+    else:
+        f0 = spatial_rhs(body, medium.friction, res)
+        f = compiled(f0) if jit else f0
+        I = np.asarray(mass_props.inertia, float)
+        ey = np.array([0, math.cos(chi), math.sin(chi)])
+        ez = np.cross([1.0, 0, 0], ey)
+        U0 = -V0 * (np.array([math.cos(alpha0), 0, 0]) + math.sin(alpha0) * ey)
+        X0 = np.r_[np.zeros(3), 1.0, 0, 0, 0, U0, omega0 * ez]
+        scale = np.r_[np.full(3, L), np.ones(4), np.full(3, V0), np.full(3, V0 / L)]
+
+        args = (p, xc, mpar, m, I)
+    fjac = with_jacobian(f0)
+    count = [0, 0]
+    last = [time.perf_counter()]
+
+    def rhs(tau, Y):
+        count[0] += 1
+        return np.array(f(Y * scale, *args)).ravel() * (T / scale)
+
+    def jac(tau, Y):
+        count[1] += 1
+        return np.array(fjac(Y * scale, *args)[1]) * (T / scale)[:, None] * scale[None, :]
+
+    vel = slice(3, 5) if dof == 3 else slice(7, 10)
+
+    def speed_of(Y):
+        return float(np.linalg.norm(Y[vel])) * V0
+
+    def alpha_of(Y):
+        Uv = Y[vel]
+        return math.atan2(float(np.linalg.norm(Uv[1:])), -float(Uv[0]))
+
+    def ev_stop(tau, Y):
+        return speed_of(Y) - v_stop
+    ev_stop.terminal, ev_stop.direction = True, -1
+
+    def ev_capsize(tau, Y):
+        return alpha_of(Y) - math.pi / 2
+    ev_capsize.terminal, ev_capsize.direction = True, 1
+
+    def ev_progress(tau, Y):
+        now = time.perf_counter()
+        if progress and now - last[0] > 0.5:
+            last[0] = now
+            print(f"\r  simulate: V = {speed_of(Y):8.2f} m/s, t = {tau * T:.4g} s, "
+                  f"{count[0]} load evaluations", end="", file=sys.stderr, flush=True)
+        return 1.0
+
+    t0 = time.perf_counter()
+    try:
+        # the time to rest is below V0 m / (C1 S) + (path limit) / v_stop; the events end it
+        tau_max = max_path / L * V0 / v_stop
+        sol = solve_ivp(rhs, (0.0, tau_max), X0 / scale, method="LSODA", rtol=rtol,
+                        atol=atol, jac=jac, events=(ev_stop, ev_capsize, ev_progress),
+                        dense_output=True)
+    except Exception as e:  # pragma: no cover - integrator failure is reported, not raised raw
+        raise InputError(f"simulate: the integration failed ({e})") from e
+    wall = time.perf_counter() - t0
+    if progress:
+        print(file=sys.stderr)
+    tend = sol.t[-1]
+    # output on a grid uniform in time and refined at the start (where the perturbation is)
+    tau = np.unique(np.r_[np.linspace(0, tend, n_out), sol.t])
+    Y = sol.sol(tau).T
+    X = Y * scale
+    t = tau * T
+    if dof == 3:
+        pos = np.c_[X[:, 0], X[:, 1], np.zeros(len(t))]
+        u, v, w = X[:, 3], X[:, 4], X[:, 5]
+        speed = np.hypot(u, v)
+        alpha = np.arctan2(-v, -u)
+        qq = w * L / speed
+        inertial_v0 = np.array([X0[3], X0[4], 0.0])
+    else:
+        pos = X[:, 0:3]
+        U = X[:, 7:10]
+        speed = np.linalg.norm(U, axis=1)
+        alpha = np.arctan2(np.linalg.norm(U[:, 1:], axis=1), -U[:, 0])
+        qq = np.linalg.norm(X[:, 11:13], axis=1) * L / speed
+        inertial_v0 = _rotation(X0[3:7]) @ X0[7:10]
+    e_d = inertial_v0 / np.linalg.norm(inertial_v0)
+    depth = pos @ e_d
+    lateral = np.linalg.norm(pos - np.outer(depth, e_d), axis=1)
+    ds = np.hypot(np.diff(pos[:, 0]), np.hypot(np.diff(pos[:, 1]), np.diff(pos[:, 2])))
+    path = np.r_[0.0, np.cumsum(ds)]
+
+    capsized = bool(len(sol.t_events[1]) > 0 or np.max(np.abs(alpha)) > math.pi / 2)
+    judged = speed >= v_min
+    n_j = max(int(np.count_nonzero(judged)), 2)
+    s_j = path[n_j - 1]
+    a = np.abs(alpha[:n_j])
+    s = path[:n_j]
+    head = s <= L
+    a0 = max(float(np.max(a[head])), abs(alpha0), 1e-300)
+    growth = float(np.max(a[~head])) / a0 if np.any(~head) else 1.0
+    reasons = []
+    if capsized:
+        verdict = "capsized"
+        reasons.append("|alpha| exceeded 90 deg")
+    else:
+        lost = depth_H is not None and depth[-1] < (1 - depth_loss) * depth_H
+        if growth > 2.0 or lost:
+            verdict = "unstable"
+        else:
+            verdict = "stable"
+        reasons.append(f"max |alpha| x{growth:.3g} of its first-body-length value over the "
+                       "judged path "
+                       f"({s_j:.4g} m, V >= {v_min:g} m/s)")
+        if depth_H is not None:
+            reasons.append(f"depth {depth[-1]:.4g} m = {depth[-1] / depth_H:.4f} H")
+    if not sol.status == 1 and not capsized:
+        reasons.append(f"stopped at the path limit {max_path:g} m")
+    return Trajectory(dof=dof, t=t, path=path, position=pos, alpha=alpha, q=qq, speed=speed,
+                      depth=depth, lateral=lateral, states=X, verdict=verdict,
+                      capsized=capsized, final_speed=float(speed[-1]),
+                      max_alpha=float(np.max(np.abs(alpha))), growth=growth,
+                      judged_path=float(s_j), reason="; ".join(reasons), n_rhs=count[0],
+                      n_jac=count[1],
+                      wall_time=wall)
+
+
+def identified_eigenvalues(traj: Trajectory, length: float, s_range: tuple) -> np.ndarray:
+    """Eigenvalues per unit ``sbar`` of the linear map fitted to the simulated ``(alpha, q)``
+    on ``sbar in s_range`` (least squares ``z_{k+1} = Phi z_k`` on a uniform grid,
+    ``lambda = log(eig(Phi)) / dsbar``): the simulation's second route to ``eig(A)``."""
+    sb = traj.path / length
+    grid = np.linspace(s_range[0], s_range[1], 400)
+    z = np.vstack([np.interp(grid, sb, traj.alpha), np.interp(grid, sb, traj.q)])
+    Z0, Z1 = z[:, :-1], z[:, 1:]
+    Phi = Z1 @ np.linalg.pinv(Z0)
+    mu = np.linalg.eigvals(Phi).astype(complex)
+    lam = np.log(mu) / (grid[1] - grid[0])
+    return lam[np.argsort(-lam.real)]

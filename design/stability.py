@@ -1,0 +1,254 @@
+"""Linearized stability of rectilinear motion (PHYSICS.md section 7).
+
+The matrix ``A`` of ``dz/dsbar = A z``, ``z = (alpha, q = omega L / V)``, ``sbar = s / L``, is
+the CasADi Jacobian of the exact path equations (:func:`models.motion.linear_system`); the load
+coefficients ``d0, Y_a, Y_q, M_a, M_q`` (per ``V^2``, body-axis lateral force, moment about C)
+come from the Jacobian of the loads. From them:
+
+* stability iff ``tr A < 0`` (damping) and ``det A > 0``;
+* centre of pressure ``x_cp = x_c + M_a / Y_a`` [m] and static margin ``h = M_a / (L Y_a)``
+  (positive: C ahead of the centre of pressure, i.e. statically stable);
+* margin of stability of motion ``Delta = J det(A) / (L^3 |Y_a|)`` and its decomposition at
+  fixed shape and radius of gyration ``k``: ``Delta = h + c/m``,
+  ``c = [(d0 - Y_a)(M_q + d0 k^2 / L) + Y_q M_a] / Y_a`` [kg];
+* the critical mass ``m_cr = c / (-h)`` [kg] where ``h < 0 < c`` (stable iff ``m < m_cr``);
+  none where ``h >= 0`` (every mass has ``Delta > 0`` if ``c >= 0``) or where ``c <= 0``;
+* the eigenvalues of ``A`` per unit ``sbar``: for a complex pair ``sigma +- i w`` the damping
+  ratio ``-sigma/|lambda|`` and the wavelength ``2 pi / w`` [body lengths]; for real ones the
+  e-folding length ``1/|lambda|`` [body lengths] of the dominant one.
+
+With a strength term (``C1 > 0``) or a friction law other than Coulomb the coefficients depend
+on V: :func:`margin_vs_speed` gives the frozen-coefficient ``Delta(V)``, and
+:func:`high_speed_medium` the medium of the high-velocity limit (``C1 / V^2 -> 0``, constant
+or capped friction ``-> 0``, Coulomb friction unchanged).
+
+Low speeds (a correction to PHYSICS.md section 7, which says the frozen Delta always turns
+negative there): ``d0`` contains ``C1 S / V^2``, so as ``V -> 0`` both ``A11 = (L/m)(d0 - Y_a)``
+and ``A22 = L^2 M_q / J + L d0 / m`` grow positive: ``tr A -> +inf`` and the frozen criterion
+fails through the damping condition, for every body. ``Delta`` itself dips negative in a band
+of speeds above that (measured: 14-30 m/s for the default finned body in clay) and then
+grows positive again (``c`` contains ``d0^2 k^2 / L``). Either way the frozen theory says
+"unstable" below a speed of order ``sqrt(C1 / A1)``, where little path is left: the
+speed-range criterion :func:`speed_range` starts at ``V_min`` (:func:`default_v_min`).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from models.loads import DEFAULT_RESOLUTION, Resolution
+from models.medium import InputError, Medium, check_finite
+from models.motion import linear_system
+
+__all__ = ["LinearStability", "linear_stability", "analysis_planes", "worst_plane",
+           "high_speed_medium", "margin_vs_speed", "default_v_min", "SpeedRange", "speed_range"]
+
+
+@dataclass(frozen=True)
+class LinearStability:
+    """Linear stability of rectilinear motion at speed ``V`` [m/s] in the plane at roll ``chi``
+    [rad]. Coefficients per ``V^2``: ``d0, Y_a, Y_q`` [kg/m], ``M_a, M_q`` [kg]; ``A`` per unit
+    ``sbar``; ``x_cp`` [m]; ``critical_mass`` [kg] or None; lengths in body lengths."""
+
+    V: float
+    chi: float
+    length: float
+    mass: float
+    J: float
+    x_c: float
+    A: np.ndarray = field(repr=False)
+    d0: float
+    Y_a: float
+    Y_q: float
+    M_a: float
+    M_q: float
+
+    @property
+    def eigenvalues(self) -> np.ndarray:
+        """Eigenvalues of A per unit sbar, sorted by decreasing real part (complex)."""
+        ev = np.linalg.eigvals(self.A).astype(complex)
+        return ev[np.argsort(-ev.real, kind="stable")]
+
+    @property
+    def trace(self) -> float:
+        return float(np.trace(self.A))
+
+    @property
+    def det(self) -> float:
+        return float(np.linalg.det(self.A))
+
+    @property
+    def stable(self) -> bool:
+        """``tr A < 0 and det A > 0`` (both eigenvalues in the left half plane)."""
+        return self.trace < 0 and self.det > 0
+
+    @property
+    def x_cp(self) -> float:
+        return self.x_c + self.M_a / self.Y_a
+
+    @property
+    def static_margin(self) -> float:
+        return self.M_a / (self.length * self.Y_a)
+
+    @property
+    def margin(self) -> float:
+        """``Delta = J det(A) / (L^3 |Y_a|)``."""
+        return self.J * self.det / (self.length**3 * abs(self.Y_a))
+
+    @property
+    def c(self) -> float:
+        """``c`` [kg] of ``Delta = h + c/m`` at fixed shape and radius of gyration."""
+        k2 = self.J / self.mass
+        return ((self.d0 - self.Y_a) * (self.M_q + self.d0 * k2 / self.length)
+                + self.Y_q * self.M_a) / self.Y_a
+
+    @property
+    def critical_mass(self) -> float | None:
+        """``m_cr = c/(-h)`` [kg] where ``h < 0 < c``; None otherwise (module docstring)."""
+        h, c = self.static_margin, self.c
+        return c / (-h) if (h < 0 and c > 0) else None
+
+    @property
+    def damping_ratio(self) -> float | None:
+        """``-Re(lambda)/|lambda|`` of an oscillatory pair; None if the eigenvalues are real."""
+        lam = self.eigenvalues[0]
+        return -lam.real / abs(lam) if abs(lam.imag) > 0 else None
+
+    @property
+    def wavelength(self) -> float | None:
+        """Oscillation wavelength ``2 pi / Im(lambda)`` [body lengths], or None (real)."""
+        lam = self.eigenvalues[0]
+        return 2 * math.pi / abs(lam.imag) if abs(lam.imag) > 0 else None
+
+    @property
+    def efold_length(self) -> float:
+        """``1/|Re(lambda_dominant)|`` [body lengths]: growth (or decay) by e of the envelope."""
+        r = abs(self.eigenvalues[0].real)
+        return 1 / r if r > 0 else math.inf
+
+    def info(self) -> str:
+        """A readable summary."""
+        ev = ", ".join(f"{e.real:+.4g}{e.imag:+.4g}i" for e in self.eigenvalues)
+        mcr = "none" if self.critical_mass is None else f"{self.critical_mass:.4g} kg"
+        return (f"V = {self.V:g} m/s: x_cp = {self.x_cp:.4f} m, h = {self.static_margin:+.4f}, "
+                f"Delta = {self.margin:+.4f}, m_cr = {mcr}, tr A = {self.trace:+.4g}, "
+                f"det A = {self.det:+.4g}, eigenvalues [1/L] {ev}: "
+                f"{'stable' if self.stable else 'unstable'}")
+
+
+def _inertia_about(mass_props, chi: float) -> float:
+    ez = np.array([0.0, -math.sin(chi), math.cos(chi)])
+    return float(ez @ mass_props.inertia @ ez)
+
+
+def linear_stability(body, medium: Medium, mass_props, V: float, chi: float = 0.0,
+                     res: Resolution = DEFAULT_RESOLUTION) -> LinearStability:
+    """Linear stability at speed ``V`` [m/s] in the plane of motion at roll ``chi`` [rad].
+
+    ``mass_props`` is a :class:`models.bodies.base.MassProperties` (mass, ``x_c``, inertia).
+    The transverse inertia is the one about the plane's normal ``e_z'``.
+    """
+    V = check_finite("motion.velocity", V, 0.0, None, lo_open=True)
+    J = _inertia_about(mass_props, chi)
+    f = linear_system(body, medium.friction, res)
+    A, coef = f(V, chi, body.params(), mass_props.x_c, medium.params(), mass_props.mass, J)
+    d0, Ya, Yq, Ma, Mq = np.array(coef).ravel().tolist()
+    if not Ya > 0:
+        raise InputError(f"stability: the lateral force derivative Y_a = {Ya:g} kg/m is not "
+                         "positive; the body has no loaded lateral surface at this state")
+    return LinearStability(V=V, chi=chi, length=float(body.length), mass=mass_props.mass, J=J,
+                           x_c=mass_props.x_c, A=np.array(A), d0=d0, Y_a=Ya, Y_q=Yq, M_a=Ma,
+                           M_q=Mq)
+
+
+def analysis_planes(body) -> tuple:
+    """Roll angles [rad] of the planes to analyse: one for bodies of revolution and for
+    N >= 3 fins (the linear lateral response does not depend on the plane, tested), the fin
+    plane and the plane normal to it for N = 2."""
+    n = getattr(body, "fins", 0)
+    if n == 2:
+        return (body.fin_phase, body.fin_phase + math.pi / 2)
+    return (0.0,)
+
+
+def worst_plane(body, medium, mass_props, V, res=DEFAULT_RESOLUTION) -> LinearStability:
+    """:func:`linear_stability` in each of :func:`analysis_planes`; the one with least Delta."""
+    results = [linear_stability(body, medium, mass_props, V, chi, res)
+               for chi in analysis_planes(body)]
+    return min(results, key=lambda r: r.margin)
+
+
+def high_speed_medium(medium: Medium) -> Medium:
+    """The medium of the high-velocity limit of the coefficients per ``V^2``: ``C1 -> 0``;
+    constant and capped (mixed) friction stresses are bounded, so they vanish against
+    ``A1 V^2``; Coulomb friction scales with ``V^2`` and stays."""
+    friction = "coulomb" if medium.friction == "coulomb" else "none"
+    return medium.with_(C1=0.0, friction=friction)
+
+
+def margin_vs_speed(body, medium, mass_props, speeds, chi: float = 0.0,
+                    res: Resolution = DEFAULT_RESOLUTION) -> tuple[np.ndarray, np.ndarray]:
+    """Frozen-coefficient ``(Delta(V), tr A(V))`` at the given speeds [m/s], one mapped call of
+    the linear system (``Function.map``)."""
+    speeds = np.asarray(speeds, dtype=float).ravel()
+    if not (speeds.size and np.all(np.isfinite(speeds)) and np.all(speeds > 0)):
+        raise InputError("stability: speeds must be finite and > 0 m/s")
+    J = _inertia_about(mass_props, chi)
+    f = linear_system(body, medium.friction, res).map(speeds.size)
+    A, coef = f(speeds[None, :], chi, body.params(), mass_props.x_c, medium.params(),
+                mass_props.mass, J)
+    A = np.array(A).reshape(2, speeds.size, 2)  # A[:, k, :] is the k-th matrix
+    det = A[0, :, 0] * A[1, :, 1] - A[0, :, 1] * A[1, :, 0]
+    Ya = np.array(coef)[1]
+    L = float(body.length)
+    return J * det / (L**3 * np.abs(Ya)), A[0, :, 0] + A[1, :, 1]
+
+
+def default_v_min(body, medium, lin_high: LinearStability) -> float:
+    """Lower speed bound [m/s] of the speed-range criterion: where the strength part of the
+    drag, ``C1 S / V^2``, reaches 10 % of the lateral derivative ``Y_a`` (of the high-velocity
+    limit): ``V_min = sqrt(10 C1 S / Y_a)``. Below it the frozen Delta is dominated by the
+    strength term and turns negative for every body (PHYSICS.md section 7); 0 for C1 = 0."""
+    return math.sqrt(10 * medium.C1 * body.base_area / lin_high.Y_a)
+
+
+@dataclass(frozen=True)
+class SpeedRange:
+    """Frozen Delta over ``[v_min, v_max]`` [m/s]: the speeds, Delta and tr A at them, the
+    least Delta and where it is, and the high-velocity limit ``high``."""
+
+    speeds: np.ndarray = field(repr=False)
+    margins: np.ndarray = field(repr=False)
+    traces: np.ndarray = field(repr=False)
+    v_min: float
+    v_max: float
+    margin_min: float
+    v_at_min: float
+    high: LinearStability = field(repr=False)
+
+    @property
+    def stable(self) -> bool:
+        """Delta > 0 and tr A < 0 at every speed of the range."""
+        return bool(np.all(self.margins > 0) and np.all(self.traces < 0))
+
+
+def speed_range(body, medium, mass_props, v_max: float, v_min: float | None = None,
+                n: int = 128, res: Resolution = DEFAULT_RESOLUTION) -> SpeedRange:
+    """Frozen-coefficient Delta(V) on ``n`` speeds, geometric in ``[v_min, v_max]`` (PHYSICS.md
+    asks for ~100 or more, to see regime switches and the ``C1/V^2`` term), in the worst plane
+    of the high-velocity limit. ``v_min`` defaults to :func:`default_v_min`."""
+    v_max = check_finite("motion.velocity", v_max, 0.0, None, lo_open=True)
+    high = worst_plane(body, high_speed_medium(medium), mass_props, v_max, res)
+    if v_min is None:
+        v_min = default_v_min(body, medium, high)
+    v_min = check_finite("stability.v_min", v_min, 0.0, v_max, hi_open=True)
+    lo = max(v_min, 1e-3 * v_max)
+    speeds = np.geomspace(lo, v_max, n)
+    margins, traces = margin_vs_speed(body, medium, mass_props, speeds, high.chi, res)
+    k = int(np.argmin(margins))
+    return SpeedRange(speeds=speeds, margins=margins, traces=traces, v_min=float(lo),
+                      v_max=v_max, margin_min=float(margins[k]), v_at_min=float(speeds[k]),
+                      high=high)

@@ -1,0 +1,198 @@
+"""Rigid-body equations of motion with the exact LIM loads (PHYSICS.md sections 6 and 7).
+
+All Functions are CasADi expressions of the state and of the design parameters, built on the
+cached patch-load Function (:func:`models.loads.loads_function`) and cached themselves.
+
+Planar motion (3 DOF, the x-y plane of PHYSICS.md section 1), :func:`planar_rhs`:
+state ``X = (x, y, theta, u, v, omega)``: position of C in an inertial frame [m], pitch angle
+of the body axis ``e_x`` from the inertial ``X`` axis [rad], body-axis velocity of C
+``U_c = (u, v, 0)`` [m/s] and pitch rate [rad/s]. Equations (body components)::
+
+    m (du/dt - omega v) = F_x,   m (dv/dt + omega u) = F_y,   J domega/dt = M_z,
+    dx/dt = u cos(theta) - v sin(theta),  dy/dt = u sin(theta) + v cos(theta),  dtheta/dt = omega.
+
+Spatial motion (6 DOF), :func:`spatial_rhs`: state ``X = (r[3], quat[4], U_c[3], Omega[3])``,
+``quat = (w, x, y, z)`` the unit quaternion of the body-to-inertial rotation, ``U_c`` and
+``Omega`` in body axes. Body-frame Euler equations about C::
+
+    m (dU_c/dt + Omega x U_c) = F,   I dOmega/dt + Omega x (I Omega) = M,
+    dr/dt = R(quat) U_c,   dquat/dt = quat * (0, Omega) / 2   (+ a drift correction).
+
+Path coordinate (PHYSICS.md section 7), :func:`path_equations`: with ``sbar = s/L``, the
+angle of attack ``alpha`` and ``q = omega L / V`` in a plane of motion at roll angle ``chi``
+(the plane spanned by ``e_x`` and ``e_y' = (0, cos chi, sin chi)``; ``chi = 0`` is the x-y
+plane): ``U_c = -V (cos a, sin a e_y')``, ``Omega = omega e_z'``, ``e_z' = e_x x e_y'``; the
+planar equations in these components give ``dalpha/dsbar`` and ``dq/dsbar`` exactly (not
+linearized). :func:`linear_system` takes their CasADi Jacobian at ``alpha = q = 0``.
+"""
+
+from __future__ import annotations
+
+import casadi as ca
+
+from .loads import DEFAULT_RESOLUTION, Resolution, loads_function
+
+_CACHE: dict = {}
+
+
+def _length(body, p):
+    """The body length [m] as an entry of the parameter vector ``p``."""
+    return p[body.PARAM_NAMES.index("length")]
+
+
+def _syms(body):
+    return (ca.MX.sym("p", len(body.PARAM_NAMES)), ca.MX.sym("x_c"), ca.MX.sym("mp", 5))
+
+
+def planar_rhs(body, friction: str, res: Resolution = DEFAULT_RESOLUTION,
+               jit: bool = False) -> ca.Function:
+    """``(X[6], p, x_c, mp, m, J) -> dX/dt[6]`` of planar motion (module docstring).
+
+    Units: SI (``m`` [kg], ``J`` [kg m^2] transverse inertia about C); time derivatives per s.
+    """
+    key = ("planar", type(body), body.structure(), friction, res, jit)
+    if key not in _CACHE:
+        loads = loads_function(body, friction, res, jit=jit)
+        X = ca.MX.sym("X", 6)
+        p, xc, mp = _syms(body)
+        m, J = ca.MX.sym("m"), ca.MX.sym("J")
+        th, u, v, w = X[2], X[3], X[4], X[5]
+        F, M = loads(ca.vertcat(u, v, 0), ca.vertcat(0, 0, w), p, xc, mp)
+        c, s = ca.cos(th), ca.sin(th)
+        dX = ca.vertcat(u * c - v * s, u * s + v * c, w,
+                        F[0] / m + w * v, F[1] / m - w * u, M[2] / J)
+        _CACHE[key] = ca.Function("planar_rhs", [X, p, xc, mp, m, J], [dX],
+                                  ["X", "p", "x_c", "mp", "m", "J"], ["dX"])
+    return _CACHE[key]
+
+
+def with_jacobian(rhs: ca.Function) -> ca.Function:
+    """``(X, *params) -> (dX/dt, d(dX/dt)/dX)`` of a right-hand side Function (CasADi AD), for
+    implicit integrators."""
+    key = ("jac", id(rhs))
+    if key not in _CACHE:
+        args = [ca.MX.sym(rhs.name_in(i), rhs.sparsity_in(i)) for i in range(rhs.n_in())]
+        dX = rhs(*args)
+        _CACHE[key] = (rhs, ca.Function(f"{rhs.name()}_jac", args,
+                                        [dX, ca.densify(ca.jacobian(dX, args[0]))],
+                                        rhs.name_in(), ["dX", "jac"]))
+    return _CACHE[key][1]
+
+
+def quat_rotation(qt):
+    """Rotation matrix (body to inertial) of the quaternion ``(w, x, y, z)`` (any norm: it
+    is normalized)."""
+    w, x, y, z = qt[0], qt[1], qt[2], qt[3]
+    n2 = w * w + x * x + y * y + z * z
+    R = ca.vertcat(
+        ca.horzcat(w * w + x * x - y * y - z * z, 2 * (x * y - w * z), 2 * (x * z + w * y)),
+        ca.horzcat(2 * (x * y + w * z), w * w - x * x + y * y - z * z, 2 * (y * z - w * x)),
+        ca.horzcat(2 * (x * z - w * y), 2 * (y * z + w * x), w * w - x * x - y * y + z * z))
+    return R / n2
+
+
+def spatial_rhs(body, friction: str, res: Resolution = DEFAULT_RESOLUTION,
+                jit: bool = False) -> ca.Function:
+    """``(X[13], p, x_c, mp, m, I[3x3]) -> dX/dt[13]`` of spatial motion (module docstring).
+
+    ``I`` [kg m^2] is the inertia tensor about C in body axes. The quaternion equation carries
+    the usual drift correction ``+ (1 - |quat|^2) quat`` (1/s), which keeps ``|quat| = 1`` an
+    attracting invariant without changing the motion.
+    """
+    key = ("spatial", type(body), body.structure(), friction, res, jit)
+    if key not in _CACHE:
+        loads = loads_function(body, friction, res, jit=jit)
+        X = ca.MX.sym("X", 13)
+        p, xc, mp = _syms(body)
+        m, I = ca.MX.sym("m"), ca.MX.sym("I", 3, 3)
+        qt, U, Om = X[3:7], X[7:10], X[10:13]
+        F, M = loads(U, Om, p, xc, mp)
+        w, x, y, z = qt[0], qt[1], qt[2], qt[3]
+        ox, oy, oz = Om[0], Om[1], Om[2]
+        dq = 0.5 * ca.vertcat(-x * ox - y * oy - z * oz, w * ox + y * oz - z * oy,
+                              w * oy + z * ox - x * oz, w * oz + x * oy - y * ox)
+        dq += (1 - ca.dot(qt, qt)) * qt
+        dU = F / m - ca.cross(Om, U)
+        dOm = ca.solve(I, M - ca.cross(Om, ca.mtimes(I, Om)))
+        dX = ca.vertcat(ca.mtimes(quat_rotation(qt), U), dq, dU, dOm)
+        _CACHE[key] = ca.Function("spatial_rhs", [X, p, xc, mp, m, I], [dX],
+                                  ["X", "p", "x_c", "mp", "m", "I"], ["dX"])
+    return _CACHE[key]
+
+
+def plane_axes(chi):
+    """``(e_y', e_z')`` of the plane of motion at roll angle ``chi`` [rad] (module docstring)."""
+    return ca.vertcat(0, ca.cos(chi), ca.sin(chi)), ca.vertcat(0, -ca.sin(chi), ca.cos(chi))
+
+
+def plane_state(V, alpha, q, L, chi=0.0):
+    """``(U_c, Omega)`` [m/s, rad/s] of the planar state ``(V, alpha, q = omega L/V)`` in the
+    plane at roll ``chi`` (expressions or numbers; ``chi = 0`` is PHYSICS.md section 1)."""
+    ey, ez = plane_axes(chi)
+    U = -V * (ca.vertcat(ca.cos(alpha), 0, 0) + ca.sin(alpha) * ey)
+    return U, (q * V / L) * ez
+
+
+def path_equations(body, friction: str, res: Resolution = DEFAULT_RESOLUTION) -> ca.Function:
+    """``(z = (alpha, q), V, chi, p, x_c, mp, m, J) -> (dz/dsbar[2], dlnV/dsbar)``.
+
+    The planar equations in the plane at roll ``chi`` [rad], rewritten with the path
+    coordinate ``sbar = s/L`` (``d/dt = (V/L) d/dsbar``), exact (module docstring):
+    ``dalpha/dsbar = (L/V^2)(u dv/dt - v du/dt)/V``, ``dq/dsbar = (L^2/V^2) domega/dt
+    - q dlnV/dsbar``, ``dlnV/dsbar = (L/V^2)(u du/dt + v dv/dt)/V``, with ``(u, v)`` the
+    in-plane components of ``U_c`` and ``F_y = F.e_y'``, ``M_z = M.e_z'``. ``J`` [kg m^2] is
+    the inertia about ``e_z'``.
+    """
+    key = ("path", type(body), body.structure(), friction, res)
+    if key not in _CACHE:
+        loads = loads_function(body, friction, res)
+        z, V, chi = ca.MX.sym("z", 2), ca.MX.sym("V"), ca.MX.sym("chi")
+        p, xc, mp = _syms(body)
+        m, J = ca.MX.sym("m"), ca.MX.sym("J")
+        L = _length(body, p)
+        alpha, q = z[0], z[1]
+        Uc, Om = plane_state(V, alpha, q, L, chi)
+        F, M = loads(Uc, Om, p, xc, mp)
+        ey, ez = plane_axes(chi)
+        u, v, w = -V * ca.cos(alpha), -V * ca.sin(alpha), q * V / L
+        du = F[0] / m + w * v
+        dv = ca.dot(F, ey) / m - w * u
+        dw = ca.dot(M, ez) / J
+        k = L / V**3
+        dlnV = k * (u * du + v * dv)
+        dalpha = k * (u * dv - v * du)
+        dq = (L / V) ** 2 * dw - q * dlnV
+        _CACHE[key] = ca.Function("path_equations", [z, V, chi, p, xc, mp, m, J],
+                                  [ca.vertcat(dalpha, dq), dlnV],
+                                  ["z", "V", "chi", "p", "x_c", "mp", "m", "J"], ["dz", "dlnV"])
+    return _CACHE[key]
+
+
+def linear_system(body, friction: str, res: Resolution = DEFAULT_RESOLUTION) -> ca.Function:
+    """``(V, chi, p, x_c, mp, m, J) -> (A[2x2], coef[5])`` at rectilinear motion.
+
+    ``A = d(dz/dsbar)/dz`` at ``z = 0`` by CasADi's algorithmic differentiation of
+    :func:`path_equations`; ``coef = (d0, Y_a, Y_q, M_a, M_q)`` of PHYSICS.md section 7, from
+    the Jacobian of the loads in the same plane: ``d0 = F_x / V^2`` [kg/m],
+    ``Y_a = dF_y/dalpha / V^2`` [kg/m], ``Y_q = dF_y/dq / V^2`` [kg/m],
+    ``M_a = dM_z/dalpha / V^2`` [kg], ``M_q = dM_z/dq / V^2`` [kg], ``q = omega L / V``.
+    """
+    key = ("linear", type(body), body.structure(), friction, res)
+    if key not in _CACHE:
+        pe = path_equations(body, friction, res)
+        loads = loads_function(body, friction, res)
+        z, V, chi = ca.MX.sym("z", 2), ca.MX.sym("V"), ca.MX.sym("chi")
+        p, xc, mp = _syms(body)
+        m, J = ca.MX.sym("m"), ca.MX.sym("J")
+        dz, _ = pe(z, V, chi, p, xc, mp, m, J)
+        A = ca.substitute(ca.jacobian(dz, z), z, ca.DM.zeros(2))
+        Uc, Om = plane_state(V, z[0], z[1], _length(body, p), chi)
+        F, M = loads(Uc, Om, p, xc, mp)
+        ey, ez = plane_axes(chi)
+        lat = ca.vertcat(ca.dot(F, ey), ca.dot(M, ez))
+        Jl = ca.substitute(ca.jacobian(lat, z), z, ca.DM.zeros(2)) / V**2
+        d0 = ca.substitute(F[0], z, ca.DM.zeros(2)) / V**2
+        coef = ca.vertcat(d0, Jl[0, 0], Jl[0, 1], Jl[1, 0], Jl[1, 1])
+        _CACHE[key] = ca.Function("linear_system", [V, chi, p, xc, mp, m, J], [A, coef],
+                                  ["V", "chi", "p", "x_c", "mp", "m", "J"], ["A", "coef"])
+    return _CACHE[key]

@@ -1,0 +1,218 @@
+"""Linear stability (design/stability.py, models/motion.py) against the explicit form of
+PHYSICS.md section 7, the frictionless-cone closed forms, finite differences and exact
+identities.
+
+Tolerances: the CasADi Jacobian and the explicit form are two algebraic routes from the same
+load derivatives, so they agree to round-off (1e-10 relative). The load coefficients of the
+frictionless cone are Gauss quadratures of smooth integrands (measured error ~1e-10 at the
+default resolution): 1e-8. Central finite differences of step h = 1e-4 (rad, or in q) have a
+truncation error ~h^2 f''' / 6 ~ 1e-9 relative and a round-off error ~1e-16 / h ~ 1e-12: 1e-6.
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+from design.stability import (
+    analysis_planes,
+    high_speed_medium,
+    linear_stability,
+    margin_vs_speed,
+    speed_range,
+    worst_plane,
+)
+from models.bodies import Cone, FinnedBody, SkirtCone
+from models.loads import loads_function
+from models.medium import Medium, preset
+from models.motion import plane_state
+
+CLAY = preset("clay")
+FRICTIONLESS = Medium(A1=2700.0, C1=0.0, friction="none")
+BETA = math.radians(10.0)
+
+
+def explicit_A(r):
+    L, m, J = r.length, r.mass, r.J
+    return np.array([[L / m * (r.d0 - r.Y_a), -(1 + L * r.Y_q / m)],
+                     [L**2 * r.M_a / J, L**2 * r.M_q / J + L * r.d0 / m]])
+
+
+BODIES = {
+    "cone": Cone(1.0, BETA),
+    "finned4": FinnedBody(1.0, math.radians(3.0), 4, 0.5, math.radians(80.0)),
+    "finned3": FinnedBody(1.0, math.radians(3.0), 3, 0.4, math.radians(70.0), 0.2),
+    "skirt": SkirtCone(1.0, math.radians(3.0), 0.6, 0.012),
+}
+
+
+@pytest.mark.parametrize("name", BODIES)
+@pytest.mark.parametrize("friction", ["none", "coulomb", "mixed"])
+def test_jacobian_matches_explicit_form(name, friction):
+    body = BODIES[name]
+    medium = CLAY.with_(friction=friction)
+    r = linear_stability(body, medium, body.mass_properties(density=7850.0), 500.0)
+    assert np.allclose(r.A, explicit_A(r), rtol=1e-10, atol=1e-12 * np.abs(r.A).max())
+
+
+def test_frictionless_cone_closed_forms():
+    body = Cone(1.0, BETA)
+    mp = body.mass_properties(density=7850.0)
+    r = linear_stability(body, FRICTIONLESS.with_(C1=4e5), mp, 300.0)
+    L, R = 1.0, math.tan(BETA)
+    P = 2700.0 * math.pi * R**2
+    cb = math.cos(BETA) ** 2
+    xh = mp.x_c / L
+    ah = xh * cb
+    closed = {"Y_a": P * cb, "Y_q": -2 * P * (1 / 3 - xh * cb / 2), "M_a": P * L * (2 / 3 - xh * cb),
+              "M_q": -2 * P * L * (1 / 4 - 2 * ah / 3 + ah**2 / 2) / cb,
+              "d0": P * math.sin(BETA) ** 2 + 4e5 * math.pi * R**2 / 300.0**2}
+    for k, v in closed.items():
+        assert getattr(r, k) == pytest.approx(v, rel=1e-8), k
+    assert r.x_cp == pytest.approx(2 * L / (3 * cb), rel=1e-8)
+
+
+@pytest.mark.parametrize("name", ["cone", "finned4", "skirt"])
+def test_coefficients_against_finite_differences(name):
+    body = BODIES[name]
+    mp = body.mass_properties(density=7850.0)
+    V, h = 400.0, 1e-4
+    r = linear_stability(body, CLAY, mp, V)
+    f = loads_function(body, "mixed")
+
+    def lat(a, q):
+        U, O = plane_state(V, a, q, body.length)
+        F, M = f(U, O, body.params(), mp.x_c, CLAY.params())
+        return np.array([float(F[1]), float(M[2])]) / V**2
+
+    da = (lat(h, 0) - lat(-h, 0)) / (2 * h)
+    dq = (lat(0, h) - lat(0, -h)) / (2 * h)
+    scale = max(abs(r.Y_a), abs(r.M_a))
+    assert abs(da[0] - r.Y_a) < 1e-6 * scale and abs(da[1] - r.M_a) < 1e-6 * scale
+    assert abs(dq[0] - r.Y_q) < 1e-6 * scale and abs(dq[1] - r.M_q) < 1e-6 * scale
+
+
+def _scaled(body, mp, mass):
+    """Same shape, x_c and radius of gyration, another mass."""
+    s = mass / mp.mass
+    return body.mass_properties(mass=mass, x_c=mp.x_c, J=mp.J * s).__class__(
+        mass=mass, density=mp.density * s, volume=mp.volume, x_c=mp.x_c,
+        inertia=mp.inertia * s, homogeneous=False)
+
+
+@pytest.mark.parametrize("name", ["cone", "finned4", "skirt"])
+def test_margin_decomposition_and_critical_mass(name):
+    """Delta = h + c/m at fixed shape and k (two masses, two routes); Delta(m_cr) = 0."""
+    body = BODIES[name]
+    mp = body.mass_properties(density=7850.0)
+    r = linear_stability(body, CLAY, mp, 500.0)
+    assert r.margin == pytest.approx(r.static_margin + r.c / r.mass, rel=1e-10, abs=1e-12)
+    for factor in (0.3, 3.0):
+        r2 = linear_stability(body, CLAY, _scaled(body, mp, mp.mass * factor), 500.0)
+        assert r2.margin == pytest.approx(r.static_margin + r.c / r2.mass, rel=1e-9, abs=1e-12)
+        assert r2.c == pytest.approx(r.c, rel=1e-9)
+    if r.critical_mass is not None:
+        r3 = linear_stability(body, CLAY, _scaled(body, mp, r.critical_mass), 500.0)
+        assert abs(r3.margin) < 1e-9 * abs(r.static_margin)
+
+
+def test_seed_claim_2_lighter_or_forward_c_raises_margin():
+    body = BODIES["finned4"]
+    mp = body.mass_properties(density=7850.0)
+    margins = [linear_stability(body, CLAY, _scaled(body, mp, mp.mass * f), 500.0).margin
+               for f in (2.0, 1.0, 0.5, 0.25)]
+    assert np.all(np.diff(margins) > 0)
+    by_xc = []
+    for xc in (0.8, 0.7, 0.6, 0.5):  # toward the vertex, same m and J about C
+        m2 = body.mass_properties(density=7850.0, x_c=xc)
+        by_xc.append(linear_stability(body, CLAY, m2, 500.0).margin)
+    assert np.all(np.diff(by_xc) > 0)
+
+
+def test_reciprocity_for_pressure_and_constant_friction_not_coulomb():
+    body = Cone(1.0, BETA)
+    mp = body.mass_properties(density=7850.0)
+    for medium in (FRICTIONLESS, Medium(A1=2700.0, C1=4e5, friction="constant", tau0=5e4)):
+        r = linear_stability(body, medium, mp, 300.0)
+        assert r.length * r.Y_q == pytest.approx(-r.M_a, rel=1e-9)
+    r = linear_stability(body, FRICTIONLESS.with_(friction="coulomb", k=0.2), mp, 300.0)
+    assert abs(r.length * r.Y_q + r.M_a) > 1e-3 * abs(r.M_a)
+
+
+def test_slender_frictionless_cone_limits():
+    """h = 2/(3 cos^2 beta) - 3/4 -> -1/12 exactly (homogeneous cone, x_c = 3L/4), and
+    m_cr -> 2 A1 volume with a relative correction O(beta^2): halving beta quarters it (to
+    the O(beta^4) term, ~2 % at these angles)."""
+    dev = []
+    for deg in (1.0, 0.5):
+        beta = math.radians(deg)
+        body = Cone(1.0, beta)
+        mp = body.mass_properties(density=3000.0)
+        r = linear_stability(body, FRICTIONLESS, mp, 300.0)
+        assert r.static_margin == pytest.approx(2 / (3 * math.cos(beta) ** 2) - 0.75, rel=1e-8)
+        dev.append(r.critical_mass / (2 * 2700.0 * mp.volume) - 1)
+    assert 0 < dev[1] < dev[0] < 1e-2
+    assert dev[0] / dev[1] == pytest.approx(4.0, rel=0.02)
+
+
+@pytest.mark.parametrize("fins", [3, 4, 6])
+def test_plane_of_motion_does_not_matter_for_three_or_more_fins(fins):
+    body = FinnedBody(1.0, math.radians(3.0), fins, 0.4, math.radians(75.0), 0.1)
+    mp = body.mass_properties(density=7850.0)
+    ref = linear_stability(body, CLAY, mp, 500.0, chi=0.0)
+    for chi in (0.37, 1.1, 2.5):
+        r = linear_stability(body, CLAY, mp, 500.0, chi=chi)
+        assert np.allclose(r.A, ref.A, rtol=1e-9, atol=1e-12)
+    assert analysis_planes(body) == (0.0,)
+
+
+def test_two_fins_analyse_both_planes_and_report_the_worse():
+    body = FinnedBody(1.0, math.radians(3.0), 2, 0.3, math.radians(80.0))
+    mp = body.mass_properties(density=7850.0)
+    a, b = (linear_stability(body, CLAY, mp, 500.0, chi) for chi in analysis_planes(body))
+    assert abs(a.margin - b.margin) > 1e-3 * abs(a.margin)  # the planes differ
+    assert worst_plane(body, CLAY, mp, 500.0).margin == min(a.margin, b.margin)
+
+
+def test_margin_vs_speed_map_equals_pointwise_and_high_speed_limit():
+    body = BODIES["finned4"]
+    mp = body.mass_properties(density=7850.0)
+    speeds = np.array([50.0, 200.0, 800.0])
+    margins, traces = margin_vs_speed(body, CLAY, mp, speeds)
+    for v, d, t in zip(speeds, margins, traces):
+        r = linear_stability(body, CLAY, mp, v)
+        assert d == pytest.approx(r.margin, rel=1e-10)
+        assert t == pytest.approx(r.trace, rel=1e-10)
+    # as V grows the clay coefficients tend to those of the high-velocity medium (C1/V^2 -> 0,
+    # capped friction / V^2 -> 0): the differences fall like 1/V^2
+    hi = linear_stability(body, high_speed_medium(CLAY), mp, 1.0)
+    d1 = abs(linear_stability(body, CLAY, mp, 1e4).margin - hi.margin)
+    d2 = abs(linear_stability(body, CLAY, mp, 2e4).margin - hi.margin)
+    assert d2 < 0.3 * d1 and d2 < 1e-3 * abs(hi.margin)
+
+
+def test_frozen_criterion_fails_at_low_speed_through_the_strength_term():
+    """d0 = D / V^2 contains C1 S / V^2 -> infinity as V -> 0, so tr A ~ 2 L d0 / m > 0:
+    every body is frozen-unstable at low speed (Delta itself dips negative in a band above
+    that and turns positive again as V -> 0; see design/stability.py). Above V_min this
+    stable body stays stable."""
+    body = BODIES["finned4"]
+    mp = body.mass_properties(density=7850.0)
+    sr = speed_range(body, CLAY, mp, 600.0, n=32)
+    assert sr.v_min == pytest.approx(math.sqrt(10 * CLAY.C1 * body.base_area / sr.high.Y_a))
+    assert sr.stable and sr.margin_min > 0
+    low = linear_stability(body, CLAY, mp, 0.1 * sr.v_min)
+    assert low.trace > 0 and not low.stable
+    assert low.trace == pytest.approx(2 * low.length * low.d0 / low.mass, rel=0.5)
+    band = margin_vs_speed(body, CLAY, mp, np.geomspace(0.2 * sr.v_min, sr.v_min, 16))[0]
+    assert band.min() < 0
+
+
+def test_bad_input_is_named():
+    from models.medium import InputError
+    body = BODIES["cone"]
+    mp = body.mass_properties(density=7850.0)
+    with pytest.raises(InputError, match="motion.velocity"):
+        linear_stability(body, CLAY, mp, -5.0)
+    with pytest.raises(InputError, match="speeds"):
+        margin_vs_speed(body, CLAY, mp, [100.0, float("nan")])
