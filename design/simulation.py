@@ -49,6 +49,11 @@ from models.motion import planar_rhs, spatial_rhs, with_jacobian
 __all__ = ["Trajectory", "simulate", "VERDICTS", "identified_eigenvalues"]
 
 VERDICTS = ("stable", "unstable", "capsized")
+ALPHA_FLOOR = 1e-8
+"""rad: the least reference amplitude of the growth test. Rectilinear motion carries a lateral
+perturbation of round-off size (~1e-14 rad from the quadrature's lateral residual); growth
+is counted from this floor, so an unstable body (e-folding over a few body lengths) is still
+caught within a penetration, while round-off on a stable one is not called growth."""
 
 
 @dataclass(frozen=True)
@@ -121,7 +126,9 @@ def simulate(body, medium, mass_props, V0: float, alpha0: float = 0.0, omega0: f
     roll ``chi`` [rad]) until rest, capsizing or ``max_path`` [m].
 
     ``v_stop`` [m/s] (default ``max(0.2, 1e-3 V0)``) ends the motion; ``v_min`` [m/s] bounds
-    the judged path (default ``v_stop``); ``depth_H`` [m] is the rectilinear depth for the
+    the judged path (default ``sqrt(10 C1 / A1)``, where the strength part of the drag is 10 %
+    of the lateral derivative ``Y_a ~ A1 S`` of a slender optimum body: the frozen theory's
+    lower bound, :func:`design.stability.default_v_min`; ``v_stop`` if that is lower); ``depth_H`` [m] is the rectilinear depth for the
     depth-loss test (skipped if None). ``rtol``/``atol`` are the integrator's tolerances on the
     scaled state (lengths / L, velocities / V0, angles). ``progress`` prints the speed and the
     path to stderr as the integration goes.
@@ -134,8 +141,10 @@ def simulate(body, medium, mass_props, V0: float, alpha0: float = 0.0, omega0: f
     L = float(body.length)
     v_stop = max(0.2, 1e-3 * V0) if v_stop is None else check_finite(
         "simulate.v_stop", v_stop, 0.0, V0, lo_open=True, hi_open=True)
-    v_min = v_stop if v_min is None else check_finite("simulate.v_min", v_min, 0.0, V0,
-                                                       hi_open=True)
+    if v_min is None:
+        v_min = min(max(v_stop, math.sqrt(10 * medium.C1 / medium.A1) if medium.A1 > 0
+                        else v_stop), 0.5 * V0)
+    v_min = check_finite("simulate.v_min", v_min, 0.0, V0, hi_open=True)
     max_path = 1e4 * L if max_path is None else check_finite("simulate.max_path", max_path,
                                                              0.0, None, lo_open=True)
     p, xc, mpar, m = body.params(), mass_props.x_c, medium.params(), mass_props.mass
@@ -242,7 +251,7 @@ def simulate(body, medium, mass_props, V0: float, alpha0: float = 0.0, omega0: f
     a = np.abs(alpha[:n_j])
     s = path[:n_j]
     head = s <= L
-    a0 = max(float(np.max(a[head])), abs(alpha0), 1e-300)
+    a0 = max(float(np.max(a[head])), abs(alpha0), ALPHA_FLOOR)
     growth = float(np.max(a[~head])) / a0 if np.any(~head) else 1.0
     reasons = []
     if capsized:
