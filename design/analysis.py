@@ -14,6 +14,15 @@ plain floats, strings and lists (JSON-ready), SI units (:data:`RESULT_KEYS`).
   (``C1 = 0`` and friction vanishing at zero speed).
 * ``force``, ``moment``: patch loads at the planar state ``U_c = -V (cos a, sin a, 0)``,
   ``Omega = omega e_z`` (PHYSICS.md section 1), body axes, moment about C.
+* Stability of rectilinear motion (PHYSICS.md section 7, :mod:`design.stability`), in the
+  worst plane of motion (the fin plane or the one normal to it for N = 2): ``x_cp`` [m],
+  ``static_margin`` h, ``margin`` Delta at ``motion.velocity``, ``margin_high_speed`` (the
+  high-velocity limit), ``critical_mass`` [kg] (null where none), ``damping`` (tr A per unit
+  sbar), ``determinant`` (det A), ``eigenvalues`` ([re, im] per unit sbar = s/L), ``stable``
+  (tr A < 0 and det A > 0 at ``motion.velocity``); the frozen-coefficient speed range
+  ``[v_min, V]``: ``margin_min`` and ``v_at_margin_min`` [m/s], ``stable_speed_range``;
+  ``damping_ratio``, ``wavelength`` [body lengths] (null for real eigenvalues) and
+  ``efold_length`` [body lengths] of the dominant eigenvalue.
 """
 
 from __future__ import annotations
@@ -29,6 +38,8 @@ from models.loads import patch_loads, planar_state
 from models.medium import InputError
 from models.quadrature import gauss01
 
+from .stability import speed_range, worst_plane
+
 __all__ = ["analyze", "rectilinear_depth", "RESULT_KEYS", "DEPTH_SPEEDS"]
 
 DEPTH_SPEEDS = 64
@@ -43,8 +54,17 @@ RESULT_KEYS = {
     "homogeneous": "",
     "velocity": "m/s", "alpha_deg": "deg", "omega": "rad/s",
     "drag": "N", "depth": "m", "depth_method": "",
-    "force": "N", "moment": "N m", "notes": "",
+    "force": "N", "moment": "N m",
+    "plane_deg": "deg", "x_cp": "m", "static_margin": "", "margin": "",
+    "margin_high_speed": "", "margin_c": "kg", "critical_mass": "kg", "damping": "1/L",
+    "determinant": "1/L^2", "eigenvalues": "1/L", "stable": "",
+    "damping_ratio": "", "wavelength": "L", "efold_length": "L",
+    "v_min": "m/s", "margin_min": "", "v_at_margin_min": "m/s", "stable_speed_range": "",
+    "notes": "",
 }
+SPEEDS = 128
+"""Speeds of the frozen-coefficient Delta(V) over [v_min, V] (PHYSICS.md section 7: ~100 or
+more, to resolve the mixed model's regime switches and the C1/V^2 term)."""
 
 
 def _axial_drag(body, medium, x_c, V) -> float:
@@ -139,6 +159,11 @@ def analyze(case) -> dict:
     except InputError as e:
         depth = None
         notes.append(f"depth = null: {e}")
+    lin = worst_plane(body, medium, mp, V)
+    sr = speed_range(body, medium, mp, V, v_min=case.simulation.v_min, n=SPEEDS)
+    if sr.margin_min < 0 < lin.margin:
+        notes.append(f"the frozen Delta turns negative at {sr.v_at_margin_min:.4g} m/s, within "
+                     f"the speed range [{sr.v_min:.4g}, {V:g}] m/s")
     if not mp.homogeneous:
         notes.append("inhomogeneous mass distribution: x_c, J or J_x prescribed in [mass]")
 
@@ -168,5 +193,23 @@ def analyze(case) -> dict:
         "depth_method": method,
         "force": [float(v) for v in F],
         "moment": [float(v) for v in M],
+        "plane_deg": math.degrees(lin.chi),
+        "x_cp": lin.x_cp,
+        "static_margin": lin.static_margin,
+        "margin": lin.margin,
+        "margin_high_speed": sr.high.margin,
+        "margin_c": lin.c,
+        "critical_mass": lin.critical_mass,
+        "damping": lin.trace,
+        "determinant": lin.det,
+        "eigenvalues": [[float(e.real), float(e.imag)] for e in lin.eigenvalues],
+        "stable": bool(lin.stable),
+        "damping_ratio": lin.damping_ratio,
+        "wavelength": lin.wavelength,
+        "efold_length": lin.efold_length,
+        "v_min": sr.v_min,
+        "margin_min": sr.margin_min,
+        "v_at_margin_min": sr.v_at_min,
+        "stable_speed_range": sr.stable,
         "notes": notes,
     }

@@ -17,6 +17,13 @@ Format (SI units, angles in degrees at this interface, radians inside the code):
               skirt: skirt_start [m], base_area [m^2]
     [mass]    mass [kg] or density [kg/m^3] ; optional x_c [m], J [kg m^2], J_x [kg m^2]
     [motion]  velocity [m/s] ; alpha_deg (default 0) ; omega [rad/s] (pitch rate, default 0)
+    [simulation]  (optional; the Cauchy problem of ``limstab simulate``)
+              alpha0_deg [deg] initial angle of attack (default 0.5: a small perturbation of
+              rectilinear motion at motion.velocity) ; omega0 [rad/s] (default 0) ;
+              dof = 3 | 6 (default 3) ; roll_deg (plane of a 6-DOF motion, default 0) ;
+              v_stop [m/s] (rest, default max(0.2, 1e-3 V)) ;
+              v_min [m/s] (lower bound of the judged path and of the speed-range criterion,
+              default sqrt(10 C1 S / Y_a))
 
 Unknown tables and keys, keys that have no effect (``fins`` on a cone, ``tau0`` with Coulomb
 friction, ``criterion`` next to ``beta_deg``), wrong types, NaN/inf and out-of-range values are
@@ -56,7 +63,7 @@ if sys.version_info >= (3, 11):
 else:  # pragma: no cover - python 3.10
     import tomli as tomllib
 
-__all__ = ["Case", "MassSpec", "Motion", "load_case", "loads_case", "parse_case",
+__all__ = ["Case", "MassSpec", "Motion", "SimulationSpec", "load_case", "loads_case", "parse_case",
            "default_case_text", "DEFAULT_CASE"]
 
 KINDS = ("cone", "finned", "skirt")
@@ -73,11 +80,14 @@ _BODY_KEYS = {
 }
 _MASS_KEYS = ("mass", "density", "x_c", "J", "J_x")
 _MOTION_KEYS = ("velocity", "alpha_deg", "omega")
+_SIMULATION_KEYS = ("alpha0_deg", "omega0", "dof", "roll_deg", "v_stop", "v_min")
+OPTIONAL_TABLES = ("simulation",)
 TABLES = {
     "medium": _MEDIUM_KEYS,
     "body": tuple(dict.fromkeys(k for keys in _BODY_KEYS.values() for k in keys)),
     "mass": _MASS_KEYS,
     "motion": _MOTION_KEYS,
+    "simulation": _SIMULATION_KEYS,
 }
 
 # Friction stress parameters each friction model uses (PHYSICS.md section 2).
@@ -114,6 +124,21 @@ class Motion:
 
 
 @dataclass(frozen=True)
+class SimulationSpec:
+    """The optional ``[simulation]`` table in SI: initial ``alpha0`` [rad] and ``omega0``
+    [rad/s] of the Cauchy problem (speed ``motion.velocity``), ``dof`` 3 or 6, ``roll`` [rad]
+    of the plane of a 6-DOF motion, ``v_stop`` and ``v_min`` [m/s] or None (defaults of
+    :func:`design.simulation.simulate`)."""
+
+    alpha0: float = math.radians(0.5)
+    omega0: float = 0.0
+    dof: int = 3
+    roll: float = 0.0
+    v_stop: float | None = None
+    v_min: float | None = None
+
+
+@dataclass(frozen=True)
 class Case:
     """A validated case. ``body`` is a :class:`~models.bodies.Cone`,
     :class:`~models.bodies.FinnedBody` or :class:`~models.bodies.SkirtCone` (half-angle in
@@ -126,6 +151,7 @@ class Case:
     motion: Motion
     beta_source: str = "given"
     source: str = "<string>"
+    simulation: SimulationSpec = SimulationSpec()
 
     def mass_properties(self) -> MassProperties:
         """The body's mass properties for the ``[mass]`` table (validated at load time)."""
@@ -185,6 +211,8 @@ def parse_case(data: dict, source: str = "<dict>") -> Case:
     tables = {}
     for name in TABLES:
         t = data.get(name)
+        if t is None and name in OPTIONAL_TABLES:
+            t = {}
         if t is None:
             raise InputError(f"table [{name}] is missing; it takes the keys "
                              + ", ".join(TABLES[name]))
@@ -198,8 +226,9 @@ def parse_case(data: dict, source: str = "<dict>") -> Case:
     body, beta_source = _body(tables["body"], medium, motion)
     mass = _mass(tables["mass"])
     body.mass_properties(**mass.kwargs())  # x_c within the body, exactly one of mass/density
+    simulation = _simulation(tables["simulation"], motion)
     return Case(medium=medium, body=body, mass=mass, motion=motion, beta_source=beta_source,
-                source=source)
+                source=source, simulation=simulation)
 
 
 # -- value checks -------------------------------------------------------------------------------
@@ -399,3 +428,20 @@ def _mass(t: dict) -> MassSpec:
         x_c=_number("mass", t, "x_c", 0.0, None, lo_open=True, unit=" [m]"),
         J=_number("mass", t, "J", 0.0, None, lo_open=True, unit=" [kg m^2]"),
         J_x=_number("mass", t, "J_x", 0.0, None, lo_open=True, unit=" [kg m^2]"))
+
+
+def _simulation(t: dict, motion: Motion) -> SimulationSpec:
+    V = motion.velocity
+    a = _number("simulation", t, "alpha0_deg", -90.0, 90.0, True, True, default=0.5,
+                unit=" [deg]")
+    w = _number("simulation", t, "omega0", default=0.0, unit=" [rad/s]")
+    dof = t.get("dof", 3)
+    if isinstance(dof, bool) or dof not in (3, 6):
+        raise InputError(f"simulation.dof = {dof!r} must be 3 or 6")
+    roll = _number("simulation", t, "roll_deg", -360.0, 360.0, default=0.0, unit=" [deg]")
+    v_stop = _number("simulation", t, "v_stop", 0.0, V, True, True, unit=" [m/s] (below "
+                     "motion.velocity)")
+    v_min = _number("simulation", t, "v_min", 0.0, V, False, True, unit=" [m/s] (below "
+                    "motion.velocity)")
+    return SimulationSpec(alpha0=math.radians(a), omega0=w, dof=int(dof),
+                          roll=math.radians(roll), v_stop=v_stop, v_min=v_min)

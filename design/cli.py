@@ -4,6 +4,8 @@
 
     limstab analyze [CASE.toml] [--json]          analysis of a case (default: the embedded case)
     limstab mesh CASE.toml OUT.stl [--resolution N]   STL surface mesh of the case's body
+    limstab simulate [CASE.toml] [--json] [--dof 3|6] [--out FILE.csv|.npz] [--plot FILE.png]
+                                                  the Cauchy problem (nonlinear motion to rest)
     limstab --version
 
 Bad input (an invalid parameter, a TOML syntax error, a missing file, a bad option) exits with
@@ -24,6 +26,7 @@ from .analysis import RESULT_KEYS, analyze
 from .case import load_case
 
 PROG = "limstab"
+FIGURE_FORMATS = (".png", ".pdf", ".svg")  # = reports.figures.FORMATS (tested)
 EXIT_INPUT = 2
 
 
@@ -60,6 +63,21 @@ def build_parser() -> argparse.ArgumentParser:
     a.add_argument("--json", action="store_true", help="print one JSON object (SI units)")
     a.set_defaults(func=_cmd_analyze)
 
+    s = sub.add_parser("simulate", help="simulate the nonlinear motion to rest (Cauchy problem)",
+                       description="Integrate the rigid-body motion with the exact loads from "
+                                   "[simulation] alpha0_deg/omega0 at motion.velocity until rest "
+                                   "or capsizing; compare with the linear verdict.")
+    s.add_argument("case", nargs="?", metavar="CASE.toml",
+                   help="case file (omit it for the embedded design/cases/default.toml)")
+    s.add_argument("--json", action="store_true", help="print one JSON object (SI units)")
+    s.add_argument("--dof", type=int, choices=(3, 6), default=None,
+                   help="3 (planar) or 6 (spatial); default [simulation] dof, else 3")
+    s.add_argument("--out", metavar="FILE", help="write the history (.csv or .npz)")
+    s.add_argument("--plot", metavar="FILE", help="write a figure of alpha and the path "
+                                                 "(.png, .pdf or .svg)")
+    s.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    s.set_defaults(func=_cmd_simulate)
+
     m = sub.add_parser("mesh", help="write the STL surface mesh of a case's body",
                        description="Write the watertight surface mesh of the body as STL [m].")
     m.add_argument("case", metavar="CASE.toml", help="case file")
@@ -93,6 +111,15 @@ _LABELS = {
     "velocity": "velocity V", "alpha_deg": "angle of attack alpha", "omega": "pitch rate omega",
     "drag": "drag D (alpha = 0)", "depth": "penetration depth H", "depth_method": "depth by",
     "force": "force F_{} (body axes)", "moment": "moment M_{} about C (body axes)",
+    "plane_deg": "plane of motion (roll)", "x_cp": "centre of pressure x_cp",
+    "static_margin": "static margin h", "margin": "margin of stability Delta",
+    "margin_high_speed": "Delta, high-velocity limit", "margin_c": "c of Delta = h + c/m",
+    "critical_mass": "critical mass m_cr", "damping": "damping tr A",
+    "determinant": "det A", "eigenvalues": "eigenvalue {} of A",
+    "stable": "stable (linear, at V)", "damping_ratio": "damping ratio",
+    "wavelength": "oscillation wavelength", "efold_length": "e-folding length",
+    "v_min": "speed range from V_min", "margin_min": "least Delta over the range",
+    "v_at_margin_min": "  at speed", "stable_speed_range": "stable over the speed range",
 }
 
 
@@ -104,7 +131,10 @@ def format_table(result: dict) -> str:
         if k in ("notes", "beta"):
             continue
         v = result[k]
-        if isinstance(v, list):
+        if k == "eigenvalues":
+            rows += [(_LABELS[k].format(i + 1), f"{re:+.6g} {im:+.6g}i", unit)
+                     for i, (re, im) in enumerate(v)]
+        elif isinstance(v, list):
             rows += [(_LABELS[k].format(c), _fmt(x), unit) for c, x in zip("xyz", v, strict=True)]
         else:
             rows.append((_LABELS[k], _fmt(v), unit))
@@ -119,7 +149,9 @@ def format_table(result: dict) -> str:
 def _json_ready(result: dict) -> dict:
     """Reject non-finite numbers (JSON has no NaN/inf): they would be a bug, not a result."""
     for k, v in result.items():
-        for x in (v if isinstance(v, list) else [v]):
+        flat = [y for x in v for y in (x if isinstance(x, list) else [x])] \
+            if isinstance(v, list) else [v]
+        for x in flat:
             if isinstance(x, float) and not math.isfinite(x):
                 raise RuntimeError(f"analysis result {k} = {x} is not finite")
     return result
@@ -133,6 +165,51 @@ def _cmd_analyze(args) -> int:
         print(json.dumps(_json_ready(result), indent=2, allow_nan=False))
     else:
         sys.stdout.write(format_table(result))
+    return 0
+
+
+def _check_out(path, formats, what) -> None:
+    import os
+    if path is None:
+        return
+    if os.path.splitext(path)[1].lower() not in formats:
+        raise InputError(f"--{what} {path!r}: the extension must be one of " + ", ".join(formats))
+    d = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(d):
+        raise InputError(f"--{what} {path!r}: the directory {d!r} does not exist")
+
+
+def _cmd_simulate(args) -> int:
+    from reports.history import FORMATS as HIST_FORMATS
+
+    from .simulation import simulate_case
+
+    _check_out(args.out, HIST_FORMATS, "out")
+    _check_out(args.plot, FIGURE_FORMATS, "plot")  # matplotlib is imported only to plot
+    case = load_case(args.case)
+    progress = not args.quiet and sys.stderr.isatty()
+    result, traj, lin, H = simulate_case(case, dof=args.dof, progress=progress)
+    if args.out:
+        from reports.history import write_history
+        try:
+            write_history(traj, args.out, {k: v for k, v in result.items()
+                                           if not isinstance(v, (list, dict))})
+        except OSError as e:
+            raise InputError(f"cannot write {args.out!r}: {e.strerror or e}") from None
+    if args.plot:
+        from reports.figures import save_figure, trajectory_figure
+        fig = trajectory_figure(traj, title=f"{case.body.kind} body in {case.medium.name}, "
+                                f"V0 = {case.motion.velocity:g} m/s", depth_H=H, linear=lin)
+        try:
+            save_figure(fig, args.plot)
+        except OSError as e:
+            raise InputError(f"cannot write {args.plot!r}: {e.strerror or e}") from None
+    if args.json:
+        print(json.dumps(_json_ready(result), indent=2, allow_nan=False))
+    else:
+        w = max(len(k) for k in result)
+        for k, v in result.items():
+            print(f"{k:<{w}}  {_fmt(v)}")
     return 0
 
 

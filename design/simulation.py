@@ -46,7 +46,7 @@ from models.loads import DEFAULT_RESOLUTION, Resolution
 from models.medium import InputError, check_finite
 from models.motion import planar_rhs, spatial_rhs, with_jacobian
 
-__all__ = ["Trajectory", "simulate", "VERDICTS", "identified_eigenvalues"]
+__all__ = ["Trajectory", "simulate", "simulate_case", "VERDICTS", "identified_eigenvalues"]
 
 VERDICTS = ("stable", "unstable", "capsized")
 ALPHA_FLOOR = 1e-8
@@ -291,3 +291,41 @@ def identified_eigenvalues(traj: Trajectory, length: float, s_range: tuple) -> n
     mu = np.linalg.eigvals(Phi).astype(complex)
     lam = np.log(mu) / (grid[1] - grid[0])
     return lam[np.argsort(-lam.real)]
+
+
+def simulate_case(case, dof: int | None = None, progress: bool = False):
+    """Simulate a :class:`design.case.Case` from its ``[simulation]`` initial state at
+    ``motion.velocity``; returns ``(summary dict, Trajectory, LinearStability, H)``.
+
+    The summary has the keys of :meth:`Trajectory.summary` plus ``alpha0_deg``, the
+    rectilinear depth ``depth_H`` [m] (null where the body never stops), ``depth_ratio``,
+    the linear verdict ``linear_stable`` with ``margin`` and ``dominant_eigenvalue``
+    ([re, im] per unit s/L), and ``agrees`` (the simulated verdict is the linear one).
+    """
+    from models.optimum import depth as closed_depth
+
+    from .analysis import rectilinear_depth
+    from .stability import worst_plane
+
+    sim = case.simulation
+    dof = sim.dof if dof is None else dof
+    body, medium, V0 = case.body, case.medium, case.motion.velocity
+    mp = case.mass_properties()
+    try:
+        H = closed_depth(body.beta, V0, mp.mass, body.base_area, medium)
+        if body.kind == "skirt":
+            H = rectilinear_depth(body, medium, mp.mass, V0, mp.x_c)
+    except InputError:
+        H = None
+    lin = worst_plane(body, medium, mp, V0)
+    chi = sim.roll if dof == 6 else 0.0
+    traj = simulate(body, medium, mp, V0, sim.alpha0, sim.omega0, dof=dof, chi=chi,
+                    v_stop=sim.v_stop, v_min=sim.v_min, depth_H=H, progress=progress)
+    out = traj.summary()
+    lam = lin.eigenvalues[0]
+    out.update({"alpha0_deg": math.degrees(sim.alpha0), "depth_H": H,
+                "depth_ratio": None if H is None else traj.final_depth / H,
+                "linear_stable": bool(lin.stable), "margin": lin.margin,
+                "dominant_eigenvalue": [float(lam.real), float(lam.imag)],
+                "agrees": bool((traj.verdict == "stable") == lin.stable)})
+    return out, traj, lin, H

@@ -39,6 +39,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from models.jit import compiled
 from models.loads import DEFAULT_RESOLUTION, Resolution
 from models.medium import InputError, Medium, check_finite
 from models.motion import linear_system
@@ -144,16 +145,25 @@ def _inertia_about(mass_props, chi: float) -> float:
     return float(ez @ mass_props.inertia @ ez)
 
 
+def _system(body, friction, res, compile_: bool):
+    f = linear_system(body, friction, res)
+    return compiled(f, opt="-O1") if compile_ else f
+
+
 def linear_stability(body, medium: Medium, mass_props, V: float, chi: float = 0.0,
-                     res: Resolution = DEFAULT_RESOLUTION) -> LinearStability:
+                     res: Resolution = DEFAULT_RESOLUTION,
+                     compile_: bool = False) -> LinearStability:
     """Linear stability at speed ``V`` [m/s] in the plane of motion at roll ``chi`` [rad].
 
     ``mass_props`` is a :class:`models.bodies.base.MassProperties` (mass, ``x_c``, inertia).
-    The transverse inertia is the one about the plane's normal ``e_z'``.
+    The transverse inertia is the one about the plane's normal ``e_z'``. ``compile_`` uses
+    the compiled linear system (:func:`models.jit.compiled`: ~20 s to compile once per
+    family, structure and friction model, cached on disk; then ~4 ms a call against ~25 ms
+    in CasADi's virtual machine, finned N = 4, mixed friction, 2-core Xeon).
     """
     V = check_finite("motion.velocity", V, 0.0, None, lo_open=True)
     J = _inertia_about(mass_props, chi)
-    f = linear_system(body, medium.friction, res)
+    f = _system(body, medium.friction, res, compile_)
     A, coef = f(V, chi, body.params(), mass_props.x_c, medium.params(), mass_props.mass, J)
     d0, Ya, Yq, Ma, Mq = np.array(coef).ravel().tolist()
     if not Ya > 0:
@@ -174,9 +184,10 @@ def analysis_planes(body) -> tuple:
     return (0.0,)
 
 
-def worst_plane(body, medium, mass_props, V, res=DEFAULT_RESOLUTION) -> LinearStability:
+def worst_plane(body, medium, mass_props, V, res=DEFAULT_RESOLUTION,
+                compile_: bool = False) -> LinearStability:
     """:func:`linear_stability` in each of :func:`analysis_planes`; the one with least Delta."""
-    results = [linear_stability(body, medium, mass_props, V, chi, res)
+    results = [linear_stability(body, medium, mass_props, V, chi, res, compile_)
                for chi in analysis_planes(body)]
     return min(results, key=lambda r: r.margin)
 
@@ -190,14 +201,15 @@ def high_speed_medium(medium: Medium) -> Medium:
 
 
 def margin_vs_speed(body, medium, mass_props, speeds, chi: float = 0.0,
-                    res: Resolution = DEFAULT_RESOLUTION) -> tuple[np.ndarray, np.ndarray]:
+                    res: Resolution = DEFAULT_RESOLUTION,
+                    compile_: bool = False) -> tuple[np.ndarray, np.ndarray]:
     """Frozen-coefficient ``(Delta(V), tr A(V))`` at the given speeds [m/s], one mapped call of
-    the linear system (``Function.map``)."""
+    the linear system (``Function.map``; ``compile_`` as in :func:`linear_stability`)."""
     speeds = np.asarray(speeds, dtype=float).ravel()
     if not (speeds.size and np.all(np.isfinite(speeds)) and np.all(speeds > 0)):
         raise InputError("stability: speeds must be finite and > 0 m/s")
     J = _inertia_about(mass_props, chi)
-    f = linear_system(body, medium.friction, res).map(speeds.size)
+    f = _system(body, medium.friction, res, compile_).map(speeds.size)
     A, coef = f(speeds[None, :], chi, body.params(), mass_props.x_c, medium.params(),
                 mass_props.mass, J)
     A = np.array(A).reshape(2, speeds.size, 2)  # A[:, k, :] is the k-th matrix
@@ -236,18 +248,19 @@ class SpeedRange:
 
 
 def speed_range(body, medium, mass_props, v_max: float, v_min: float | None = None,
-                n: int = 128, res: Resolution = DEFAULT_RESOLUTION) -> SpeedRange:
+                n: int = 128, res: Resolution = DEFAULT_RESOLUTION,
+                compile_: bool = False) -> SpeedRange:
     """Frozen-coefficient Delta(V) on ``n`` speeds, geometric in ``[v_min, v_max]`` (PHYSICS.md
     asks for ~100 or more, to see regime switches and the ``C1/V^2`` term), in the worst plane
     of the high-velocity limit. ``v_min`` defaults to :func:`default_v_min`."""
     v_max = check_finite("motion.velocity", v_max, 0.0, None, lo_open=True)
-    high = worst_plane(body, high_speed_medium(medium), mass_props, v_max, res)
+    high = worst_plane(body, high_speed_medium(medium), mass_props, v_max, res, compile_)
     if v_min is None:
         v_min = default_v_min(body, medium, high)
     v_min = check_finite("stability.v_min", v_min, 0.0, v_max, hi_open=True)
     lo = max(v_min, 1e-3 * v_max)
     speeds = np.geomspace(lo, v_max, n)
-    margins, traces = margin_vs_speed(body, medium, mass_props, speeds, high.chi, res)
+    margins, traces = margin_vs_speed(body, medium, mass_props, speeds, high.chi, res, compile_)
     k = int(np.argmin(margins))
     return SpeedRange(speeds=speeds, margins=margins, traces=traces, v_min=float(lo),
                       v_max=v_max, margin_min=float(margins[k]), v_at_min=float(speeds[k]),

@@ -44,6 +44,7 @@ COMPILE_FLAGS = ("-O3", "-fPIC", "-shared")
 """gcc flags of :func:`compiled` (no ``-march=native``: a cached library may be reused on
 another machine sharing the cache directory)."""
 _LOADED: dict = {}
+_BY_FUNCTION: dict = {}
 
 
 def cache_dir() -> str:
@@ -56,11 +57,12 @@ def cache_dir() -> str:
     return d
 
 
-def compiled(fn, compiler: str = "gcc"):
+def compiled(fn, compiler: str = "gcc", opt: str = "-O3"):
     """``fn`` (a casadi.Function) as a compiled shared library, cached on disk between runs.
 
     The C code is generated (``Function.generate``), hashed with the CasADi version and the
-    flags, and compiled once per hash with ``gcc -O3``; later runs (and later calls in this
+    flags, and compiled once per hash with ``gcc`` at optimization ``opt`` (``-O1`` halves the
+    compile time of the large derivative Functions for ~15 % slower code); later runs (and later calls in this
     run) load the library (``casadi.external``) without compiling. The library is written to
     a temporary name and renamed, so a concurrent or interrupted run never sees half a file.
     The compiled Function evaluates only (no derivatives): use it where the integrator needs
@@ -71,6 +73,10 @@ def compiled(fn, compiler: str = "gcc"):
 
     import casadi as ca
 
+    hit = _BY_FUNCTION.get((id(fn), opt))
+    if hit is not None and hit[0] is fn:
+        return hit[1]
+
     with tempfile.TemporaryDirectory(prefix="limstab_gen_") as tmp:
         cwd = os.getcwd()
         try:
@@ -79,9 +85,11 @@ def compiled(fn, compiler: str = "gcc"):
         finally:
             os.chdir(cwd)
         code = open(os.path.join(tmp, src)).read()
-        digest = hashlib.sha256((code + ca.__version__ + " ".join(COMPILE_FLAGS)).encode()
+        flags = (opt, *COMPILE_FLAGS[1:])
+        digest = hashlib.sha256((code + ca.__version__ + " ".join(flags)).encode()
                                 ).hexdigest()[:24]
         if digest in _LOADED:
+            _BY_FUNCTION[(id(fn), opt)] = (fn, _LOADED[digest])
             return _LOADED[digest]
         d = cache_dir()
         lib = os.path.join(d, f"{fn.name()}_{digest}.so")
@@ -89,11 +97,12 @@ def compiled(fn, compiler: str = "gcc"):
             try:
                 os.makedirs(d, exist_ok=True)
                 part = f"{lib}.{os.getpid()}.part"
-                subprocess.run([compiler, *COMPILE_FLAGS, os.path.join(tmp, src), "-o", part,
+                subprocess.run([compiler, *flags, os.path.join(tmp, src), "-o", part,
                                 "-lm"], check=True, capture_output=True)
                 os.replace(part, lib)
             except (OSError, subprocess.CalledProcessError):
                 return fn
     ext = ca.external(fn.name(), lib)
     _LOADED[digest] = ext
+    _BY_FUNCTION[(id(fn), opt)] = (fn, ext)  # keeps fn alive, so its id is not reused
     return ext

@@ -84,8 +84,12 @@ def assert_finite_result(res):
     for k, v in res.items():
         if k in ("kind", "medium", "friction", "beta_source", "depth_method"):
             assert isinstance(v, str) and v
-        elif k == "homogeneous":
+        elif k in ("homogeneous", "stable", "stable_speed_range"):
             assert isinstance(v, bool)
+        elif k in ("critical_mass", "damping_ratio", "wavelength") and v is None:
+            pass
+        elif k == "eigenvalues":
+            assert len(v) == 2 and all(len(e) == 2 and all(map(math.isfinite, e)) for e in v)
         elif k == "notes":
             assert isinstance(v, list)
         elif k in ("force", "moment"):
@@ -130,6 +134,19 @@ def test_analyze_table(capsys):
     drag = next(line for line in out.splitlines() if line.startswith("drag D"))
     assert drag.rstrip().endswith(" N")
     assert "kg m^2" in out and "m^2" in out and "deg" in out
+
+
+def test_analyze_stability_keys_are_consistent(default_result):
+    """The linear keys against each other (their physics is tested in tests/unit)."""
+    r = default_result
+    assert r["x_cp"] == pytest.approx(r["x_c"] + r["static_margin"] * r["length"], rel=1e-12)
+    assert r["margin"] == pytest.approx(r["static_margin"] + r["margin_c"] / r["mass"], rel=1e-9)
+    (l1r, l1i), (l2r, l2i) = r["eigenvalues"]
+    assert l1r + l2r == pytest.approx(r["damping"], rel=1e-9)
+    assert r["stable"] == (max(l1r, l2r) < 0)
+    assert r["critical_mass"] == pytest.approx(r["margin_c"] / -r["static_margin"], rel=1e-12)
+    assert r["mass"] < r["critical_mass"] and r["margin"] > 0  # the default body is stable
+    assert r["v_min"] < r["velocity"] and r["margin_min"] <= r["margin"] + 1e-12
 
 
 def test_default_drag_is_the_least_drag(default_result):
@@ -309,3 +326,52 @@ def test_subprocess_bad_input(tmp_path):
         assert r.stderr.count("\n") == 1 and r.stderr.startswith("limstab: error: mass.mass")
         assert "Traceback" not in r.stderr
     assert os.listdir(tmp_path) == ["bad.toml"]
+
+
+# -- simulate -----------------------------------------------------------------------------------
+
+SIM_KEYS = {"dof", "depth", "final_speed", "max_alpha", "max_alpha_deg", "capsized", "verdict",
+            "growth", "lateral", "path", "time", "judged_path", "reason", "rhs_evaluations",
+            "jacobian_evaluations", "wall_time", "alpha0_deg", "depth_H", "depth_ratio",
+            "linear_stable", "margin", "dominant_eigenvalue", "agrees"}
+
+
+def test_simulate_default_case_json_history_and_plot(capsys, tmp_path):
+    csv, npz, png = tmp_path / "h.csv", tmp_path / "h.npz", tmp_path / "a.png"
+    rc, out, err = run_main(capsys, "simulate", "--json", "--out", str(csv), "--plot", str(png))
+    assert rc == 0, err
+    res = json.loads(out)
+    assert set(res) == SIM_KEYS
+    assert res["verdict"] == "stable" and res["agrees"] and not res["capsized"]
+    assert res["depth"] == pytest.approx(res["depth_H"], rel=1e-3)
+    assert res["max_alpha_deg"] == pytest.approx(0.5, rel=1e-9)  # the initial perturbation
+    data = np.loadtxt(csv, delimiter=",")
+    header = [line for line in csv.read_text().splitlines() if line.startswith("#")][-1]
+    cols = header[2:].split(",")
+    assert cols[:3] == ["t", "path", "x"] and data.shape[1] == len(cols)
+    # the CSV keeps 10 significant digits (fmt %.10g): relative rounding <= 5e-10
+    assert data[-1, cols.index("depth")] == pytest.approx(res["depth"], rel=1e-9)
+    assert png.stat().st_size > 10_000 and png.read_bytes()[:4] == b"\x89PNG"
+    rc, out, _ = run_main(capsys, "simulate", "--dof", "6", "--out", str(npz))
+    assert rc == 0 and "verdict" in out
+    z = np.load(npz)
+    assert float(z["dof"]) == 6 and z["alpha"].shape == z["t"].shape
+
+
+def test_simulate_bad_outputs_write_nothing(capsys, tmp_path):
+    for argv in (["--out", str(tmp_path / "h.txt")], ["--plot", str(tmp_path / "a.jpg")],
+                 ["--out", str(tmp_path / "missing" / "h.csv")], ["--dof", "4"]):
+        rc, out, err = run_main(capsys, "simulate", *argv)
+        assert_one_line_error(rc, out, err)
+    assert os.listdir(tmp_path) == []
+    p = tmp_path / "bad.toml"
+    p.write_text(DEFAULT.read_text() + "\n[simulation]\ndof = 5\n")
+    rc, out, err = run_main(capsys, "simulate", str(p))
+    assert_one_line_error(rc, out, err)
+    assert "simulation.dof" in err
+
+
+def test_figure_formats_match():
+    from design.cli import FIGURE_FORMATS
+    from reports.figures import FORMATS
+    assert FIGURE_FORMATS == FORMATS
