@@ -41,10 +41,10 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from models.jit import compiled
+from models.jit import compiled_by_key
 from models.loads import DEFAULT_RESOLUTION, Resolution
 from models.medium import InputError, check_finite
-from models.motion import planar_rhs, spatial_rhs, with_jacobian
+from models.motion import planar_rhs, rhs_jacobian, spatial_rhs
 
 __all__ = ["Trajectory", "simulate", "simulate_case", "VERDICTS", "identified_eigenvalues"]
 
@@ -103,6 +103,10 @@ class Trajectory:
                 "wall_time": self.wall_time}
 
 
+def _family_key(body) -> str:
+    return f"{type(body).__module__}.{type(body).__qualname__}"
+
+
 def _quat_about(axis, angle):
     axis = np.asarray(axis, float) / np.linalg.norm(axis)
     return np.r_[math.cos(angle / 2), math.sin(angle / 2) * axis]
@@ -120,7 +124,8 @@ def simulate(body, medium, mass_props, V0: float, alpha0: float = 0.0, omega0: f
              v_min: float | None = None, max_path: float | None = None,
              rtol: float = 1e-8, atol: float = 1e-9, depth_H: float | None = None,
              depth_loss: float = 0.05, res: Resolution = DEFAULT_RESOLUTION,
-             jit: bool = True, progress: bool = False, n_out: int = 4000) -> Trajectory:
+             jit: bool = True, progress: bool = False, n_out: int = 4000,
+             mesh=None) -> Trajectory:
     """Integrate the motion from speed ``V0`` [m/s], angle of attack ``alpha0`` [rad] and pitch
     rate ``omega0`` [rad/s] (planar state of PHYSICS.md section 1; for ``dof=6`` in the plane at
     roll ``chi`` [rad]) until rest, capsizing or ``max_path`` [m].
@@ -131,7 +136,9 @@ def simulate(body, medium, mass_props, V0: float, alpha0: float = 0.0, omega0: f
     lower bound, :func:`design.stability.default_v_min`; ``v_stop`` if that is lower); ``depth_H`` [m] is the rectilinear depth for the
     depth-loss test (skipped if None). ``rtol``/``atol`` are the integrator's tolerances on the
     scaled state (lengths / L, velocities / V0, angles). ``progress`` prints the speed and the
-    path to stderr as the integration goes.
+    path to stderr as the integration goes. ``mesh`` (a :class:`models.mesh.TriMesh` of the
+    body) replaces the patch loads by the element-by-element mesh loads: the second route,
+    second-order accurate in the element size and much slower (tests only).
     """
     V0 = check_finite("motion.velocity", V0, 0.0, None, lo_open=True)
     alpha0 = check_finite("motion.alpha", alpha0, -math.pi / 2, math.pi / 2, True, True)
@@ -151,16 +158,14 @@ def simulate(body, medium, mass_props, V0: float, alpha0: float = 0.0, omega0: f
     # scaled state: lengths / L, velocities / V0, time unit L / V0
     T = L / V0
     if dof == 3:
-        f0 = planar_rhs(body, medium.friction, res)
-        f = compiled(f0) if jit else f0
+        build = planar_rhs
         J = mass_props.J
         X0 = np.array([0, 0, 0, -V0 * math.cos(alpha0), -V0 * math.sin(alpha0), omega0])
         scale = np.array([L, L, 1.0, V0, V0, V0 / L])
 
         args = (p, xc, mpar, m, J)
     else:
-        f0 = spatial_rhs(body, medium.friction, res)
-        f = compiled(f0) if jit else f0
+        build = spatial_rhs
         I = np.asarray(mass_props.inertia, float)
         ey = np.array([0, math.cos(chi), math.sin(chi)])
         ez = np.cross([1.0, 0, 0], ey)
@@ -169,17 +174,30 @@ def simulate(body, medium, mass_props, V0: float, alpha0: float = 0.0, omega0: f
         scale = np.r_[np.full(3, L), np.ones(4), np.full(3, V0), np.full(3, V0 / L)]
 
         args = (p, xc, mpar, m, I)
-    fjac = with_jacobian(f0)
+    if jit and mesh is None:
+        # compiled once, cached on disk and looked up by key (no graph is built on a hit)
+        key = (_family_key(body), body.structure(), medium.friction,
+               (res.panels, res.n_axial, res.n_azimuth, res.azimuth_split))
+        name = build.__name__
+        f = compiled_by_key((name, *key), lambda: build(body, medium.friction, res))
+        fjac = compiled_by_key((f"{name}_jac", *key),
+                               lambda: rhs_jacobian(build(body, medium.friction, res)),
+                               opt="-O1")
+    else:
+        f = build(body, medium.friction, res, mesh=mesh)
+        fjac = rhs_jacobian(f)
     count = [0, 0]
     last = [time.perf_counter()]
 
     def rhs(tau, Y):
         count[0] += 1
+        if progress and count[0] % 64 == 0:
+            show(tau, Y)
         return np.array(f(Y * scale, *args)).ravel() * (T / scale)
 
     def jac(tau, Y):
         count[1] += 1
-        return np.array(fjac(Y * scale, *args)[1]) * (T / scale)[:, None] * scale[None, :]
+        return np.array(fjac(Y * scale, *args)) * (T / scale)[:, None] * scale[None, :]
 
     vel = slice(3, 5) if dof == 3 else slice(7, 10)
 
@@ -198,20 +216,19 @@ def simulate(body, medium, mass_props, V0: float, alpha0: float = 0.0, omega0: f
         return alpha_of(Y) - math.pi / 2
     ev_capsize.terminal, ev_capsize.direction = True, 1
 
-    def ev_progress(tau, Y):
+    def show(tau, Y):
         now = time.perf_counter()
-        if progress and now - last[0] > 0.5:
+        if now - last[0] > 0.5:
             last[0] = now
             print(f"\r  simulate: V = {speed_of(Y):8.2f} m/s, t = {tau * T:.4g} s, "
                   f"{count[0]} load evaluations", end="", file=sys.stderr, flush=True)
-        return 1.0
 
     t0 = time.perf_counter()
     try:
         # the time to rest is below V0 m / (C1 S) + (path limit) / v_stop; the events end it
         tau_max = max_path / L * V0 / v_stop
         sol = solve_ivp(rhs, (0.0, tau_max), X0 / scale, method="LSODA", rtol=rtol,
-                        atol=atol, jac=jac, events=(ev_stop, ev_capsize, ev_progress),
+                        atol=atol, jac=jac, events=(ev_stop, ev_capsize),
                         dense_output=True)
     except Exception as e:  # pragma: no cover - integrator failure is reported, not raised raw
         raise InputError(f"simulate: the integration failed ({e})") from e
@@ -317,7 +334,7 @@ def simulate_case(case, dof: int | None = None, progress: bool = False):
             H = rectilinear_depth(body, medium, mp.mass, V0, mp.x_c)
     except InputError:
         H = None
-    lin = worst_plane(body, medium, mp, V0)
+    lin = worst_plane(body, medium, mp, V0, compile_=True)  # compiled once, cached
     chi = sim.roll if dof == 6 else 0.0
     traj = simulate(body, medium, mp, V0, sim.alpha0, sim.omega0, dof=dof, chi=chi,
                     v_stop=sim.v_stop, v_min=sim.v_min, depth_H=H, progress=progress)

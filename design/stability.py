@@ -39,7 +39,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from models.jit import compiled
+from models.jit import compiled_by_key
 from models.loads import DEFAULT_RESOLUTION, Resolution
 from models.medium import InputError, Medium, check_finite
 from models.motion import linear_system
@@ -146,8 +146,12 @@ def _inertia_about(mass_props, chi: float) -> float:
 
 
 def _system(body, friction, res, compile_: bool):
-    f = linear_system(body, friction, res)
-    return compiled(f, opt="-O1") if compile_ else f
+    if not compile_:
+        return linear_system(body, friction, res)
+    key = ("linear_system", f"{type(body).__module__}.{type(body).__qualname__}",
+           body.structure(), friction,
+           (res.panels, res.n_axial, res.n_azimuth, res.azimuth_split))
+    return compiled_by_key(key, lambda: linear_system(body, friction, res), opt="-O1")
 
 
 def linear_stability(body, medium: Medium, mass_props, V: float, chi: float = 0.0,

@@ -57,52 +57,116 @@ def cache_dir() -> str:
     return d
 
 
+def _generate(fn, tmp: str) -> str:
+    """Write the C code of ``fn`` into the directory ``tmp``; return the file's path."""
+    cwd = os.getcwd()
+    try:
+        os.chdir(tmp)
+        src = fn.generate(f"{fn.name()}.c", {"with_header": False})
+    finally:
+        os.chdir(cwd)
+    return os.path.join(tmp, src)
+
+
+def _compile_to(src: str, lib: str, opt: str, compiler: str) -> bool:
+    """Compile ``src`` into the shared library ``lib`` (temporary name, then rename)."""
+    import subprocess
+
+    try:
+        os.makedirs(os.path.dirname(lib), exist_ok=True)
+        part = f"{lib}.{os.getpid()}.part"
+        subprocess.run([compiler, opt, *COMPILE_FLAGS[1:], src, "-o", part, "-lm"],
+                       check=True, capture_output=True)
+        os.replace(part, lib)
+        return True
+    except (OSError, subprocess.CalledProcessError):
+        return False
+
+
 def compiled(fn, compiler: str = "gcc", opt: str = "-O3"):
     """``fn`` (a casadi.Function) as a compiled shared library, cached on disk between runs.
 
     The C code is generated (``Function.generate``), hashed with the CasADi version and the
     flags, and compiled once per hash with ``gcc`` at optimization ``opt`` (``-O1`` halves the
-    compile time of the large derivative Functions for ~15 % slower code); later runs (and later calls in this
-    run) load the library (``casadi.external``) without compiling. The library is written to
-    a temporary name and renamed, so a concurrent or interrupted run never sees half a file.
-    The compiled Function evaluates only (no derivatives): use it where the integrator needs
-    values. Falls back to ``fn`` itself (the virtual machine) if no compiler works.
+    compile time of the large derivative Functions for ~15 % slower code); later runs (and
+    later calls in this run) load the library (``casadi.external``) without compiling. The
+    library is written to a temporary name and renamed, so a concurrent or interrupted run
+    never sees half a file. The compiled Function evaluates only (no derivatives): use it
+    where the integrator needs values. Falls back to ``fn`` itself (the virtual machine) if
+    no compiler works. :func:`compiled_by_key` also skips building the graph.
     """
     import hashlib
-    import subprocess
 
     import casadi as ca
 
     hit = _BY_FUNCTION.get((id(fn), opt))
     if hit is not None and hit[0] is fn:
         return hit[1]
-
     with tempfile.TemporaryDirectory(prefix="limstab_gen_") as tmp:
-        cwd = os.getcwd()
-        try:
-            os.chdir(tmp)
-            src = fn.generate(f"{fn.name()}.c", {"with_header": False})
-        finally:
-            os.chdir(cwd)
-        code = open(os.path.join(tmp, src)).read()
-        flags = (opt, *COMPILE_FLAGS[1:])
-        digest = hashlib.sha256((code + ca.__version__ + " ".join(flags)).encode()
-                                ).hexdigest()[:24]
-        if digest in _LOADED:
-            _BY_FUNCTION[(id(fn), opt)] = (fn, _LOADED[digest])
-            return _LOADED[digest]
-        d = cache_dir()
-        lib = os.path.join(d, f"{fn.name()}_{digest}.so")
-        if not os.path.exists(lib):
-            try:
-                os.makedirs(d, exist_ok=True)
-                part = f"{lib}.{os.getpid()}.part"
-                subprocess.run([compiler, *flags, os.path.join(tmp, src), "-o", part,
-                                "-lm"], check=True, capture_output=True)
-                os.replace(part, lib)
-            except (OSError, subprocess.CalledProcessError):
+        src = _generate(fn, tmp)
+        with open(src) as fh:
+            code = fh.read()
+        digest = hashlib.sha256((code + ca.__version__ + opt + " ".join(COMPILE_FLAGS[1:])
+                                 ).encode()).hexdigest()[:24]
+        if digest not in _LOADED:
+            lib = os.path.join(cache_dir(), f"{fn.name()}_{digest}.so")
+            if not os.path.exists(lib) and not _compile_to(src, lib, opt, compiler):
                 return fn
-    ext = ca.external(fn.name(), lib)
-    _LOADED[digest] = ext
-    _BY_FUNCTION[(id(fn), opt)] = (fn, ext)  # keeps fn alive, so its id is not reused
-    return ext
+            _LOADED[digest] = ca.external(fn.name(), lib)
+    _BY_FUNCTION[(id(fn), opt)] = (fn, _LOADED[digest])  # keeps fn alive: its id stays unique
+    return _LOADED[digest]
+
+
+def source_digest() -> str:
+    """A hash of the source of the ``models`` package, the CasADi version and the compile
+    flags: every Function built by ``models`` is a deterministic function of these and of its
+    build key, so a library cached under this digest is the library of that Function."""
+    if not _SOURCE:
+        import hashlib
+
+        import casadi as ca
+
+        h = hashlib.sha256(ca.__version__.encode() + " ".join(COMPILE_FLAGS).encode())
+        root = os.path.dirname(os.path.abspath(__file__))
+        for dirpath, dirnames, filenames in sorted(os.walk(root)):
+            dirnames.sort()
+            for fname in sorted(filenames):
+                if fname.endswith(".py"):
+                    with open(os.path.join(dirpath, fname), "rb") as fh:
+                        h.update(fname.encode() + fh.read())
+        _SOURCE.append(h.hexdigest())
+    return _SOURCE[0]
+
+
+_SOURCE: list = []
+
+
+def compiled_by_key(key: tuple, build, compiler: str = "gcc", opt: str = "-O3"):
+    """The compiled library of the Function that ``build()`` returns, looked up by ``key``
+    without building the graph when the library is cached.
+
+    ``key`` is a tuple of plain values (``repr`` stable across runs) that, with
+    :func:`source_digest`, determines the Function: its name first, then e.g. the body
+    family, structure, friction model and resolution. On a miss ``build()`` is called, its C
+    code generated and compiled into the keyed library. With no working compiler the
+    Function itself (virtual machine) is returned.
+    """
+    import hashlib
+
+    import casadi as ca
+
+    name = str(key[0])
+    digest = hashlib.sha256((repr(key) + source_digest() + opt).encode()).hexdigest()[:24]
+    if ("key", digest) in _LOADED:
+        return _LOADED[("key", digest)]
+    lib = os.path.join(cache_dir(), f"{name}_k{digest}.so")
+    if not os.path.exists(lib):
+        fn = build()
+        if fn.name() != name:
+            raise ValueError(f"compiled_by_key: the Function is named {fn.name()!r}, "
+                             f"the key says {name!r}")
+        with tempfile.TemporaryDirectory(prefix="limstab_gen_") as tmp:
+            if not _compile_to(_generate(fn, tmp), lib, opt, compiler):
+                return fn
+    _LOADED[("key", digest)] = ca.external(name, lib)
+    return _LOADED[("key", digest)]

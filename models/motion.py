@@ -44,15 +44,31 @@ def _syms(body):
     return (ca.MX.sym("p", len(body.PARAM_NAMES)), ca.MX.sym("x_c"), ca.MX.sym("mp", 5))
 
 
+def _loads(body, friction, res, jit, mesh):
+    """``(U_c, Omega, p, x_c, mp) -> (F, M)``: the patch loads, or the loads on ``mesh`` (a
+    :class:`models.mesh.TriMesh` of the body; ``p`` is then ignored)."""
+    if mesh is None:
+        return loads_function(body, friction, res, jit=jit)
+    from .mesh_loads import mesh_loads_function
+    fm = mesh_loads_function(mesh, friction, jit=jit)
+    Uc, Om = ca.MX.sym("U_c", 3), ca.MX.sym("Omega", 3)
+    p, xc, mp = _syms(body)
+    F, M = fm(Uc, Om, xc, mp)
+    return ca.Function("mesh_loads_p", [Uc, Om, p, xc, mp], [F, M])
+
+
 def planar_rhs(body, friction: str, res: Resolution = DEFAULT_RESOLUTION,
-               jit: bool = False) -> ca.Function:
+               jit: bool = False, mesh=None) -> ca.Function:
     """``(X[6], p, x_c, mp, m, J) -> dX/dt[6]`` of planar motion (module docstring).
 
     Units: SI (``m`` [kg], ``J`` [kg m^2] transverse inertia about C); time derivatives per s.
+    ``mesh``: use the element-by-element loads on this surface mesh instead of the patches
+    (the second route of the Cauchy problem; ``p`` is then ignored by the loads).
     """
-    key = ("planar", type(body), body.structure(), friction, res, jit)
+    key = ("planar", type(body), body.structure(), friction, res, jit,
+           None if mesh is None else mesh.digest)
     if key not in _CACHE:
-        loads = loads_function(body, friction, res, jit=jit)
+        loads = _loads(body, friction, res, jit, mesh)
         X = ca.MX.sym("X", 6)
         p, xc, mp = _syms(body)
         m, J = ca.MX.sym("m"), ca.MX.sym("J")
@@ -66,16 +82,16 @@ def planar_rhs(body, friction: str, res: Resolution = DEFAULT_RESOLUTION,
     return _CACHE[key]
 
 
-def with_jacobian(rhs: ca.Function) -> ca.Function:
-    """``(X, *params) -> (dX/dt, d(dX/dt)/dX)`` of a right-hand side Function (CasADi AD), for
-    implicit integrators."""
+def rhs_jacobian(rhs: ca.Function) -> ca.Function:
+    """``(X, *params) -> d(dX/dt)/dX`` (dense) of a right-hand side Function, by CasADi's
+    algorithmic differentiation, for implicit integrators; named ``<rhs name>_jac``."""
     key = ("jac", id(rhs))
     if key not in _CACHE:
         args = [ca.MX.sym(rhs.name_in(i), rhs.sparsity_in(i)) for i in range(rhs.n_in())]
         dX = rhs(*args)
         _CACHE[key] = (rhs, ca.Function(f"{rhs.name()}_jac", args,
-                                        [dX, ca.densify(ca.jacobian(dX, args[0]))],
-                                        rhs.name_in(), ["dX", "jac"]))
+                                        [ca.densify(ca.jacobian(dX, args[0]))],
+                                        rhs.name_in(), ["jac"]))
     return _CACHE[key][1]
 
 
@@ -92,16 +108,17 @@ def quat_rotation(qt):
 
 
 def spatial_rhs(body, friction: str, res: Resolution = DEFAULT_RESOLUTION,
-                jit: bool = False) -> ca.Function:
+                jit: bool = False, mesh=None) -> ca.Function:
     """``(X[13], p, x_c, mp, m, I[3x3]) -> dX/dt[13]`` of spatial motion (module docstring).
 
     ``I`` [kg m^2] is the inertia tensor about C in body axes. The quaternion equation carries
     the usual drift correction ``+ (1 - |quat|^2) quat`` (1/s), which keeps ``|quat| = 1`` an
-    attracting invariant without changing the motion.
+    attracting invariant without changing the motion. ``mesh`` as in :func:`planar_rhs`.
     """
-    key = ("spatial", type(body), body.structure(), friction, res, jit)
+    key = ("spatial", type(body), body.structure(), friction, res, jit,
+           None if mesh is None else mesh.digest)
     if key not in _CACHE:
-        loads = loads_function(body, friction, res, jit=jit)
+        loads = _loads(body, friction, res, jit, mesh)
         X = ca.MX.sym("X", 13)
         p, xc, mp = _syms(body)
         m, I = ca.MX.sym("m"), ca.MX.sym("I", 3, 3)

@@ -47,7 +47,6 @@ import math
 
 import casadi as ca
 import numpy as np
-from scipy.optimize import minimize_scalar
 
 from .medium import FRICTION_MODELS, InputError, Medium, check_finite, tangential_stress
 
@@ -367,6 +366,8 @@ def _minimize_branch(kind: str, friction: str, V: float, mp, sign: float, lo: fl
 
     x = _safeguarded_newton(g, a, b)
     if x is None:  # numerically flat bracket: bounded Brent on the compiled function
+        from scipy.optimize import minimize_scalar  # lazy: 0.6 s of import time
+
         res = minimize_scalar(lambda t: sign * _evaluate(kind, friction, t, V, mp),
                               bounds=(a, b), method="bounded",
                               options={"xatol": 1e-14 * b})

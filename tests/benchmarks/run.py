@@ -1,4 +1,6 @@
-"""Benchmarks of the load routes (issue 2). Run: ``python tests/benchmarks/run.py``.
+"""Benchmarks of the load routes (issue 2) and of the stability analysis and the Cauchy problem
+(issue 3, :mod:`stability`). Run all: ``python tests/benchmarks/run.py``; one part:
+``python tests/benchmarks/run.py loads`` or ``... stability``.
 
 Prints, in one run: build and JIT-compile times and the time of one load evaluation by
 (a) the symbolic patch route (compiled CasADi Function), at its default resolution, with its
@@ -105,4 +107,15 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    import sys
+
+    which = sys.argv[1:] or ["loads", "stability"]
+    if "loads" in which:
+        main()
+    if "stability" in which:
+        import os
+
+        sys.path.insert(0, os.path.dirname(__file__))
+        import stability
+
+        stability.main()

@@ -109,3 +109,21 @@ def test_six_dof_finned_body_is_the_same_in_any_plane():
     assert lb.real == pytest.approx(la.real, rel=1e-3)
     assert b.verdict == a.verdict == "stable"
     assert np.max(np.abs(b.alpha)) == pytest.approx(ALPHA0, rel=1e-6)
+
+
+def test_mesh_route_converges_to_the_patch_route():
+    """The Cauchy problem over the mesh loads approaches the patch route at second order in
+    the element size (measured: alpha differs by 3.5 % and 0.9 % of alpha0 at mesh
+    resolutions 16 and 32, speed by 4e-4 and 1.2e-4): halving the elements must cut the
+    difference by more than 3 (order > 1.6), and the finer mesh agrees to 2 %."""
+    body, mp = _setup("finned")
+    ref = simulate(body, CLAY, mp, V0, ALPHA0, max_path=25.0)
+    s = np.linspace(0.0, 20.0, 60)
+    errs = []
+    for n in (16, 32):
+        tr = simulate(body, CLAY, mp, V0, ALPHA0, max_path=25.0, mesh=body.mesh(n))
+        da = np.interp(s, tr.path, tr.alpha) - np.interp(s, ref.path, ref.alpha)
+        dv = np.interp(s, tr.path, tr.speed) - np.interp(s, ref.path, ref.speed)
+        errs.append((np.abs(da).max() / ALPHA0, np.abs(dv).max() / V0))
+    assert errs[0][0] / errs[1][0] > 3 and errs[0][1] / errs[1][1] > 3
+    assert errs[1][0] < 0.02 and errs[1][1] < 5e-4
