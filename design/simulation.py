@@ -24,9 +24,12 @@ theory does not apply and little path is left, PHYSICS.md section 7):
 * ``capsized``: ``|alpha|`` exceeded 90 deg;
 * ``unstable``: ``|alpha|`` beyond the first body length of path grows above twice its
   largest value over the first body length (``growth > 2``; in clay it may saturate near beta
-  and turn the path, without capsizing), or the depth falls below ``(1 - depth_loss) H`` of
-  rectilinear motion;
-* ``stable``: otherwise (``|alpha|`` decays, or stays within a factor 2).
+  and turn the path, without capsizing), or it does not decay (over the last fifth of the
+  judged path it stays above half the smaller of its initial value and beta, :data:`DECAY`:
+  a perturbation that neither grows nor decays is not called stable), or the path turns by
+  more than ``max(5 deg, 3 |alpha0|)`` (:data:`TURN_MIN`), or the depth falls below
+  ``(1 - depth_loss) H`` of rectilinear motion;
+* ``stable``: otherwise (``|alpha|`` decays).
 
 Angles [rad] inside, SI units; depth is the displacement of C along the initial velocity.
 """
@@ -49,6 +52,16 @@ from models.motion import planar_rhs, rhs_jacobian, spatial_rhs
 __all__ = ["Trajectory", "simulate", "simulate_case", "VERDICTS", "identified_eigenvalues"]
 
 VERDICTS = ("stable", "unstable", "capsized")
+TURN_MIN = math.radians(5.0)
+TURN_FACTOR = 3.0
+"""The path of a stable body turns by 1.3-1.9 times its initial angle of attack while the
+axis and the velocity align (measured on the default finned body, alpha0 = 0.5, 10, 30 deg);
+a turn over the judged path beyond ``max(5 deg, 3 |alpha0|)`` is a turned path (an unstable
+body saturating near beta turns by tens of degrees)."""
+DECAY = 0.5
+"""A stable motion's ``|alpha|`` over the last fifth of the judged path is below ``DECAY``
+times the smaller of its initial value and beta: an unstable slender body settles near
+``alpha = beta`` (the lee side unloads), which may well be below a large initial angle."""
 ALPHA_FLOOR = 1e-8
 """rad: the least reference amplitude of the growth test. Rectilinear motion carries a lateral
 perturbation of round-off size (~1e-14 rad from the quadrature's lateral residual); growth
@@ -63,8 +76,10 @@ class Trajectory:
     [rad] (total angle of attack, signed in the planar case), ``q`` (``omega L / V``, planar
     pitch rate; for 6 DOF the transverse rate magnitude), ``speed`` [m/s], ``depth`` [m] along
     the initial velocity, ``lateral`` [m] normal to it; ``states`` the raw states. Scalars:
-    ``verdict``, ``capsized``, ``final_speed`` [m/s], ``max_alpha`` [rad], ``growth`` (envelope
-    ratio end/start of the judged path), ``judged_path`` [m], ``reason``."""
+    ``verdict``, ``capsized``, ``final_speed`` [m/s], ``max_alpha`` [rad], ``growth`` (largest
+    ``|alpha|`` after the first body length over its first-body-length value), ``decay``
+    (the same over the last fifth of the judged path), ``judged_path`` [m], ``turn`` [rad] (angle between the
+    initial velocity and the velocity at the end of the judged path), ``reason``."""
 
     dof: int
     t: np.ndarray = field(repr=False)
@@ -81,7 +96,9 @@ class Trajectory:
     final_speed: float
     max_alpha: float
     growth: float
+    decay: float
     judged_path: float
+    turn: float
     reason: str
     n_rhs: int
     n_jac: int
@@ -96,8 +113,10 @@ class Trajectory:
         return {"dof": self.dof, "depth": self.final_depth, "final_speed": self.final_speed,
                 "max_alpha": self.max_alpha, "max_alpha_deg": math.degrees(self.max_alpha),
                 "capsized": self.capsized, "verdict": self.verdict, "growth": self.growth,
+                "decay": self.decay,
                 "lateral": float(self.lateral[-1]), "path": float(self.path[-1]),
                 "time": float(self.t[-1]), "judged_path": self.judged_path,
+                "path_turn_deg": math.degrees(self.turn),
                 "reason": self.reason, "rhs_evaluations": self.n_rhs,
                 "jacobian_evaluations": self.n_jac,
                 "wall_time": self.wall_time}
@@ -248,6 +267,8 @@ def simulate(body, medium, mass_props, V0: float, alpha0: float = 0.0, omega0: f
         alpha = np.arctan2(-v, -u)
         qq = w * L / speed
         inertial_v0 = np.array([X0[3], X0[4], 0.0])
+        c, sn = np.cos(X[:, 2]), np.sin(X[:, 2])
+        vel_i = np.c_[u * c - v * sn, u * sn + v * c, np.zeros(len(t))]
     else:
         pos = X[:, 0:3]
         U = X[:, 7:10]
@@ -255,6 +276,7 @@ def simulate(body, medium, mass_props, V0: float, alpha0: float = 0.0, omega0: f
         alpha = np.arctan2(np.linalg.norm(U[:, 1:], axis=1), -U[:, 0])
         qq = np.linalg.norm(X[:, 11:13], axis=1) * L / speed
         inertial_v0 = _rotation(X0[3:7]) @ X0[7:10]
+        vel_i = np.array([_rotation(X[i, 3:7]) @ U[i] for i in range(len(t))])
     e_d = inertial_v0 / np.linalg.norm(inertial_v0)
     depth = pos @ e_d
     lateral = np.linalg.norm(pos - np.outer(depth, e_d), axis=1)
@@ -270,19 +292,28 @@ def simulate(body, medium, mass_props, V0: float, alpha0: float = 0.0, omega0: f
     head = s <= L
     a0 = max(float(np.max(a[head])), abs(alpha0), ALPHA_FLOOR)
     growth = float(np.max(a[~head])) / a0 if np.any(~head) else 1.0
+    tail = s >= 0.8 * s_j
+    decay = float(np.max(a[tail])) / a0 if np.any(tail) else 1.0
+    decay_max = DECAY * min(a0, float(body.beta)) / a0
+    vj = vel_i[:n_j] / np.linalg.norm(vel_i[:n_j], axis=1)[:, None]
+    turn = float(np.max(np.arccos(np.clip(vj @ e_d, -1.0, 1.0))))
+    turn_max = max(TURN_MIN, TURN_FACTOR * abs(alpha0))
     reasons = []
     if capsized:
         verdict = "capsized"
         reasons.append("|alpha| exceeded 90 deg")
     else:
         lost = depth_H is not None and depth[-1] < (1 - depth_loss) * depth_H
-        if growth > 2.0 or lost:
+        if growth > 2.0 or lost or turn > turn_max or decay > decay_max:
             verdict = "unstable"
         else:
             verdict = "stable"
         reasons.append(f"max |alpha| x{growth:.3g} of its first-body-length value over the "
                        "judged path "
                        f"({s_j:.4g} m, V >= {v_min:g} m/s)")
+        reasons.append(f"x{decay:.3g} over its last fifth (limit {decay_max:.3g})")
+        reasons.append(f"the path turned by {math.degrees(turn):.3g} deg "
+                       f"(limit {math.degrees(turn_max):.3g} deg)")
         if depth_H is not None:
             reasons.append(f"depth {depth[-1]:.4g} m = {depth[-1] / depth_H:.4f} H")
     if not sol.status == 1 and not capsized:
@@ -290,8 +321,9 @@ def simulate(body, medium, mass_props, V0: float, alpha0: float = 0.0, omega0: f
     return Trajectory(dof=dof, t=t, path=path, position=pos, alpha=alpha, q=qq, speed=speed,
                       depth=depth, lateral=lateral, states=X, verdict=verdict,
                       capsized=capsized, final_speed=float(speed[-1]),
-                      max_alpha=float(np.max(np.abs(alpha))), growth=growth,
-                      judged_path=float(s_j), reason="; ".join(reasons), n_rhs=count[0],
+                      max_alpha=float(np.max(np.abs(alpha))), growth=growth, decay=decay,
+                      judged_path=float(s_j), turn=turn, reason="; ".join(reasons),
+                      n_rhs=count[0],
                       n_jac=count[1],
                       wall_time=wall)
 

@@ -127,3 +127,20 @@ def test_mesh_route_converges_to_the_patch_route():
         errs.append((np.abs(da).max() / ALPHA0, np.abs(dv).max() / V0))
     assert errs[0][0] / errs[1][0] > 3 and errs[0][1] / errs[1][1] > 3
     assert errs[1][0] < 0.02 and errs[1][1] < 5e-4
+
+
+@pytest.mark.parametrize("alpha0_deg", [10.0, 40.0])
+def test_large_perturbation_of_an_unstable_body_is_a_turned_path(alpha0_deg):
+    """|alpha| falls from a large alpha0 toward beta (the lee side unloads) without the body
+    being stable: the path turns by tens of degrees; without H the turn gives the verdict."""
+    body, mp = _setup("cone_heavy")
+    tr = simulate(body, CLAY, mp, V0, math.radians(alpha0_deg))
+    assert tr.verdict in ("unstable", "capsized"), tr.reason
+    assert tr.decay > 0.5 * math.radians(1.0) / math.radians(alpha0_deg) or tr.capsized
+
+
+def test_large_perturbation_of_a_stable_body_decays():
+    body, mp = _setup("finned")
+    tr = simulate(body, CLAY, mp, V0, math.radians(10.0))
+    assert tr.verdict == "stable", tr.reason
+    assert abs(tr.alpha[-1]) < 1e-3 * math.radians(10.0)

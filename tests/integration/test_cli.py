@@ -331,7 +331,7 @@ def test_subprocess_bad_input(tmp_path):
 # -- simulate -----------------------------------------------------------------------------------
 
 SIM_KEYS = {"dof", "depth", "final_speed", "max_alpha", "max_alpha_deg", "capsized", "verdict",
-            "growth", "lateral", "path", "time", "judged_path", "reason", "rhs_evaluations",
+            "growth", "decay", "lateral", "path", "time", "judged_path", "path_turn_deg", "reason", "rhs_evaluations",
             "jacobian_evaluations", "wall_time", "alpha0_deg", "depth_H", "depth_ratio",
             "linear_stable", "margin", "dominant_eigenvalue", "agrees"}
 
