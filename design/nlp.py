@@ -1,0 +1,317 @@
+"""The fin-design NLP (PHYSICS.md section 8), solved by IPOPT through CasADi.
+
+Given the medium, the design speed ``V``, the nose half-angle ``beta`` (the optimum angle), and
+the prescribed mass ``m``, length ``L`` and base area ``S``, choose the fin parameters
+``z = (x_f, gamma)`` of a homogeneous finned optimum body with ``N`` fins to
+
+* ``margin``: maximize Delta at ``V``;
+* ``margin_high_speed``: maximize Delta in the high-velocity limit
+  (:func:`design.stability.high_speed_medium`);
+* ``margin_worst``: maximize ``t`` subject to ``Delta(V_k) >= t`` on speeds geometric in
+  ``[speed_min, speed_max]`` (epigraph form);
+* ``min_span``: minimize the span ``(L - x_f) tan(beta) / cos(gamma)`` subject to
+  ``Delta(V) >= margin_target``;
+
+subject to ``base_area(z) = S``; the ridge starts before the base, ``x_f / (1 - cos gamma)
+<= (1 - 1e-3) L``; no overlap, ``gamma - arccos(1 - x_f/L) <= pi/N``; ``gamma <= gamma_max``
+(default 85 deg: without it the problem has no maximum); optionally ``span <= span_max`` and
+``density_min <= m / volume(z) <= density_max``.
+
+Everything is a CasADi expression of ``z``: the base area and the volume moments
+(:mod:`models.bodies.finned`, closed-form sections, Gauss over the fin length), the homogeneous
+mass properties, and Delta through the Jacobian of the exact loads (:func:`models.motion.
+linear_system`). IPOPT gets exact first and second derivatives by CasADi's AD. For a plane
+of motion the analysis uses ``chi = 0``: for N >= 3 the linear response does not depend on it
+(tested); for N = 2 the worse of the fin plane and its normal is taken (two Delta
+constraints in epigraph form).
+
+Failures are errors (:class:`DesignError`), never silent results: an infeasible problem names
+the constraint that cannot be met and the nearest feasible value (e.g. the least base area an
+optimum body of this length can have, that of the optimum cone ``pi (L tan beta)^2``).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import casadi as ca
+import numpy as np
+
+from models.bodies import FinnedBody
+from models.bodies.finned import fin_area
+from models.loads import Resolution
+from models.medium import InputError, Medium
+from models.motion import linear_system
+
+from .stability import high_speed_medium
+
+__all__ = ["DesignSpec", "FinDesign", "DesignError", "OBJECTIVES", "solve_fins",
+           "margin_expression", "NLP_RESOLUTION"]
+
+OBJECTIVES = ("margin", "margin_high_speed", "margin_worst", "min_span")
+RIDGE_MARGIN = 1e-3
+"""The ridge must start before ``(1 - RIDGE_MARGIN) L`` (a fin of zero length is no fin)."""
+NLP_RESOLUTION = Resolution(panels=2, n_axial=6, n_azimuth=6, azimuth_split=2)
+"""Patch quadrature inside the NLP. In rectilinear motion (where the linear coefficients are
+taken) every surface element is loaded and the integrands are smooth, so this rule gives the
+coefficients to ~1e-8 relative (measured against the default rule) at a third of the cost of
+the Hessian; the reported numbers are recomputed at the default resolution."""
+WORST_SPEEDS = 6
+
+
+class DesignError(InputError):
+    """The design problem has no solution (message: the constraint and the nearest feasible
+    value) or the solver failed."""
+
+
+@dataclass(frozen=True)
+class DesignSpec:
+    """The ``[design]`` table in SI: ``mass`` [kg], ``length`` [m], ``base_area`` [m^2],
+    ``fins`` (fin counts to try), ``objective`` (:data:`OBJECTIVES`), ``margin_target``
+    (``min_span``), ``speed_min``/``speed_max`` [m/s] (``margin_worst``), ``gamma_max``
+    [rad], ``span_max`` [m] or None, ``density_min``/``density_max`` [kg/m^3] or None."""
+
+    mass: float
+    length: float
+    base_area: float
+    fins: tuple = (3, 4, 6)
+    objective: str = "margin"
+    margin_target: float | None = None
+    speed_min: float | None = None
+    speed_max: float | None = None
+    gamma_max: float = math.radians(85.0)
+    span_max: float | None = None
+    density_min: float | None = None
+    density_max: float | None = None
+
+
+@dataclass(frozen=True)
+class FinDesign:
+    """The solution for one fin count: ``body`` (a :class:`FinnedBody`), the objective value,
+    IPOPT's ``status`` and iteration count, the names of the ``active`` constraints at the
+    solution, the largest constraint violation ``violation``, and the solve time [s]."""
+
+    fins: int
+    body: FinnedBody
+    objective: str
+    objective_value: float
+    margin: float
+    status: str
+    iterations: int
+    active: tuple
+    violation: float
+    solve_time: float
+    constraints: dict = field(repr=False, default_factory=dict)
+
+
+def _mass_terms(body, p, mass):
+    """Homogeneous mass properties as expressions: ``(volume, x_c, I_yy, I_zz, I_yz)``."""
+    S_b, mom = body._geometry_function()(p)
+    vol, Sx, Sxx, Syy, Szz, Syz = (mom[i] for i in range(6))
+    rho = mass / vol
+    xc = Sx / vol
+    Sxxc = Sxx - 2 * xc * Sx + xc**2 * vol
+    return S_b, vol, xc, rho * (Sxxc + Szz), rho * (Sxxc + Syy), -rho * Syz
+
+
+def margin_expression(body, friction: str, p, mp, mass, V, chi=0.0,
+                      res: Resolution = NLP_RESOLUTION):
+    """Delta of the homogeneous body with parameters ``p`` (expression), medium parameters
+    ``mp``, mass [kg], speed [m/s], plane roll ``chi`` [rad]: ``J det(A) / (L^3 |Y_a|)``."""
+    _, _, xc, Iyy, Izz, Iyz = _mass_terms(body, p, mass)
+    s, c = math.sin(chi), math.cos(chi)
+    J = Iyy * s * s + Izz * c * c - 2 * Iyz * s * c
+    A, coef = linear_system(body, friction, res)(V, chi, p, xc, mp, mass, J)
+    det = A[0, 0] * A[1, 1] - A[0, 1] * A[1, 0]
+    L = p[1]
+    return J * det / (L**3 * ca.fabs(coef[1]))
+
+
+_SOLVERS: dict = {}
+
+
+def _build(N: int, beta: float, medium: Medium, V: float, spec: DesignSpec):
+    """The IPOPT solver of one fin count (cached per problem structure)."""
+    key = (N, beta, medium, V, spec)
+    if key in _SOLVERS:
+        return _SOLVERS[key]
+    L, S, m = spec.length, spec.base_area, spec.mass
+    tmpl = FinnedBody(L, beta, N, 0.5 * L, math.radians(80.0))
+    z = ca.MX.sym("z", 2)
+    x_f, gamma = z[0], z[1]
+    p = ca.vertcat(beta, L, x_f, gamma, 0.0)
+    S_b, vol, *_ = _mass_terms(tmpl, p, m)
+    chis = (0.0, math.pi / 2) if N == 2 else (0.0,)
+    span = (L - x_f) * math.tan(beta) / ca.cos(gamma)
+
+    def margins(med, speeds):
+        return [margin_expression(tmpl, med.friction, p, med.params(), m, v, chi)
+                for v in speeds for chi in chis]
+
+    t = ca.MX.sym("t")
+    g, lbg, ubg, names = [], [], [], []
+
+    def add(expr, lo, hi, name):
+        g.append(expr)
+        lbg.append(lo)
+        ubg.append(hi)
+        names.append(name)
+
+    add((S_b - S) / S, 0.0, 0.0, "base_area")
+    add(x_f / (1 - ca.cos(gamma)) / L, -ca.inf, 1 - RIDGE_MARGIN, "ridge_before_base")
+    add(gamma - ca.acos(1 - x_f / L), -ca.inf, math.pi / N, "fins_do_not_overlap")
+    if spec.span_max is not None:
+        add(span / spec.span_max, -ca.inf, 1.0, "span_max")
+    if spec.density_min is not None:
+        add(m / vol / spec.density_min, 1.0, ca.inf, "density_min")
+    if spec.density_max is not None:
+        add(m / vol / spec.density_max, -ca.inf, 1.0, "density_max")
+    obj = spec.objective
+    if obj in ("margin", "margin_high_speed"):
+        med = medium if obj == "margin" else high_speed_medium(medium)
+        ms = margins(med, [V])
+        x = z
+        if len(ms) == 1:
+            f = -ms[0]
+        else:  # N = 2: the worse plane, epigraph
+            x = ca.vertcat(z, t)
+            f = -t
+            for k, mk in enumerate(ms):
+                add(mk - t, 0.0, ca.inf, f"margin_plane_{k}")
+    elif obj == "margin_worst":
+        speeds = np.geomspace(spec.speed_min, spec.speed_max, WORST_SPEEDS)
+        x = ca.vertcat(z, t)
+        f = -t
+        for k, mk in enumerate(margins(medium, speeds)):
+            add(mk - t, 0.0, ca.inf, f"margin_at_speed_{k}")
+    else:  # min_span
+        x = z
+        f = span / L
+        for k, mk in enumerate(margins(medium, [V])):
+            add(mk, spec.margin_target, ca.inf, f"margin_target_{k}")
+    nlp = {"x": x, "f": f, "g": ca.vertcat(*g)}
+    opts = {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes",
+            "ipopt.tol": 1e-10, "ipopt.acceptable_tol": 1e-8, "ipopt.max_iter": 200,
+            "ipopt.bound_relax_factor": 1e-12}
+    solver = ca.nlpsol(f"fins_{N}_{obj}", "ipopt", nlp, opts)
+    gfun = ca.Function("g", [x], [nlp["g"]])
+    out = (solver, names, lbg, ubg, x.numel(), gfun)
+    _SOLVERS[key] = out
+    return out
+
+
+def _area(N, beta, L, x_f, gamma) -> float:
+    """Base area [m^2] of the finned body, closed form (no validity checks: for scans)."""
+    return float(math.pi * (L * math.tan(beta)) ** 2 + N * fin_area(L, beta, x_f, gamma))
+
+
+def _start(N, beta, spec):
+    """A feasible start: gamma just below its largest allowed value, x_f from the base area
+    (bisection on the closed-form area; the area falls as x_f grows)."""
+    L, S = spec.length, spec.base_area
+    lo, hi = 0.0, L * (1 - 1e-6)
+    best = None
+    for gdeg in np.linspace(math.degrees(spec.gamma_max), 20.0, 40):
+        g = math.radians(gdeg)
+
+        def area(xf, g=g):
+            return _area(N, beta, L, xf, g)
+
+        xmax = min(hi, (1 - RIDGE_MARGIN) * L * (1 - math.cos(g)))
+        xmin = max(lo, L * (1 - math.cos(max(g - math.pi / N, 0.0))))
+        if xmin >= xmax:
+            continue
+        a_lo, a_hi = area(xmin), area(xmax)
+        if not (a_hi <= S <= a_lo):
+            continue
+        a, b = xmin, xmax
+        for _ in range(60):
+            mid = 0.5 * (a + b)
+            if area(mid) > S:
+                a = mid
+            else:
+                b = mid
+        best = (0.5 * (a + b), g)
+        break
+    return best
+
+
+def area_range(N: int, beta: float, spec: DesignSpec) -> tuple[float, float]:
+    """The least and the largest base area [m^2] of an N-fin optimum body of length L under
+    the gamma and overlap limits (scan of the closed-form area; for the error message)."""
+    L = spec.length
+    S_oc = math.pi * (L * math.tan(beta)) ** 2
+    smax = S_oc
+    for gdeg in np.linspace(1.0, math.degrees(spec.gamma_max), 90):
+        g = math.radians(gdeg)
+        xmin = L * (1 - math.cos(max(g - math.pi / N, 0.0)))
+        if xmin < (1 - RIDGE_MARGIN) * L * (1 - math.cos(g)):
+            smax = max(smax, _area(N, beta, L, xmin, g))
+    return S_oc, smax
+
+
+def solve_fins(N: int, beta: float, medium: Medium, V: float, spec: DesignSpec) -> FinDesign:
+    """Solve the NLP for ``N`` fins (module docstring); raises :class:`DesignError`."""
+    if spec.objective not in OBJECTIVES:
+        raise InputError(f"design.objective = {spec.objective!r} is unknown; allowed: "
+                         + ", ".join(repr(o) for o in OBJECTIVES))
+    if spec.objective == "min_span" and spec.margin_target is None:
+        raise InputError("design.margin_target is needed by objective = 'min_span'")
+    if spec.objective == "margin_worst" and not (
+            spec.speed_min and spec.speed_max and 0 < spec.speed_min < spec.speed_max):
+        raise InputError("design.speed_min < design.speed_max [m/s] are needed by objective = "
+                         "'margin_worst'")
+    S_oc, S_max = area_range(N, beta, spec)
+    if not S_oc < spec.base_area <= S_max:
+        raise DesignError(
+            f"design.base_area = {spec.base_area:.6g} m^2 cannot be met by an optimum body "
+            f"with {N} fins of length {spec.length:g} m and half-angle "
+            f"{math.degrees(beta):.4g} deg: allowed ({S_oc:.6g}, {S_max:.6g}] m^2 (the least "
+            f"is the optimum cone's pi (L tan beta)^2; the largest is set by "
+            f"fin_gamma_max_deg = {math.degrees(spec.gamma_max):.4g} and the no-overlap limit)")
+    x0 = _start(N, beta, spec)
+    if x0 is None:  # pragma: no cover - area_range said it is reachable
+        raise DesignError(f"design: no feasible start found for {N} fins")
+    solver, names, lbg, ubg, nx, gfun = _build(N, beta, medium, V, spec)
+    L = spec.length
+    lbx = [0.0, math.radians(1.0)]
+    ubx = [(1 - 1e-6) * L, spec.gamma_max]
+    xs = list(x0)
+    if nx == 3:
+        lbx.append(-ca.inf)
+        ubx.append(ca.inf)
+        xs.append(0.0)
+    t0 = time.perf_counter()
+    sol = solver(x0=xs, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
+    dt = time.perf_counter() - t0
+    st = solver.stats()
+    status = st["return_status"]
+    x = np.array(sol["x"]).ravel()
+    gv = np.array(gfun(x)).ravel()
+    viol = max([0.0] + [max(lo - v, v - hi, 0.0) for v, lo, hi in zip(gv, lbg, ubg)]
+               + [max(lo - v, v - hi, 0.0) for v, lo, hi in zip(x, lbx, ubx)])
+    if status not in ("Solve_Succeeded", "Solved_To_Acceptable_Level"):
+        if status in ("Infeasible_Problem_Detected", "Local_Infeasibility"):
+            worst = max(range(len(gv)), key=lambda i: max(lbg[i] - gv[i], gv[i] - ubg[i]))
+            raise DesignError(f"design: the constraint {names[worst]!r} cannot be met with "
+                              f"{N} fins (IPOPT: {status})")
+        raise DesignError(f"design: IPOPT failed for {N} fins: {status}")
+    tol = 1e-7
+    active = [n for n, v, lo, hi in zip(names, gv, lbg, ubg)
+              if lo != hi and (abs(v - lo) < tol * max(1, abs(lo)) or abs(v - hi) < tol * max(1, abs(hi)))]
+    if abs(x[1] - spec.gamma_max) < tol:
+        active.append("fin_gamma_max")
+    if x[0] < tol * L:
+        active.append("fin_vertex_min")
+    body = FinnedBody(L, beta, N, float(x[0]), float(x[1]))
+    f = float(sol["f"])
+    value = -f if spec.objective != "min_span" else f * L
+    from .stability import worst_plane  # the reported margin: default resolution, worst plane
+    mp = body.mass_properties(mass=spec.mass)
+    margin = worst_plane(body, medium, mp, V).margin
+    return FinDesign(fins=N, body=body, objective=spec.objective, objective_value=value,
+                     margin=margin, status=status, iterations=int(st["iter_count"]),
+                     active=tuple(active), violation=float(viol), solve_time=dt,
+                     constraints=dict(zip(names, gv.tolist())))
