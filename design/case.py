@@ -445,3 +445,142 @@ def _simulation(t: dict, motion: Motion) -> SimulationSpec:
                     "motion.velocity)")
     return SimulationSpec(alpha0=math.radians(a), omega0=w, dof=int(dof),
                           roll=math.radians(roll), v_stop=v_stop, v_min=v_min)
+
+
+# -- design cases (limstab design) --------------------------------------------------------------
+
+DESIGN_DEFAULT_CASE = "design_default.toml"
+_DESIGN_KEYS = ("mass", "length", "base_area", "fins", "objective", "margin_target",
+                "speed_min", "speed_max", "fin_gamma_max_deg", "span_max", "density_min",
+                "density_max")
+_DESIGN_TABLES = {"medium": _MEDIUM_KEYS, "body": ("criterion", "beta_deg"),
+                  "motion": ("velocity",), "design": _DESIGN_KEYS,
+                  "simulation": _SIMULATION_KEYS}
+
+
+@dataclass(frozen=True)
+class DesignCase:
+    """A validated design case: the medium, the design speed ``velocity`` [m/s], the nose
+    half-angle ``beta`` [rad] (given, or the optimum by ``criterion`` at ``velocity``), the
+    :class:`design.nlp.DesignSpec`, the simulation settings, and the case text."""
+
+    medium: Medium
+    velocity: float
+    beta: float
+    beta_source: str
+    criterion: str | None
+    spec: object
+    simulation: SimulationSpec
+    source: str = "<string>"
+    text: str = ""
+
+
+def default_design_case_text() -> str:
+    from importlib.resources import files
+    return (files("design") / "cases" / DESIGN_DEFAULT_CASE).read_text(encoding="utf-8")
+
+
+def load_design_case(path: str | Path | None = None) -> DesignCase:
+    """Read and validate a design case file (``None``: the embedded default design case).
+
+    Tables: ``[medium]`` (as in analysis cases), ``[body]`` (``criterion`` or ``beta_deg``),
+    ``[motion]`` (``velocity``), ``[design]`` (``mass``, ``length``, ``base_area`` required;
+    ``fins`` (list), ``objective``, ``margin_target``, ``speed_min``, ``speed_max``,
+    ``fin_gamma_max_deg`` (default 85), ``span_max``, ``density_min``, ``density_max``),
+    optional ``[simulation]``.
+    """
+    if path is None:
+        text, source = default_design_case_text(), f"<embedded {DESIGN_DEFAULT_CASE}>"
+    else:
+        p = Path(path)
+        try:
+            text = p.read_bytes().decode("utf-8")
+        except FileNotFoundError:
+            raise InputError(f"case file {str(p)!r} does not exist") from None
+        except IsADirectoryError:
+            raise InputError(f"case file {str(p)!r} is a directory, not a TOML file") from None
+        except UnicodeDecodeError as e:
+            raise InputError(f"case file {str(p)!r} is not UTF-8 text ({e.reason})") from None
+        except OSError as e:
+            raise InputError(f"cannot read case file {str(p)!r}: {e.strerror or e}") from None
+        source = str(p)
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as e:
+        raise InputError(f"{source}: TOML syntax error: {e}") from None
+    return parse_design_case(data, source, text)
+
+
+def parse_design_case(data: dict, source: str = "<dict>", text: str = "") -> DesignCase:
+    from .nlp import OBJECTIVES, DesignSpec
+
+    for name in data:
+        if name not in _DESIGN_TABLES:
+            raise InputError(f"unknown table [{name}] in a design case; allowed tables: "
+                             + ", ".join(f"[{t}]" for t in _DESIGN_TABLES))
+    tables = {}
+    for name, keys in _DESIGN_TABLES.items():
+        t = data.get(name, {} if name in ("body", "simulation") else None)
+        if t is None:
+            raise InputError(f"table [{name}] is missing; it takes the keys " + ", ".join(keys))
+        if not isinstance(t, dict):
+            raise InputError(f"{name} must be a table [{name}], got {t!r}")
+        _check_keys(name, t, keys)
+        tables[name] = t
+    medium = _medium(tables["medium"])
+    motion = _motion(tables["motion"])
+    b = tables["body"]
+    beta_deg = _number("body", b, "beta_deg", 0.0, 90.0, True, True, unit=" [deg]")
+    criterion = _choice("body", b, "criterion", CRITERIA)
+    if beta_deg is not None and criterion is not None:
+        raise InputError("body.criterion has no effect when body.beta_deg is given")
+    if beta_deg is not None:
+        beta, bsrc = math.radians(beta_deg), "given"
+    else:
+        criterion = criterion or "drag"
+        try:
+            beta = optimum.optimum_angle(criterion, motion.velocity, medium)
+        except InputError as e:
+            raise InputError(f"body.beta_deg is omitted and {e}") from None
+        bsrc = f"optimum ({criterion})"
+    d = tables["design"]
+    req = {}
+    for key, unit in (("mass", " [kg]"), ("length", " [m]"), ("base_area", " [m^2]")):
+        v = _number("design", d, key, 0.0, None, lo_open=True, unit=unit)
+        if v is None:
+            raise InputError(f"design.{key} is missing: give it{unit} > 0")
+        req[key] = v
+    fins = d.get("fins", [3, 4, 6])
+    if isinstance(fins, int) and not isinstance(fins, bool):
+        fins = [fins]
+    if (not isinstance(fins, list) or not fins
+            or any(isinstance(n, bool) or not isinstance(n, int) or not 2 <= n <= 64 for n in fins)):
+        raise InputError(f"design.fins = {fins!r} must be a list of fin counts in [2, 64]")
+    objective = _choice("design", d, "objective", OBJECTIVES, default="margin")
+    target = _number("design", d, "margin_target", unit="")
+    if objective == "min_span" and target is None:
+        raise InputError("design.margin_target is missing: objective = 'min_span' needs the "
+                         "required Delta")
+    vmin = _number("design", d, "speed_min", 0.0, None, lo_open=True, unit=" [m/s]")
+    vmax = _number("design", d, "speed_max", 0.0, None, lo_open=True, unit=" [m/s]")
+    if objective == "margin_worst":
+        if vmin is None or vmax is None or not vmin < vmax:
+            raise InputError("design.speed_min < design.speed_max [m/s] are needed by "
+                             "objective = 'margin_worst'")
+    gmax = _number("design", d, "fin_gamma_max_deg", 0.0, 90.0, True, True, default=85.0,
+                   unit=" [deg]")
+    span_max = _number("design", d, "span_max", 0.0, None, lo_open=True, unit=" [m]")
+    rmin = _number("design", d, "density_min", 0.0, None, lo_open=True, unit=" [kg/m^3]")
+    rmax = _number("design", d, "density_max", 0.0, None, lo_open=True, unit=" [kg/m^3]")
+    if rmin is not None and rmax is not None and rmin >= rmax:
+        raise InputError(f"design.density_min = {rmin:g} must be below design.density_max = "
+                         f"{rmax:g} [kg/m^3]")
+    spec = DesignSpec(mass=req["mass"], length=req["length"], base_area=req["base_area"],
+                      fins=tuple(sorted(set(fins))), objective=objective,
+                      margin_target=target, speed_min=vmin, speed_max=vmax,
+                      gamma_max=math.radians(gmax), span_max=span_max, density_min=rmin,
+                      density_max=rmax)
+    return DesignCase(medium=medium, velocity=motion.velocity, beta=beta, beta_source=bsrc,
+                      criterion=criterion, spec=spec,
+                      simulation=_simulation(tables["simulation"], motion), source=source,
+                      text=text)

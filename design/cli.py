@@ -6,6 +6,8 @@
     limstab mesh CASE.toml OUT.stl [--resolution N]   STL surface mesh of the case's body
     limstab simulate [CASE.toml] [--json] [--dof 3|6] [--out FILE.csv|.npz] [--plot FILE.png]
                                                   the Cauchy problem (nonlinear motion to rest)
+    limstab design [CASE.toml] [--report PATH] [--json]   the main job: fin design NLP,
+                                                  comparison bodies, simulations, PDF report
     limstab --version
 
 Bad input (an invalid parameter, a TOML syntax error, a missing file, a bad option) exits with
@@ -62,6 +64,21 @@ def build_parser() -> argparse.ArgumentParser:
                    help="case file (omit it for the embedded design/cases/default.toml)")
     a.add_argument("--json", action="store_true", help="print one JSON object (SI units)")
     a.set_defaults(func=_cmd_analyze)
+
+    d = sub.add_parser("design", help="the main job: design the fins, compare, simulate, "
+                                      "write the PDF report",
+                       description="Find the finned optimum body with the largest margin of "
+                                   "stability of motion for the [design] mass, length and base "
+                                   "area (IPOPT), compare it with the cone and the cone with a "
+                                   "skirt, confirm by simulation, write a PDF report.")
+    d.add_argument("case", nargs="?", metavar="CASE.toml",
+                   help="design case file (omit it for the embedded "
+                        "design/cases/design_default.toml)")
+    d.add_argument("--report", metavar="PATH", default="limstab_design_report.pdf",
+                   help="PDF report to write (default limstab_design_report.pdf)")
+    d.add_argument("--json", action="store_true", help="print one JSON object (SI units)")
+    d.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    d.set_defaults(func=_cmd_design)
 
     s = sub.add_parser("simulate", help="simulate the nonlinear motion to rest (Cauchy problem)",
                        description="Integrate the rigid-body motion with the exact loads from "
@@ -146,14 +163,16 @@ def format_table(result: dict) -> str:
     return "\n".join(lines) + "\n"
 
 
-def _json_ready(result: dict) -> dict:
+def _json_ready(result, where: str = "result"):
     """Reject non-finite numbers (JSON has no NaN/inf): they would be a bug, not a result."""
-    for k, v in result.items():
-        flat = [y for x in v for y in (x if isinstance(x, list) else [x])] \
-            if isinstance(v, list) else [v]
-        for x in flat:
-            if isinstance(x, float) and not math.isfinite(x):
-                raise RuntimeError(f"analysis result {k} = {x} is not finite")
+    if isinstance(result, dict):
+        for k, v in result.items():
+            _json_ready(v, f"{where}.{k}")
+    elif isinstance(result, (list, tuple)):
+        for i, v in enumerate(result):
+            _json_ready(v, f"{where}[{i}]")
+    elif isinstance(result, float) and not math.isfinite(result):
+        raise RuntimeError(f"{where} = {result} is not finite")
     return result
 
 
@@ -210,6 +229,44 @@ def _cmd_simulate(args) -> int:
         w = max(len(k) for k in result)
         for k, v in result.items():
             print(f"{k:<{w}}  {_fmt(v)}")
+    return 0
+
+
+def _cmd_design(args) -> int:
+    from .case import load_design_case
+    from .job import result_json, run_design
+
+    _check_out(args.report, (".pdf",), "report")
+    case = load_design_case(args.case)
+
+    def progress(msg):
+        if not args.quiet:
+            print(f"limstab design: {msg}", file=sys.stderr, flush=True)
+
+    res = run_design(case, progress)
+    from reports.design_report import write_design_report
+    progress(f"writing the report {args.report} ...")
+    try:
+        write_design_report(res, args.report, _version())
+    except OSError as e:
+        raise InputError(f"cannot write {args.report!r}: {e.strerror or e}") from None
+    out = result_json(res, args.report)
+    if args.json:
+        print(json.dumps(_json_ready(out), indent=2, allow_nan=False))
+    else:
+        b = out["best"]
+        print(f"best: {b['fins']} fins, x_f = {b['fin_vertex']:.5f} m, gamma = "
+              f"{b['fin_gamma_deg']:.4f} deg, span = {b['span']:.5f} m")
+        print(f"  Delta = {b['margin']:+.5f}, h = {b['static_margin']:+.5f}, m_cr = "
+              f"{_fmt(b['critical_mass'])} kg, drag = {b['drag']:.6g} N, depth = "
+              f"{_fmt(b['depth'])} m")
+        print(f"  IPOPT: {out['status']}; active: {', '.join(out['active_constraints']) or '-'}")
+        for name, r in out["comparison"].items():
+            print(f"  {name:20s} Delta {r['margin']:+.5f}  h {r['static_margin']:+.5f}  "
+                  f"drag {r['drag']:10.6g} N  depth {_fmt(r['depth'])} m")
+        for name, r in out["simulations"].items():
+            print(f"  simulated {name:20s} {r['verdict']}, depth {r['depth']:.5g} m")
+        print(f"report: {args.report}")
     return 0
 
 
