@@ -153,6 +153,15 @@ def run_design(case, progress=None) -> DesignResult:
                         trajectories=trajs, notes=tuple(notes))
 
 
+def _sensitivities(best: FinDesign) -> dict:
+    """dDelta*/d(m [kg], L [m], S [m^2]) (margin objectives) or dspan*/d(...) (min_span), at
+    the optimum of the best fin count (:attr:`design.nlp.FinDesign.sensitivities`)."""
+    q = "margin" if best.objective != "min_span" else "span"
+    s = best.sensitivities
+    return {f"d{q}_dmass": s["d_objective_d_mass"], f"d{q}_dlength": s["d_objective_d_length"],
+            f"d{q}_dbase_area": s["d_objective_d_base_area"]}
+
+
 def result_json(res: DesignResult, report: str | None) -> dict:
     """The JSON object of ``limstab design --json`` (SI units)."""
     best = res.rows["finned"]
@@ -179,7 +188,6 @@ def result_json(res: DesignResult, report: str | None) -> dict:
             "comparison": res.rows,
             "simulations": {k: {kk: v[kk] for kk in ("verdict", "depth", "max_alpha_deg",
                                                      "final_speed")} for k, v in sims.items()},
-            "sensitivities": None,
-            "notes": list(res.notes) + ["sensitivities dDelta*/d(m, L, S) are not computed "
-                                        "yet (issue 4, item 2)"],
+            "sensitivities": _sensitivities(res.best),
+            "notes": list(res.notes),
             "report": report}

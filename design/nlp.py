@@ -104,6 +104,10 @@ class FinDesign:
     violation: float
     solve_time: float
     constraints: dict = field(repr=False, default_factory=dict)
+    sensitivities: dict = field(default_factory=dict)
+    """d(objective*)/d(mass [kg], length [m], base_area [m^2]) at the optimum: the parametric
+    sensitivities by the envelope theorem (the parameter gradient of the Lagrangian with
+    IPOPT's multipliers, CasADi AD); for ``margin`` objectives these are dDelta*/dm etc."""
 
 
 def _mass_terms(body, p, mass):
@@ -134,11 +138,16 @@ _SOLVERS: dict = {}
 
 def _build(N: int, beta: float, medium: Medium, V: float, spec: DesignSpec):
     """The IPOPT solver of one fin count (cached per problem structure)."""
-    key = (N, beta, medium, V, spec)
+    from dataclasses import replace
+
+    # m, L and S are NLP parameters: one solver serves every (m, L, S), and the parametric
+    # sensitivities of the optimum come from the same graph
+    key = (N, beta, medium, V, replace(spec, mass=0.0, length=0.0, base_area=0.0))
     if key in _SOLVERS:
         return _SOLVERS[key]
-    L, S, m = spec.length, spec.base_area, spec.mass
-    tmpl = FinnedBody(L, beta, N, 0.5 * L, math.radians(80.0))
+    par = ca.MX.sym("par", 3)
+    m, L, S = par[0], par[1], par[2]
+    tmpl = FinnedBody(1.0, beta, N, 0.5, math.radians(80.0))
     z = ca.MX.sym("z", 2)
     x_f, gamma = z[0], z[1]
     p = ca.vertcat(beta, L, x_f, gamma, 0.0)
@@ -191,13 +200,17 @@ def _build(N: int, beta: float, medium: Medium, V: float, spec: DesignSpec):
         f = span / L
         for k, mk in enumerate(margins(medium, [V])):
             add(mk, spec.margin_target, ca.inf, f"margin_target_{k}")
-    nlp = {"x": x, "f": f, "g": ca.vertcat(*g)}
+    nlp = {"x": x, "p": par, "f": f, "g": ca.vertcat(*g)}
     opts = {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes",
             "ipopt.tol": 1e-10, "ipopt.acceptable_tol": 1e-8, "ipopt.max_iter": 200,
             "ipopt.bound_relax_factor": 1e-12}
     solver = ca.nlpsol(f"fins_{N}_{obj}", "ipopt", nlp, opts)
-    gfun = ca.Function("g", [x], [nlp["g"]])
-    out = (solver, names, lbg, ubg, x.numel(), gfun)
+    gfun = ca.Function("g", [x, par], [nlp["g"]])
+    # envelope theorem: d f*/d par = d/d par [f + lam_g' g] at the solution (CasADi AD)
+    lam = ca.MX.sym("lam_g", nlp["g"].numel())
+    lag = f + ca.dot(lam, nlp["g"])
+    dfun = ca.Function("df_dpar", [x, par, lam], [ca.gradient(lag, par)])
+    out = (solver, names, lbg, ubg, x.numel(), gfun, dfun)
     _SOLVERS[key] = out
     return out
 
@@ -274,7 +287,8 @@ def solve_fins(N: int, beta: float, medium: Medium, V: float, spec: DesignSpec) 
     x0 = _start(N, beta, spec)
     if x0 is None:  # pragma: no cover - area_range said it is reachable
         raise DesignError(f"design: no feasible start found for {N} fins")
-    solver, names, lbg, ubg, nx, gfun = _build(N, beta, medium, V, spec)
+    solver, names, lbg, ubg, nx, gfun, dfun = _build(N, beta, medium, V, spec)
+    par = [spec.mass, spec.length, spec.base_area]
     L = spec.length
     lbx = [0.0, math.radians(1.0)]
     ubx = [(1 - 1e-6) * L, spec.gamma_max]
@@ -284,12 +298,12 @@ def solve_fins(N: int, beta: float, medium: Medium, V: float, spec: DesignSpec) 
         ubx.append(ca.inf)
         xs.append(0.0)
     t0 = time.perf_counter()
-    sol = solver(x0=xs, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
+    sol = solver(x0=xs, p=par, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
     dt = time.perf_counter() - t0
     st = solver.stats()
     status = st["return_status"]
     x = np.array(sol["x"]).ravel()
-    gv = np.array(gfun(x)).ravel()
+    gv = np.array(gfun(x, par)).ravel()
     viol = max([0.0] + [max(lo - v, v - hi, 0.0) for v, lo, hi in zip(gv, lbg, ubg)]
                + [max(lo - v, v - hi, 0.0) for v, lo, hi in zip(x, lbx, ubx)])
     if status not in ("Solve_Succeeded", "Solved_To_Acceptable_Level"):
@@ -308,10 +322,15 @@ def solve_fins(N: int, beta: float, medium: Medium, V: float, spec: DesignSpec) 
     body = FinnedBody(L, beta, N, float(x[0]), float(x[1]))
     f = float(sol["f"])
     value = -f if spec.objective != "min_span" else f * L
+    dfdp = np.array(dfun(x, par, sol["lam_g"])).ravel()
+    sens = -dfdp if spec.objective != "min_span" else dfdp * L  # of the objective value
+    sensitivities = {"d_objective_d_mass": float(sens[0]),
+                     "d_objective_d_length": float(sens[1]),
+                     "d_objective_d_base_area": float(sens[2])}
     from .stability import worst_plane  # the reported margin: default resolution, worst plane
     mp = body.mass_properties(mass=spec.mass)
     margin = worst_plane(body, medium, mp, V).margin
     return FinDesign(fins=N, body=body, objective=spec.objective, objective_value=value,
                      margin=margin, status=status, iterations=int(st["iter_count"]),
                      active=tuple(active), violation=float(viol), solve_time=dt,
-                     constraints=dict(zip(names, gv.tolist())))
+                     constraints=dict(zip(names, gv.tolist())), sensitivities=sensitivities)

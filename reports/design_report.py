@@ -165,7 +165,14 @@ def _nlp_lines(res):
               f"{res.best.objective_value:.6g})",
               "Active constraints are the design insight: with gamma at its bound the fins",
               "are as thin as allowed; a larger gamma_max (thinner fins) would raise Delta.",
-              "", "Sensitivities dDelta*/d(m, L, S): not computed in this version."]
+              ""]
+    sens = res.best.sensitivities
+    lines += ["Sensitivities of the optimum (best N; envelope theorem: the parameter gradient",
+              "of the Lagrangian at the solution, with IPOPT's multipliers, by CasADi AD):",
+              f"  d objective*/d m = {sens['d_objective_d_mass']:+.5g} per kg",
+              f"  d objective*/d L = {sens['d_objective_d_length']:+.5g} per m",
+              f"  d objective*/d S = {sens['d_objective_d_base_area']:+.5g} per m^2",
+              "  (a lighter body raises Delta, seed claim 2; a larger base area allows larger fins)"]
     return lines
 
 

@@ -49,6 +49,9 @@ def test_default_design_json(design_run):
     assert res["simulations"]["finned"]["verdict"] == "stable"
     assert res["simulations"]["cone"]["verdict"] == "unstable"
     assert res["report"] == str(report)
+    sens = res["sensitivities"]
+    assert set(sens) == {"dmargin_dmass", "dmargin_dlength", "dmargin_dbase_area"}
+    assert sens["dmargin_dmass"] < 0  # seed claim 2: a lighter body has a larger margin
 
 
 def test_report_pages_and_text(design_run):

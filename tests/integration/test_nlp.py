@@ -82,3 +82,22 @@ def test_infeasible_base_area_names_the_limit():
     spec = DesignSpec(mass=9.45, length=1.0, base_area=0.5 * math.pi * math.tan(BETA) ** 2)
     with pytest.raises(DesignError, match=r"design.base_area .* allowed \("):
         solve_fins(4, BETA, CLAY, V, spec)
+
+
+def test_sensitivities_match_re_solving(solution):
+    """dDelta*/d(m, L, S) by the envelope theorem (CasADi) against central differences of
+    re-solved optima. The optimum is smooth in the parameters (gamma stays on its bound,
+    x_f interior), so the difference quotient has an O(h^2) error: relative steps of 1e-3
+    give ~1e-6 relative, plus the solver tolerance 1e-10 / (2e-3) ~ 1e-7 of Delta: 1e-3
+    relative is ample and still fails for a wrong sign or a missing term (the terms differ
+    by orders of magnitude)."""
+    from dataclasses import replace
+    sens = solution.sensitivities
+    for key, name in (("mass", "d_objective_d_mass"), ("length", "d_objective_d_length"),
+                      ("base_area", "d_objective_d_base_area")):
+        v = getattr(SPEC, key)
+        h = 1e-3 * v
+        up = solve_fins(4, BETA, CLAY, V, replace(SPEC, **{key: v + h})).objective_value
+        dn = solve_fins(4, BETA, CLAY, V, replace(SPEC, **{key: v - h})).objective_value
+        fd = (up - dn) / (2 * h)
+        assert sens[name] == pytest.approx(fd, rel=1e-3), (key, sens[name], fd)
