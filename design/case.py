@@ -177,9 +177,14 @@ def load_case(path: str | Path | None = None) -> Case:
     """
     if path is None:
         return loads_case(default_case_text(), source=f"<embedded {DEFAULT_CASE}>")
+    return loads_case(_read_case_text(path), source=str(path))
+
+
+def _read_case_text(path: str | Path) -> str:
+    """The UTF-8 text of a case file; every failure is a one-line :class:`InputError`."""
     p = Path(path)
     try:
-        text = p.read_bytes().decode("utf-8")
+        return p.read_bytes().decode("utf-8")
     except FileNotFoundError:
         raise InputError(f"case file {str(p)!r} does not exist") from None
     except IsADirectoryError:
@@ -188,16 +193,18 @@ def load_case(path: str | Path | None = None) -> Case:
         raise InputError(f"case file {str(p)!r} is not UTF-8 text ({e.reason})") from None
     except OSError as e:
         raise InputError(f"cannot read case file {str(p)!r}: {e.strerror or e}") from None
-    return loads_case(text, source=str(p))
+
+
+def _parse_toml(text: str, source: str) -> dict:
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as e:
+        raise InputError(f"{source}: TOML syntax error: {e}") from None
 
 
 def loads_case(text: str, source: str = "<string>") -> Case:
     """Parse and validate the text of a case file (see the module docstring)."""
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as e:
-        raise InputError(f"{source}: TOML syntax error: {e}") from None
-    return parse_case(data, source=source)
+    return parse_case(_parse_toml(text, source), source=source)
 
 
 def parse_case(data: dict, source: str = "<dict>") -> Case:
@@ -492,22 +499,8 @@ def load_design_case(path: str | Path | None = None) -> DesignCase:
     if path is None:
         text, source = default_design_case_text(), f"<embedded {DESIGN_DEFAULT_CASE}>"
     else:
-        p = Path(path)
-        try:
-            text = p.read_bytes().decode("utf-8")
-        except FileNotFoundError:
-            raise InputError(f"case file {str(p)!r} does not exist") from None
-        except IsADirectoryError:
-            raise InputError(f"case file {str(p)!r} is a directory, not a TOML file") from None
-        except UnicodeDecodeError as e:
-            raise InputError(f"case file {str(p)!r} is not UTF-8 text ({e.reason})") from None
-        except OSError as e:
-            raise InputError(f"cannot read case file {str(p)!r}: {e.strerror or e}") from None
-        source = str(p)
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as e:
-        raise InputError(f"{source}: TOML syntax error: {e}") from None
+        text, source = _read_case_text(path), str(path)
+    data = _parse_toml(text, source)
     return parse_design_case(data, source, text)
 
 

@@ -104,6 +104,13 @@ def run_design(case, progress=None) -> DesignResult:
     """Solve the design case (module docstring). ``progress(msg)`` is called as it goes."""
     say = progress or (lambda msg: None)
     spec, medium, V = case.spec, case.medium, case.velocity
+    S_oc = math.pi * (spec.length * math.tan(case.beta)) ** 2
+    if not spec.base_area > S_oc:
+        raise DesignError(
+            f"design.base_area = {spec.base_area:.6g} m^2 is below the least base area of an "
+            f"optimum body of length {spec.length:g} m at beta = {math.degrees(case.beta):.4g} "
+            f"deg, the optimum cone's pi (L tan beta)^2 = {S_oc:.6g} m^2: allowed "
+            f"({S_oc:.6g}, ...) m^2 (the largest depends on the fin count)")
     per = {}
     for N in spec.fins:
         say(f"NLP: {N} fins ...")

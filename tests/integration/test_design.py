@@ -91,3 +91,21 @@ def test_examples_run(tmp_path):
                        check=False, timeout=900)
     assert r.returncode == 0, r.stderr
     assert (tmp_path / "p.pdf").stat().st_size > 10_000
+
+
+@pytest.mark.parametrize("change, name", [
+    (("mass = 9.0", "mass = -9.0"), "design.mass"),
+    (("base_area = 0.0050", "base_area = 0.0010"), "design.base_area"),
+    (("objective = \"margin\"", "objective = \"margin_worst\""), "design.speed_min"),
+    (("fins = [3, 4, 6]", "fins = [1]"), "design.fins"),
+    (("length = 1.0", "lenght = 1.0"), "design.lenght"),
+])
+def test_bad_design_input_is_one_line_naming_the_parameter(capsys, tmp_path, change, name):
+    from design.case import default_design_case_text
+    p = tmp_path / "bad.toml"
+    p.write_text(default_design_case_text().replace(*change))
+    rc = main(["design", str(p), "--quiet", "--report", str(tmp_path / "r.pdf")])
+    out, err = capsys.readouterr()
+    assert rc == 2 and out == "" and len(err.splitlines()) == 1, err
+    assert err.startswith("limstab: error: ") and name in err
+    assert sorted(os.listdir(tmp_path)) == ["bad.toml"]
