@@ -120,7 +120,7 @@ def run_design(case, progress=None) -> DesignResult:
             say(f"  {N} fins: x_f = {r.body.fin_vertex:.4f} m, gamma = "
                 f"{math.degrees(r.body.fin_gamma):.3f} deg, Delta = {r.margin:+.4f} "
                 f"({r.status}, {r.iterations} iterations, {r.solve_time:.1f} s)")
-        except DesignError as e:
+        except InputError as e:  # DesignError, or a geometry the fin count cannot have
             per[N] = str(e)
             say(f"  {N} fins: {e}")
     solved = [r for r in per.values() if isinstance(r, FinDesign)]
@@ -152,9 +152,11 @@ def run_design(case, progress=None) -> DesignResult:
     for name in ("finned", "cone", "skirt (same Delta)"):
         if name in bodies:
             b = bodies[name]
+            sim = case.simulation
             trajs[name] = simulate(b, medium, b.mass_properties(mass=spec.mass), V,
-                                   case.simulation.alpha0, case.simulation.omega0,
-                                   depth_H=rows[name]["depth"])
+                                   sim.alpha0, sim.omega0, dof=sim.dof,
+                                   chi=sim.roll if sim.dof == 6 else 0.0, v_stop=sim.v_stop,
+                                   v_min=sim.v_min, depth_H=rows[name]["depth"])
             say(f"  {name}: {trajs[name].verdict}, depth {trajs[name].final_depth:.4g} m")
     return DesignResult(case=case, best=best, per_fin_count=per, rows=rows, bodies=bodies,
                         trajectories=trajs, notes=tuple(notes))

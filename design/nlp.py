@@ -147,7 +147,9 @@ def _build(N: int, beta: float, medium: Medium, V: float, spec: DesignSpec):
         return _SOLVERS[key]
     par = ca.MX.sym("par", 3)
     m, L, S = par[0], par[1], par[2]
-    tmpl = FinnedBody(1.0, beta, N, 0.5, math.radians(80.0))
+    # any valid body of the family and structure (its numbers enter through p): x_f = L/2,
+    # gamma between eta(L) = 60 deg and the overlap limit 60 deg + 180/N deg
+    tmpl = FinnedBody(1.0, beta, N, 0.5, math.radians(min(80.0, 60.0 + 0.9 * 180.0 / N)))
     z = ca.MX.sym("z", 2)
     x_f, gamma = z[0], z[1]
     p = ca.vertcat(beta, L, x_f, gamma, 0.0)
@@ -323,7 +325,11 @@ def solve_fins(N: int, beta: float, medium: Medium, V: float, spec: DesignSpec) 
     f = float(sol["f"])
     value = -f if spec.objective != "min_span" else f * L
     dfdp = np.array(dfun(x, par, sol["lam_g"])).ravel()
-    sens = -dfdp if spec.objective != "min_span" else dfdp * L  # of the objective value
+    if spec.objective != "min_span":
+        sens = -dfdp
+    else:  # value = L f*(m, L, S): d/dL = L df*/dL + f*
+        sens = dfdp * L
+        sens[1] += f
     sensitivities = {"d_objective_d_mass": float(sens[0]),
                      "d_objective_d_length": float(sens[1]),
                      "d_objective_d_base_area": float(sens[2])}

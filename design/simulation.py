@@ -7,7 +7,7 @@ capsizes (``|alpha| > 90 deg``) or reaches the path limit, and classifies the mo
 Integration: scipy's ``solve_ivp`` with ``LSODA`` (Adams / BDF with automatic stiffness
 switching, tolerances ``rtol``/``atol`` on the state scaled to O(1)) over the compiled CasADi
 right-hand side (generated C, compiled once and cached on disk between runs:
-:func:`models.jit.compiled`); terminal events locate the stop and capsizing. The loads are the symbolic
+:func:`models.jit.compiled_by_key`); terminal events locate the stop and capsizing. The loads are the symbolic
 patches with exact contact clipping: smooth in the state except where a contact boundary or
 the mixed-friction switch crosses a patch corner, so a high-order explicit method with error
 control would be accurate, but it is not cheap: an unstable slender body settles at
@@ -28,7 +28,7 @@ theory does not apply and little path is left, PHYSICS.md section 7):
   judged path it stays above half the smaller of its initial value and beta, :data:`DECAY`:
   a perturbation that neither grows nor decays is not called stable), or the path turns by
   more than ``max(5 deg, 3 |alpha0|)`` (:data:`TURN_MIN`), or the depth falls below
-  ``(1 - depth_loss) H`` of rectilinear motion;
+  ``(1 - depth_loss) cos(turn limit) H`` of rectilinear motion;
 * ``stable``: otherwise (``|alpha|`` decays).
 
 Angles [rad] inside, SI units; depth is the displacement of C along the initial velocity.
@@ -124,11 +124,6 @@ class Trajectory:
 
 def _family_key(body) -> str:
     return f"{type(body).__module__}.{type(body).__qualname__}"
-
-
-def _quat_about(axis, angle):
-    axis = np.asarray(axis, float) / np.linalg.norm(axis)
-    return np.r_[math.cos(angle / 2), math.sin(angle / 2) * axis]
 
 
 def _rotation(qt):
@@ -251,6 +246,8 @@ def simulate(body, medium, mass_props, V0: float, alpha0: float = 0.0, omega0: f
                         dense_output=True)
     except Exception as e:  # pragma: no cover - integrator failure is reported, not raised raw
         raise InputError(f"simulate: the integration failed ({e})") from e
+    if sol.status < 0:  # pragma: no cover - a step failure is an error, not a verdict
+        raise InputError(f"simulate: the integration failed: {sol.message}")
     wall = time.perf_counter() - t0
     if progress:
         print(file=sys.stderr)
@@ -303,7 +300,9 @@ def simulate(body, medium, mass_props, V0: float, alpha0: float = 0.0, omega0: f
         verdict = "capsized"
         reasons.append("|alpha| exceeded 90 deg")
     else:
-        lost = depth_H is not None and depth[-1] < (1 - depth_loss) * depth_H
+        # a stable body's path turns by up to turn_max while it aligns: allow for it
+        lost = depth_H is not None and \
+            depth[-1] < (1 - depth_loss) * math.cos(min(turn_max, math.pi / 2)) * depth_H
         if growth > 2.0 or lost or turn > turn_max or decay > decay_max:
             verdict = "unstable"
         else:
@@ -317,7 +316,7 @@ def simulate(body, medium, mass_props, V0: float, alpha0: float = 0.0, omega0: f
         if depth_H is not None:
             reasons.append(f"depth {depth[-1]:.4g} m = {depth[-1] / depth_H:.4f} H")
     if not sol.status == 1 and not capsized:
-        reasons.append(f"stopped at the path limit {max_path:g} m")
+        reasons.append(f"stopped at the time limit (path limit {max_path:g} m at v_stop)")
     return Trajectory(dof=dof, t=t, path=path, position=pos, alpha=alpha, q=qq, speed=speed,
                       depth=depth, lateral=lateral, states=X, verdict=verdict,
                       capsized=capsized, final_speed=float(speed[-1]),
@@ -354,7 +353,7 @@ def simulate_case(case, dof: int | None = None, progress: bool = False):
     from models.optimum import depth as closed_depth
 
     from .analysis import rectilinear_depth
-    from .stability import worst_plane
+    from .stability import default_v_min, high_speed_medium, worst_plane
 
     sim = case.simulation
     dof = sim.dof if dof is None else dof
@@ -367,9 +366,13 @@ def simulate_case(case, dof: int | None = None, progress: bool = False):
     except InputError:
         H = None
     lin = worst_plane(body, medium, mp, V0, compile_=True)  # compiled once, cached
+    v_min = sim.v_min
+    if v_min is None:  # the speed-range criterion's bound (design.stability.default_v_min)
+        high = worst_plane(body, high_speed_medium(medium), mp, V0, compile_=True)
+        v_min = min(default_v_min(body, medium, high), 0.5 * V0)
     chi = sim.roll if dof == 6 else 0.0
     traj = simulate(body, medium, mp, V0, sim.alpha0, sim.omega0, dof=dof, chi=chi,
-                    v_stop=sim.v_stop, v_min=sim.v_min, depth_H=H, progress=progress)
+                    v_stop=sim.v_stop, v_min=v_min, depth_H=H, progress=progress)
     out = traj.summary()
     lam = lin.eigenvalues[0]
     out.update({"alpha0_deg": math.degrees(sim.alpha0), "depth_H": H,

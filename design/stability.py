@@ -161,7 +161,7 @@ def linear_stability(body, medium: Medium, mass_props, V: float, chi: float = 0.
 
     ``mass_props`` is a :class:`models.bodies.base.MassProperties` (mass, ``x_c``, inertia).
     The transverse inertia is the one about the plane's normal ``e_z'``. ``compile_`` uses
-    the compiled linear system (:func:`models.jit.compiled`: ~20 s to compile once per
+    the compiled linear system (:func:`models.jit.compiled_by_key`: ~20 s to compile once per
     family, structure and friction model, cached on disk; then ~4 ms a call against ~25 ms
     in CasADi's virtual machine, finned N = 4, mixed friction, 2-core Xeon).
     """
@@ -256,12 +256,13 @@ def speed_range(body, medium, mass_props, v_max: float, v_min: float | None = No
                 compile_: bool = False) -> SpeedRange:
     """Frozen-coefficient Delta(V) on ``n`` speeds, geometric in ``[v_min, v_max]`` (PHYSICS.md
     asks for ~100 or more, to see regime switches and the ``C1/V^2`` term), in the worst plane
-    of the high-velocity limit. ``v_min`` defaults to :func:`default_v_min`."""
+    of the high-velocity limit. ``v_min`` defaults to :func:`default_v_min`, at most
+    ``v_max / 2``."""
     v_max = check_finite("motion.velocity", v_max, 0.0, None, lo_open=True)
     high = worst_plane(body, high_speed_medium(medium), mass_props, v_max, res, compile_)
-    if v_min is None:
-        v_min = default_v_min(body, medium, high)
-    v_min = check_finite("stability.v_min", v_min, 0.0, v_max, hi_open=True)
+    if v_min is None:  # the default may exceed a low design speed: half the range at most
+        v_min = min(default_v_min(body, medium, high), 0.5 * v_max)
+    v_min = check_finite("simulation.v_min", v_min, 0.0, v_max, hi_open=True)
     lo = max(v_min, 1e-3 * v_max)
     speeds = np.geomspace(lo, v_max, n)
     margins, traces = margin_vs_speed(body, medium, mass_props, speeds, high.chi, res, compile_)

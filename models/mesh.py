@@ -67,14 +67,13 @@ from __future__ import annotations
 
 import hashlib
 import math
-import os
-import tempfile
 from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
 
 from .bodies.base import VolumeMoments
+from .files import atomic_output
 from .medium import InputError
 
 QUANTUM = 16  # segment ratios l/P are quantized to multiples of 1/QUANTUM
@@ -269,37 +268,28 @@ class TriMesh:
         The data go to a temporary file in the destination directory, which then replaces
         ``path`` (``os.replace``): a reader never sees a half-written file.
         """
-        path = os.fspath(path)
-        d = os.path.dirname(os.path.abspath(path))
         a, b, c = self._corners
         nrm = self.normals
-        fd, tmp = tempfile.mkstemp(prefix=".tmp_", suffix=".stl", dir=d)
-        try:
-            with os.fdopen(fd, "wb") as fh:
-                if ascii:
-                    lines = [f"solid {name}"]
-                    for k in range(len(a)):
-                        lines.append("  facet normal {:.9e} {:.9e} {:.9e}".format(*nrm[k]))
-                        lines.append("    outer loop")
-                        for q in (a[k], b[k], c[k]):
-                            lines.append("      vertex {:.9e} {:.9e} {:.9e}".format(*q))
-                        lines.append("    endloop")
-                        lines.append("  endfacet")
-                    lines.append(f"endsolid {name}\n")
-                    fh.write("\n".join(lines).encode("ascii"))
-                else:
-                    rec = np.zeros(len(a), dtype=_STL_DTYPE)
-                    rec["normal"] = nrm
-                    rec["v"] = np.stack([a, b, c], axis=1)
-                    header = name.encode("ascii", "replace")[:80].ljust(80, b" ")
-                    fh.write(header)
-                    fh.write(np.uint32(len(a)).tobytes())
-                    fh.write(rec.tobytes())
-            os.replace(tmp, path)
-        except BaseException:
-            if os.path.exists(tmp):
-                os.unlink(tmp)
-            raise
+        with atomic_output(path, ".stl") as tmp, open(tmp, "wb") as fh:
+            if ascii:
+                lines = [f"solid {name}"]
+                for k in range(len(a)):
+                    lines.append("  facet normal {:.9e} {:.9e} {:.9e}".format(*nrm[k]))
+                    lines.append("    outer loop")
+                    for q in (a[k], b[k], c[k]):
+                        lines.append("      vertex {:.9e} {:.9e} {:.9e}".format(*q))
+                    lines.append("    endloop")
+                    lines.append("  endfacet")
+                lines.append(f"endsolid {name}\n")
+                fh.write("\n".join(lines).encode("ascii"))
+            else:
+                rec = np.zeros(len(a), dtype=_STL_DTYPE)
+                rec["normal"] = nrm
+                rec["v"] = np.stack([a, b, c], axis=1)
+                header = name.encode("ascii", "replace")[:80].ljust(80, b" ")
+                fh.write(header)
+                fh.write(np.uint32(len(a)).tobytes())
+                fh.write(rec.tobytes())
 
 
 _STL_DTYPE = np.dtype([("normal", "<f4", (3,)), ("v", "<f4", (3, 3)), ("attr", "<u2")])

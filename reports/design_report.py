@@ -12,8 +12,6 @@ from __future__ import annotations
 import datetime
 import hashlib
 import math
-import os
-import tempfile
 
 import matplotlib
 
@@ -22,6 +20,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.backends.backend_pdf import PdfPages  # noqa: E402
 from mpl_toolkits.mplot3d.art3d import Poly3DCollection  # noqa: E402
+
+from models.files import atomic_output  # noqa: E402
 
 A4 = (8.27, 11.69)
 PAGES = ("Summary", "Drawings of the designed body", "The NLP, per fin count",
@@ -84,7 +84,11 @@ def _summary_lines(res, version):
         f"span = {b['span']:.5f} m",
         f"  active            {', '.join(res.best.active) or 'none (interior optimum)'}",
         f"  margin Delta      {b['margin']:+.5f}   (static margin h = {b['static_margin']:+.5f})",
-        f"  critical mass     {_fmt(b['critical_mass'])} (kg; none: stable at any mass); density {b['density']:.5g} kg/m^3",
+        "  critical mass     "
+        + (f"{b['critical_mass']:.5g} kg" if b["critical_mass"] is not None else
+           ("none (h >= 0: no mass limit)" if b["static_margin"] >= 0 else
+            "none (h < 0 and c <= 0: unstable at any mass)"))
+        + f"; density {b['density']:.5g} kg/m^3",
         f"  drag, depth       D = {b['drag']:.5g} N at V, H = {_fmt(b['depth'], 5)} m",
         "",
         "SIMULATION (Cauchy problem, perturbation alpha0 = "
@@ -172,7 +176,8 @@ def _nlp_lines(res):
               f"  d objective*/d m = {sens['d_objective_d_mass']:+.5g} per kg",
               f"  d objective*/d L = {sens['d_objective_d_length']:+.5g} per m",
               f"  d objective*/d S = {sens['d_objective_d_base_area']:+.5g} per m^2",
-              "  (a lighter body raises Delta, seed claim 2; a larger base area allows larger fins)"]
+              ("  (a lighter body raises Delta, seed claim 2; a larger base area allows larger fins)"
+               if res.best.objective != "min_span" else "  (objective: the span [m])")]
     return lines
 
 
@@ -251,28 +256,19 @@ FORMULAS = [
 def write_design_report(res, path: str, version: str = "") -> str:
     """Write the report of a :class:`design.job.DesignResult` to ``path`` (PDF); returns the
     path. Atomic: a temporary file in the same directory, then a rename."""
-    d = os.path.dirname(os.path.abspath(path))
-    fd, tmp = tempfile.mkstemp(prefix=".limstab_", suffix=".pdf", dir=d)
-    os.close(fd)
     text = res.case.text or ""
     sha = hashlib.sha256(text.encode()).hexdigest()
-    try:
-        with PdfPages(tmp) as pdf:
-            _text_page(pdf, f"limstab design report -- {PAGES[0]}", _summary_lines(res, version))
-            _drawings(pdf, res.best.body)
-            _text_page(pdf, PAGES[2], _nlp_lines(res), size=8.0)
-            _text_page(pdf, PAGES[3], _comparison_lines(res), size=7.6)
-            _simulation_page(pdf, res)
-            _text_page(pdf, PAGES[5], FORMULAS, size=8.5)
-            _text_page(pdf, PAGES[6], [f"limstab {version}", f"case file: {res.case.source}",
-                                       f"SHA-256 of the case text: {sha}", "",
-                                       "case text:", ""] + text.splitlines(), size=8.0)
-            info = pdf.infodict()
-            info["Title"] = "limstab design report"
-            info["Subject"] = f"case {res.case.source}, sha256 {sha}"
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.remove(tmp)
-        raise
+    with atomic_output(path, ".pdf") as tmp, PdfPages(tmp) as pdf:
+        _text_page(pdf, f"limstab design report -- {PAGES[0]}", _summary_lines(res, version))
+        _drawings(pdf, res.best.body)
+        _text_page(pdf, PAGES[2], _nlp_lines(res), size=8.0)
+        _text_page(pdf, PAGES[3], _comparison_lines(res), size=7.6)
+        _simulation_page(pdf, res)
+        _text_page(pdf, PAGES[5], FORMULAS, size=8.5)
+        _text_page(pdf, PAGES[6], [f"limstab {version}", f"case file: {res.case.source}",
+                                   f"SHA-256 of the case text: {sha}", "",
+                                   "case text:", ""] + text.splitlines(), size=8.0)
+        info = pdf.infodict()
+        info["Title"] = "limstab design report"
+        info["Subject"] = f"case {res.case.source}, sha256 {sha}"
     return path

@@ -10,13 +10,14 @@ from __future__ import annotations
 
 import math
 import os
-import tempfile
 
 import matplotlib
 
 matplotlib.use("Agg")  # files only; no display needed
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+
+from models.files import atomic_output  # noqa: E402
 
 FORMATS = (".png", ".pdf", ".svg")
 
@@ -75,15 +76,8 @@ def save_figure(fig, path: str) -> None:
     ext = os.path.splitext(path)[1].lower()
     if ext not in FORMATS:
         raise ValueError(f"figure file {path!r}: the extension must be one of {FORMATS}")
-    d = os.path.dirname(os.path.abspath(path))
-    fd, tmp = tempfile.mkstemp(prefix=".limstab_", suffix=ext, dir=d)
-    os.close(fd)
     try:
-        fig.savefig(tmp, dpi=130)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.remove(tmp)
-        raise
+        with atomic_output(path, ext) as tmp:
+            fig.savefig(tmp, dpi=130, format=ext[1:])
     finally:
         plt.close(fig)

@@ -9,9 +9,10 @@ temporary file in the target directory and renamed.
 from __future__ import annotations
 
 import os
-import tempfile
 
 import numpy as np
+
+from models.files import atomic_output
 
 COLUMNS = ("t", "path", "x", "y", "z", "depth", "lateral", "speed", "alpha", "alpha_deg", "q")
 FORMATS = (".csv", ".npz")
@@ -33,10 +34,7 @@ def write_history(traj, path: str, meta: dict | None = None) -> None:
     if ext not in FORMATS:
         raise ValueError(f"history file {path!r}: the extension must be one of {FORMATS}")
     cols = history_columns(traj)
-    d = os.path.dirname(os.path.abspath(path))
-    fd, tmp = tempfile.mkstemp(prefix=".limstab_", suffix=ext, dir=d)
-    os.close(fd)
-    try:
+    with atomic_output(path, ext) as tmp:
         if ext == ".npz":
             extra = {(k if k not in cols else f"final_{k}"): np.asarray(v)
                      for k, v in (meta or {}).items() if isinstance(v, (int, float, str, bool))}
@@ -47,8 +45,3 @@ def write_history(traj, path: str, meta: dict | None = None) -> None:
             header += ",".join(COLUMNS)
             data = np.column_stack([cols[c] for c in COLUMNS])
             np.savetxt(tmp, data, delimiter=",", header=header, comments="# ", fmt="%.10g")
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.remove(tmp)
-        raise

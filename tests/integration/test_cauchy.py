@@ -140,7 +140,10 @@ def test_large_perturbation_of_an_unstable_body_is_a_turned_path(alpha0_deg):
 
 
 def test_large_perturbation_of_a_stable_body_decays():
+    """Its path turns by ~1.5 alpha0 while it aligns, so the depth along the initial velocity
+    is ~cos(15 deg) H: the depth test must allow for the turn."""
     body, mp = _setup("finned")
-    tr = simulate(body, CLAY, mp, V0, math.radians(10.0))
+    H = depth(body.beta, V0, mp.mass, body.base_area, CLAY)
+    tr = simulate(body, CLAY, mp, V0, math.radians(10.0), depth_H=H)
     assert tr.verdict == "stable", tr.reason
     assert abs(tr.alpha[-1]) < 1e-3 * math.radians(10.0)

@@ -375,3 +375,22 @@ def test_figure_formats_match():
     from design.cli import FIGURE_FORMATS
     from reports.figures import FORMATS
     assert FIGURE_FORMATS == FORMATS
+
+
+def test_analyze_at_low_speed_clamps_v_min(capsys, tmp_path):
+    p = tmp_path / "slow.toml"
+    p.write_text(DEFAULT.read_text().replace("velocity = 600.0", "velocity = 20.0"))
+    rc, out, err = run_main(capsys, "analyze", str(p), "--json")
+    assert rc == 0, err
+    res = json.loads(out)
+    assert res["v_min"] == pytest.approx(10.0)  # the default bound, at most V/2
+
+
+def test_output_files_have_ordinary_permissions(capsys, tmp_path):
+    old = os.umask(0o022)
+    try:
+        rc, _, _ = run_main(capsys, "mesh", str(DEFAULT), str(tmp_path / "b.stl"))
+        assert rc == 0
+        assert (tmp_path / "b.stl").stat().st_mode & 0o777 == 0o644
+    finally:
+        os.umask(old)

@@ -101,3 +101,23 @@ def test_sensitivities_match_re_solving(solution):
         dn = solve_fins(4, BETA, CLAY, V, replace(SPEC, **{key: v - h})).objective_value
         fd = (up - dn) / (2 * h)
         assert sens[name] == pytest.approx(fd, rel=1e-3), (key, sens[name], fd)
+
+
+def test_min_span_length_sensitivity_matches_re_solving():
+    from dataclasses import replace
+    spec = DesignSpec(mass=SPEC.mass, length=1.0, base_area=SPEC.base_area,
+                      objective="min_span", margin_target=0.03)
+    r = solve_fins(4, BETA, CLAY, V, spec)
+    h = 1e-3
+    up = solve_fins(4, BETA, CLAY, V, replace(spec, length=1.0 + h)).objective_value
+    dn = solve_fins(4, BETA, CLAY, V, replace(spec, length=1.0 - h)).objective_value
+    assert r.sensitivities["d_objective_d_length"] == pytest.approx((up - dn) / (2 * h), rel=1e-3)
+
+
+def test_many_fins_do_not_crash_the_template():
+    spec = DesignSpec(mass=SPEC.mass, length=1.0, base_area=SPEC.base_area, fins=(12,))
+    try:
+        r = solve_fins(12, BETA, CLAY, V, spec)
+        assert r.body.fins == 12 and r.margin > 0
+    except DesignError as e:  # a clear reason is fine too
+        assert "12 fins" in str(e)
