@@ -257,9 +257,9 @@ def _cmd_design(args) -> int:
         b = out["best"]
         print(f"best: {b['fins']} fins, x_f = {b['fin_vertex']:.5f} m, gamma = "
               f"{b['fin_gamma_deg']:.4f} deg, span = {b['span']:.5f} m")
-        print(f"  Delta = {b['margin']:+.5f}, h = {b['static_margin']:+.5f}, m_cr = "
-              f"{_fmt(b['critical_mass'])} kg, drag = {b['drag']:.6g} N, depth = "
-              f"{_fmt(b['depth'])} m")
+        mcr = "none" if b["critical_mass"] is None else f"{b['critical_mass']:.5g} kg"
+        print(f"  Delta = {b['margin']:+.5f}, h = {b['static_margin']:+.5f}, m_cr = {mcr}, "
+              f"drag = {b['drag']:.6g} N, depth = {_fmt(b['depth'])} m")
         print(f"  IPOPT: {out['status']}; active: {', '.join(out['active_constraints']) or '-'}")
         for name, r in out["comparison"].items():
             print(f"  {name:20s} Delta {r['margin']:+.5f}  h {r['static_margin']:+.5f}  "
