@@ -83,6 +83,26 @@ def _compile_to(src: str, lib: str, opt: str, compiler: str) -> bool:
         return False
 
 
+def _code_library(fn, opt: str, compiler: str) -> str | None:
+    """The cached library of ``fn``'s generated C code (compiled if no library has this
+    code yet), keyed by a hash of the code, the CasADi version and the flags; None if no
+    compiler works."""
+    import hashlib
+
+    import casadi as ca
+
+    with tempfile.TemporaryDirectory(prefix="limstab_gen_") as tmp:
+        src = _generate(fn, tmp)
+        with open(src) as fh:
+            code = fh.read()
+        digest = hashlib.sha256((code + ca.__version__ + opt + " ".join(COMPILE_FLAGS[1:])
+                                 ).encode()).hexdigest()[:24]
+        lib = os.path.join(cache_dir(), f"{fn.name()}_{digest}.so")
+        if not os.path.exists(lib) and not _compile_to(src, lib, opt, compiler):
+            return None
+    return lib
+
+
 def compiled(fn, compiler: str = "gcc", opt: str = "-O3"):
     """``fn`` (a casadi.Function) as a compiled shared library, cached on disk between runs.
 
@@ -95,26 +115,18 @@ def compiled(fn, compiler: str = "gcc", opt: str = "-O3"):
     where the integrator needs values. Falls back to ``fn`` itself (the virtual machine) if
     no compiler works. :func:`compiled_by_key` also skips building the graph.
     """
-    import hashlib
-
     import casadi as ca
 
     hit = _BY_FUNCTION.get((id(fn), opt))
     if hit is not None and hit[0] is fn:
         return hit[1]
-    with tempfile.TemporaryDirectory(prefix="limstab_gen_") as tmp:
-        src = _generate(fn, tmp)
-        with open(src) as fh:
-            code = fh.read()
-        digest = hashlib.sha256((code + ca.__version__ + opt + " ".join(COMPILE_FLAGS[1:])
-                                 ).encode()).hexdigest()[:24]
-        if digest not in _LOADED:
-            lib = os.path.join(cache_dir(), f"{fn.name()}_{digest}.so")
-            if not os.path.exists(lib) and not _compile_to(src, lib, opt, compiler):
-                return fn
-            _LOADED[digest] = ca.external(fn.name(), lib)
-    _BY_FUNCTION[(id(fn), opt)] = (fn, _LOADED[digest])  # keeps fn alive: its id stays unique
-    return _LOADED[digest]
+    lib = _code_library(fn, opt, compiler)
+    if lib is None:
+        return fn
+    if lib not in _LOADED:
+        _LOADED[lib] = ca.external(fn.name(), lib)
+    _BY_FUNCTION[(id(fn), opt)] = (fn, _LOADED[lib])  # keeps fn alive: its id stays unique
+    return _LOADED[lib]
 
 
 def source_digest() -> str:
@@ -147,9 +159,11 @@ def compiled_by_key(key: tuple, build, compiler: str = "gcc", opt: str = "-O3"):
 
     ``key`` is a tuple of plain values (``repr`` stable across runs) that, with
     :func:`source_digest`, determines the Function: its name first, then e.g. the body
-    family, structure, friction model and resolution. On a miss ``build()`` is called, its C
-    code generated and compiled into the keyed library. With no working compiler the
-    Function itself (virtual machine) is returned.
+    family, structure, friction model and resolution. On a miss ``build()`` is called and
+    its C code generated; a library of the same code (:func:`compiled`'s cache) is reused,
+    so an edit of ``models/`` that leaves the generated code unchanged costs a graph build,
+    not a compile; new code is compiled. With no working compiler the Function itself
+    (virtual machine) is returned.
     """
     import hashlib
 
@@ -161,12 +175,21 @@ def compiled_by_key(key: tuple, build, compiler: str = "gcc", opt: str = "-O3"):
         return _LOADED[("key", digest)]
     lib = os.path.join(cache_dir(), f"{name}_k{digest}.so")
     if not os.path.exists(lib):
+        # a miss (new key, or the models source changed): build the graph and reuse the
+        # library of identical generated code if there is one; compile only new code
         fn = build()
         if fn.name() != name:
             raise ValueError(f"compiled_by_key: the Function is named {fn.name()!r}, "
                              f"the key says {name!r}")
-        with tempfile.TemporaryDirectory(prefix="limstab_gen_") as tmp:
-            if not _compile_to(_generate(fn, tmp), lib, opt, compiler):
-                return fn
+        code_lib = _code_library(fn, opt, compiler)
+        if code_lib is None:
+            _LOADED[("key", digest)] = fn  # no compiler: the virtual machine, remembered
+            return fn
+        try:
+            part = f"{lib}.{os.getpid()}.part"
+            shutil.copyfile(code_lib, part)
+            os.replace(part, lib)
+        except OSError:
+            lib = code_lib
     _LOADED[("key", digest)] = ca.external(name, lib)
     return _LOADED[("key", digest)]
