@@ -367,6 +367,25 @@ def _motion(t: dict) -> Motion:
     return Motion(velocity=V, alpha=math.radians(a), omega=w)
 
 
+def _half_angle(t: dict, medium: Medium, motion: Motion):
+    """``(beta [rad], source, criterion)`` from ``body.beta_deg`` or ``body.criterion`` (the
+    optimum angle at ``motion.velocity``; default ``"drag"``); criterion is None if given."""
+    beta_deg = _number("body", t, "beta_deg", 0.0, 90.0, True, True, unit=" [deg]")
+    criterion = _choice("body", t, "criterion", CRITERIA)
+    if beta_deg is not None:
+        if criterion is not None:
+            raise InputError(f"body.criterion = {criterion!r} has no effect when body.beta_deg "
+                             "is given; omit body.beta_deg to use the optimum angle, or drop "
+                             "body.criterion")
+        return math.radians(beta_deg), "given", None
+    criterion = criterion or "drag"
+    try:
+        beta = optimum.optimum_angle(criterion, motion.velocity, medium)
+    except InputError as e:
+        raise InputError(f"body.beta_deg is omitted and {e}") from None
+    return beta, f"optimum ({criterion})", criterion
+
+
 def _body(t: dict, medium: Medium, motion: Motion):
     kind = _choice("body", t, "kind", KINDS)
     if kind is None:
@@ -375,21 +394,7 @@ def _body(t: dict, medium: Medium, motion: Motion):
     L = _number("body", t, "length", 0.0, None, lo_open=True, unit=" [m]")
     if L is None:
         raise InputError("body.length is missing: give the body length [m] > 0")
-    beta_deg = _number("body", t, "beta_deg", 0.0, 90.0, True, True, unit=" [deg]")
-    criterion = _choice("body", t, "criterion", CRITERIA)
-    if beta_deg is not None:
-        if criterion is not None:
-            raise InputError(f"body.criterion = {criterion!r} has no effect when body.beta_deg "
-                             "is given; omit body.beta_deg to use the optimum angle, or drop "
-                             "body.criterion")
-        beta, source = math.radians(beta_deg), "given"
-    else:
-        criterion = criterion or "drag"
-        try:
-            beta = optimum.optimum_angle(criterion, motion.velocity, medium)
-        except InputError as e:
-            raise InputError(f"body.beta_deg is omitted and {e}") from None
-        source = f"optimum ({criterion})"
+    beta, source, _ = _half_angle(t, medium, motion)
 
     if kind == "cone":
         return Cone(length=L, beta=beta), source
@@ -523,19 +528,7 @@ def parse_design_case(data: dict, source: str = "<dict>", text: str = "") -> Des
     medium = _medium(tables["medium"])
     motion = _motion(tables["motion"])
     b = tables["body"]
-    beta_deg = _number("body", b, "beta_deg", 0.0, 90.0, True, True, unit=" [deg]")
-    criterion = _choice("body", b, "criterion", CRITERIA)
-    if beta_deg is not None and criterion is not None:
-        raise InputError("body.criterion has no effect when body.beta_deg is given")
-    if beta_deg is not None:
-        beta, bsrc = math.radians(beta_deg), "given"
-    else:
-        criterion = criterion or "drag"
-        try:
-            beta = optimum.optimum_angle(criterion, motion.velocity, medium)
-        except InputError as e:
-            raise InputError(f"body.beta_deg is omitted and {e}") from None
-        bsrc = f"optimum ({criterion})"
+    beta, bsrc, criterion = _half_angle(b, medium, motion)
     d = tables["design"]
     req = {}
     for key, unit in (("mass", " [kg]"), ("length", " [m]"), ("base_area", " [m^2]")):

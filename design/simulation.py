@@ -49,6 +49,8 @@ from models.loads import DEFAULT_RESOLUTION, Resolution
 from models.medium import InputError, check_finite
 from models.motion import planar_rhs, rhs_jacobian, spatial_rhs
 
+from .stability import compile_key
+
 __all__ = ["Trajectory", "simulate", "simulate_case", "VERDICTS", "identified_eigenvalues"]
 
 VERDICTS = ("stable", "unstable", "capsized")
@@ -122,10 +124,6 @@ class Trajectory:
                 "wall_time": self.wall_time}
 
 
-def _family_key(body) -> str:
-    return f"{type(body).__module__}.{type(body).__qualname__}"
-
-
 def _rotation(qt):
     w, x, y, z = qt / np.linalg.norm(qt)
     return np.array([[w * w + x * x - y * y - z * z, 2 * (x * y - w * z), 2 * (x * z + w * y)],
@@ -190,11 +188,10 @@ def simulate(body, medium, mass_props, V0: float, alpha0: float = 0.0, omega0: f
         args = (p, xc, mpar, m, I)
     if jit and mesh is None:
         # compiled once, cached on disk and looked up by key (no graph is built on a hit)
-        key = (_family_key(body), body.structure(), medium.friction,
-               (res.panels, res.n_axial, res.n_azimuth, res.azimuth_split))
         name = build.__name__
-        f = compiled_by_key((name, *key), lambda: build(body, medium.friction, res))
-        fjac = compiled_by_key((f"{name}_jac", *key),
+        f = compiled_by_key(compile_key(name, body, medium.friction, res),
+                            lambda: build(body, medium.friction, res))
+        fjac = compiled_by_key(compile_key(f"{name}_jac", body, medium.friction, res),
                                lambda: rhs_jacobian(build(body, medium.friction, res)),
                                opt="-O1")
     else:

@@ -145,13 +145,19 @@ def _inertia_about(mass_props, chi: float) -> float:
     return float(ez @ mass_props.inertia @ ez)
 
 
+def compile_key(name: str, body, friction: str, res: Resolution) -> tuple:
+    """The key of a compiled Function of :mod:`models.motion` in the on-disk cache
+    (:func:`models.jit.compiled_by_key`): name, body family, structure, friction model,
+    quadrature resolution."""
+    return (name, f"{type(body).__module__}.{type(body).__qualname__}", body.structure(),
+            friction, (res.panels, res.n_axial, res.n_azimuth, res.azimuth_split))
+
+
 def _system(body, friction, res, compile_: bool):
     if not compile_:
         return linear_system(body, friction, res)
-    key = ("linear_system", f"{type(body).__module__}.{type(body).__qualname__}",
-           body.structure(), friction,
-           (res.panels, res.n_axial, res.n_azimuth, res.azimuth_split))
-    return compiled_by_key(key, lambda: linear_system(body, friction, res), opt="-O1")
+    return compiled_by_key(compile_key("linear_system", body, friction, res),
+                           lambda: linear_system(body, friction, res), opt="-O1")
 
 
 def linear_stability(body, medium: Medium, mass_props, V: float, chi: float = 0.0,
