@@ -2,14 +2,13 @@
 confirming simulations; a pure function of a :class:`design.case.DesignCase` returning a
 :class:`DesignResult` (the report is written by :mod:`reports.design_report`).
 
-Comparison bodies (same m, L and S, nose at the same optimum angle):
+Comparison bodies (same m, L and S, nose at the same optimum angle; :mod:`design.comparison`):
 
 * the cone with a skirt of least drag that reaches the designed body's Delta (the fair
-  comparison: what does the same margin cost in drag?). Its one free parameter is the skirt
-  start ``x_s``; Delta rises monotonically with ``x_s`` at fixed S (the skirt steepens and its
-  lift moves aft) and the drag with it, so the least-drag skirt is the root of
-  ``Delta(x_s) = Delta_fin``, found by bisection on the CasADi linear analysis; and the skirt
-  with the best Delta (largest ``x_s`` allowed, ``x_s -> L``: reported at ``x_s = 0.98 L``);
+  comparison: what does the same margin cost in drag?), and the skirt with the best Delta,
+  both by an IPOPT NLP over the skirt start ``x_s``;
+* the ribbed optimum body (``x_f = 0``, fin-less) of each fin count, where one exists
+  (``S`` at most the N-sided pyramid's base area);
 * the optimum cone of the same length and mass (its base area is the least an optimum body of
   this length can have; it is the body the fins are added to).
 
@@ -23,14 +22,17 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
+import numpy as np
+
 from models import optimum
 from models.bodies import Cone, FinnedBody, SkirtCone
 from models.medium import InputError
 
 from .analysis import rectilinear_depth
-from .nlp import DesignError, FinDesign, solve_fins
-from .simulation import simulate
+from .comparison import pyramid_area, ribbed_body, solve_skirt
+from .nlp import DesignError, FinDesign, area_range, solve_fins
 from .stability import worst_plane
+from .studies import margin_map, margin_vs_centre, margin_vs_mass, perturbed_motion
 
 __all__ = ["DesignResult", "run_design", "body_summary"]
 
@@ -48,6 +50,7 @@ class DesignResult:
     bodies: dict = field(repr=False)
     trajectories: dict = field(repr=False)
     notes: tuple = ()
+    studies: dict = field(repr=False, default_factory=dict)
 
 
 def body_summary(body, case) -> dict:
@@ -77,27 +80,6 @@ def body_summary(body, case) -> dict:
         out.update({"skirt_start": body.skirt_start,
                     "skirt_beta_deg": math.degrees(body.skirt_beta)})
     return out
-
-
-def _skirt_margin(xs, case):
-    sp = case.spec
-    b = SkirtCone(sp.length, case.beta, xs, sp.base_area)
-    return worst_plane(b, case.medium, b.mass_properties(mass=sp.mass), case.velocity).margin
-
-
-def least_drag_skirt(case, target: float):
-    """The skirt cone (same m, L, S) whose Delta equals ``target``: bisection on ``x_s`` to
-    1e-6 L (Delta(x_s) increasing); None if even ``x_s = 0.98 L`` stays below."""
-    L = case.spec.length
-    lo, hi = 0.02 * L, 0.98 * L
-    if _skirt_margin(hi, case) < target:
-        return None
-    if _skirt_margin(lo, case) >= target:
-        return SkirtCone(L, case.beta, lo, case.spec.base_area)
-    while hi - lo > 1e-6 * L:
-        mid = 0.5 * (lo + hi)
-        lo, hi = (mid, hi) if _skirt_margin(mid, case) < target else (lo, mid)
-    return SkirtCone(L, case.beta, hi, case.spec.base_area)
 
 
 def run_design(case, progress=None) -> DesignResult:
@@ -134,32 +116,67 @@ def run_design(case, progress=None) -> DesignResult:
     say("comparison bodies ...")
     bodies = {"finned": best.body, "cone": Cone(spec.length, case.beta)}
     notes = []
-    sk = least_drag_skirt(case, best.margin)
-    if sk is not None:
-        bodies["skirt (same Delta)"] = sk
-    else:
-        notes.append("no cone with a skirt of this m, L, S reaches the designed Delta")
-    bodies["skirt (best Delta)"] = SkirtCone(spec.length, case.beta, 0.98 * spec.length,
-                                             spec.base_area)
+    sp = spec
+    try:
+        sk = solve_skirt("least_drag", case.beta, medium, V, sp.mass, sp.length,
+                         sp.base_area, best.margin)
+        bodies["skirt (same Delta)"] = sk.body
+    except DesignError as e:
+        notes.append(str(e))
+    bodies["skirt (best Delta)"] = solve_skirt("best_margin", case.beta, medium, V, sp.mass,
+                                               sp.length, sp.base_area).body
+    for N in spec.fins:
+        rb = ribbed_body(N, case.beta, sp.length, sp.base_area)
+        if rb is not None:
+            bodies[f"ribbed, {N} ribs"] = rb
+    if not any(k.startswith("ribbed") for k in bodies):
+        s_pyr = max(pyramid_area(N, case.beta, sp.length) for N in spec.fins)
+        notes.append(f"no fin-less optimum body (ribbed body or pyramid, x_f = 0) with "
+                     f"{'/'.join(str(n) for n in spec.fins)} ribs has this base area: the "
+                     f"largest is the {min(spec.fins)}-sided pyramid's {s_pyr:.5g} m^2 "
+                     f"< S = {sp.base_area:.5g} m^2")
     rows = {name: body_summary(b, case) for name, b in bodies.items()}
     if case.criterion == "depth":
         notes.append("noses at the depth-optimum angle: compare the depth column")
     else:
         notes.append("noses at the drag-optimum angle: compare the drag column (a skirt with "
                      "a drag-optimum nose can go slightly deeper, PHYSICS.md section 9)")
+    say("studies: Delta against mass and centre of mass, the (m, S) map ...")
+    studies = run_studies(case, bodies, say)
     say("simulations ...")
-    trajs = {}
-    for name in ("finned", "cone", "skirt (same Delta)"):
-        if name in bodies:
-            b = bodies[name]
-            sim = case.simulation
-            trajs[name] = simulate(b, medium, b.mass_properties(mass=spec.mass), V,
-                                   sim.alpha0, sim.omega0, dof=sim.dof,
-                                   chi=sim.roll if sim.dof == 6 else 0.0, v_stop=sim.v_stop,
-                                   v_min=sim.v_min, depth_H=rows[name]["depth"])
-            say(f"  {name}: {trajs[name].verdict}, depth {trajs[name].final_depth:.4g} m")
+    sims = {k: bodies[k] for k in ("finned", "cone", "skirt (same Delta)") if k in bodies}
+    trajs = perturbed_motion(sims, medium, V, spec.mass, case.simulation,
+                             {k: rows[k]["depth"] for k in sims}, say)
     return DesignResult(case=case, best=best, per_fin_count=per, rows=rows, bodies=bodies,
-                        trajectories=trajs, notes=tuple(notes))
+                        trajectories=trajs, notes=tuple(notes), studies=studies)
+
+
+MAP_POINTS = 50
+"""The (m, S) map of the report: MAP_POINTS x MAP_POINTS."""
+
+
+def run_studies(case, bodies, say=lambda msg: None) -> dict:
+    """The studies of the report (:mod:`design.studies`) around the design: Delta against
+    mass (m/10 .. 10 m) and centre of mass (0.3 L .. 0.95 L) for the designed body and the
+    cone; the map over m in [m/4, 4 m] and S from 0.8 S_cone to min(2 S, the largest area
+    of the fin counts)."""
+    sp, med, V = case.spec, case.medium, case.velocity
+    masses = np.geomspace(sp.mass / 10, sp.mass * 10, 41)
+    named = {"designed finned body": bodies["finned"], "optimum cone": bodies["cone"]}
+    mass = [margin_vs_mass(b, med, V, masses, n) for n, b in named.items()]
+    xcs = np.linspace(0.3, 0.95, 40) * sp.length
+    centre = [margin_vs_centre(b, med, V, sp.mass, xcs, n) for n, b in named.items()]
+    S_cone = math.pi * (sp.length * math.tan(case.beta)) ** 2
+    s_top = max(area_range(N, case.beta, sp)[1] for N in sp.fins)
+    areas = np.linspace(0.8 * S_cone, min(2 * sp.base_area, s_top), MAP_POINTS)
+    mm = margin_map(case.beta, med, V, sp.length, np.geomspace(sp.mass / 4, 4 * sp.mass,
+                                                               MAP_POINTS), areas,
+                    fins=sp.fins, gamma_max=sp.gamma_max,
+                    design_point=(sp.mass, sp.base_area), progress=say)
+    say(f"  map: {mm.margin.size} points in {mm.elapsed:.1f} s; Delta* > 0 at "
+        f"{100 * mm.positive_fraction:.0f} % of the points where an optimum body exists")
+    return {"mass": mass, "centre": centre, "map": mm}
+
 
 
 def _sensitivities(best: FinDesign) -> dict:

@@ -13,7 +13,8 @@ the prescribed mass ``m``, length ``L`` and base area ``S``, choose the fin para
   ``Delta(V) >= margin_target``;
 
 subject to ``base_area(z) = S``; the ridge starts before the base, ``x_f / (1 - cos gamma)
-<= (1 - 1e-3) L``; no overlap, ``gamma - arccos(1 - x_f/L) <= pi/N``; ``gamma <= gamma_max``
+<= (1 - 1e-3) L``; no overlap, ``gamma - arccos(1 - x_f/L) <= pi/N`` (in the smooth form
+``1 - cos(max(gamma - pi/N, 0)) <= x_f/L``); ``gamma <= gamma_max``
 (default 85 deg: without it the problem has no maximum); optionally ``span <= span_max`` and
 ``density_min <= m / volume(z) <= density_max``.
 
@@ -53,12 +54,19 @@ __all__ = ["DesignSpec", "FinDesign", "DesignError", "OBJECTIVES", "solve_fins",
 OBJECTIVES = ("margin", "margin_high_speed", "margin_worst", "min_span")
 RIDGE_MARGIN = 1e-3
 """The ridge must start before ``(1 - RIDGE_MARGIN) L`` (a fin of zero length is no fin)."""
-NLP_RESOLUTION = Resolution(panels=2, n_axial=6, n_azimuth=6, azimuth_split=2)
+NLP_RESOLUTION = Resolution(panels=1, n_axial=6, n_azimuth=6, azimuth_split=2)
 """Patch quadrature inside the NLP. In rectilinear motion (where the linear coefficients are
-taken) every surface element is loaded and the integrands are smooth, so this rule gives the
-coefficients to ~1e-8 relative (measured against the default rule) at a third of the cost of
-the Hessian; the reported numbers are recomputed at the default resolution."""
+taken) every surface element is loaded and the integrands are smooth. Measured against a 4x
+finer rule (4, 12, 12, 2) at three designs: this rule gives Delta to 1e-7..2e-6 relative
+(the default rule: 1e-11..4e-10) with 190 000 expression nodes (the default rule: 650 000);
+fewer axial or azimuthal points lose accuracy fast (n_axial = 4: 6e-3; n_azimuth = 5: 1e-4),
+more meridian panels gain nothing. The reported numbers are recomputed at the default rule."""
 WORST_SPEEDS = 6
+FIN_VERTEX_MIN = 1e-5
+"""The least fin vertex x_f in units of L. At the ribbed end x_f = 0 the derivatives of the
+fin geometry (arccos and sqrt of ``1 - ((x - x_f)/x)^2``) are infinite, and Delta can peak
+there (a cusp); IPOPT needs finite derivatives, so the NLP stops 1e-5 L short of it (the
+active constraint ``fin_vertex_min``); the ribbed body itself is a comparison row."""
 
 
 class DesignError(InputError):
@@ -90,8 +98,9 @@ class DesignSpec:
 @dataclass(frozen=True)
 class FinDesign:
     """The solution for one fin count: ``body`` (a :class:`FinnedBody`), the objective value,
-    IPOPT's ``status`` and iteration count, the names of the ``active`` constraints at the
-    solution, the largest constraint violation ``violation``, and the solve time [s]."""
+    IPOPT's ``status`` and iteration count (summed over the ``starts``), the names of the
+    ``active`` constraints at the solution, the largest constraint violation ``violation``,
+    and the solve time [s] of all starts."""
 
     fins: int
     body: FinnedBody
@@ -103,6 +112,7 @@ class FinDesign:
     active: tuple
     violation: float
     solve_time: float
+    starts: int = 1
     constraints: dict = field(repr=False, default_factory=dict)
     sensitivities: dict = field(default_factory=dict)
     """d(objective*)/d(mass [kg], length [m], base_area [m^2]) at the optimum: the parametric
@@ -172,7 +182,11 @@ def _build(N: int, beta: float, medium: Medium, V: float, spec: DesignSpec):
 
     add((S_b - S) / S, 0.0, 0.0, "base_area")
     add(x_f / (1 - ca.cos(gamma)) / L, -ca.inf, 1 - RIDGE_MARGIN, "ridge_before_base")
-    add(gamma - ca.acos(1 - x_f / L), -ca.inf, math.pi / N, "fins_do_not_overlap")
+    # no overlap, gamma - arccos(1 - x_f/L) <= pi/N, written as 1 - cos(max(gamma - pi/N, 0))
+    # <= x_f/L: the same set, and smooth at the ribbed end x_f = 0 (arccos has an infinite
+    # slope there: IPOPT got NaN derivatives when started at x_f = 0)
+    add(1 - ca.cos(ca.fmax(gamma - math.pi / N, 0.0)) - x_f / L, -ca.inf, 0.0,
+        "fins_do_not_overlap")
     if spec.span_max is not None:
         add(span / spec.span_max, -ca.inf, 1.0, "span_max")
     if spec.density_min is not None:
@@ -203,9 +217,15 @@ def _build(N: int, beta: float, medium: Medium, V: float, spec: DesignSpec):
         for k, mk in enumerate(margins(medium, [V])):
             add(mk, spec.margin_target, ca.inf, f"margin_target_{k}")
     nlp = {"x": x, "p": par, "f": f, "g": ca.vertcat(*g)}
+    # expand: the MX graph becomes one SX graph. Measured (N = 4, default case): the Hessian
+    # of the Lagrangian costs 27 ms per call instead of 600 ms, a solve 0.1 s instead of 7 s;
+    # the price is a longer build (6 s, once per process and problem structure)
     opts = {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes",
             "ipopt.tol": 1e-10, "ipopt.acceptable_tol": 1e-8, "ipopt.max_iter": 200,
-            "ipopt.bound_relax_factor": 1e-12}
+            "ipopt.bound_relax_factor": 1e-12, "expand": True,
+            # a small initial barrier keeps a start near a bound there: Delta along the
+            # feasible curve can have its maximum at the ribbed end (see _starts)
+            "ipopt.mu_init": 1e-6, "ipopt.bound_push": 1e-9, "ipopt.bound_frac": 1e-9}
     solver = ca.nlpsol(f"fins_{N}_{obj}", "ipopt", nlp, opts)
     gfun = ca.Function("g", [x, par], [nlp["g"]])
     # envelope theorem: d f*/d par = d/d par [f + lam_g' g] at the solution (CasADi AD)
@@ -222,24 +242,24 @@ def _area(N, beta, L, x_f, gamma) -> float:
     return float(math.pi * (L * math.tan(beta)) ** 2 + N * fin_area(L, beta, x_f, gamma))
 
 
-def _start(N, beta, spec):
-    """A feasible start: gamma just below its largest allowed value, x_f from the base area
-    (bisection on the closed-form area; the area falls as x_f grows)."""
+def _starts(N, beta, spec, n_starts: int = 3) -> list:
+    """Feasible starts ``(x_f, gamma)`` spread along the feasible curve ``base_area = S``:
+    its largest gamma, its least (the ribbed or overlap end) and the middle. Delta along the
+    curve can have a local maximum at each end (measured: 4 fins, S = 1.1 S_cone, m = 2.25 kg,
+    gamma_max = 45 deg: +0.11685 at gamma_max, +0.11694 near x_f = 0), so IPOPT, a local
+    method, is started from each and the best solution kept. x_f from the base area by
+    bisection on the closed form (the area falls as x_f grows)."""
     L, S = spec.length, spec.base_area
-    lo, hi = 0.0, L * (1 - 1e-6)
-    best = None
-    for gdeg in np.linspace(math.degrees(spec.gamma_max), 20.0, 40):
+    feasible = []
+    for gdeg in np.linspace(math.degrees(spec.gamma_max), 0.5, 240):
         g = math.radians(gdeg)
 
         def area(xf, g=g):
             return _area(N, beta, L, xf, g)
 
-        xmax = min(hi, (1 - RIDGE_MARGIN) * L * (1 - math.cos(g)))
-        xmin = max(lo, L * (1 - math.cos(max(g - math.pi / N, 0.0))))
-        if xmin >= xmax:
-            continue
-        a_lo, a_hi = area(xmin), area(xmax)
-        if not (a_hi <= S <= a_lo):
+        xmax = min(L * (1 - 1e-6), (1 - RIDGE_MARGIN) * L * (1 - math.cos(g)))
+        xmin = max(L * (1 - math.cos(max(g - math.pi / N, 0.0))), FIN_VERTEX_MIN * L)
+        if xmin >= xmax or not (area(xmax) <= S <= area(xmin)):
             continue
         a, b = xmin, xmax
         for _ in range(60):
@@ -248,9 +268,11 @@ def _start(N, beta, spec):
                 a = mid
             else:
                 b = mid
-        best = (0.5 * (a + b), g)
-        break
-    return best
+        feasible.append((0.5 * (a + b), g))
+    if not feasible:
+        return []
+    picks = sorted({0, len(feasible) - 1, (len(feasible) - 1) // 2})[:n_starts]
+    return [feasible[i] for i in picks]
 
 
 def area_range(N: int, beta: float, spec: DesignSpec) -> tuple[float, float]:
@@ -286,29 +308,33 @@ def solve_fins(N: int, beta: float, medium: Medium, V: float, spec: DesignSpec) 
             f"{math.degrees(beta):.4g} deg: allowed ({S_oc:.6g}, {S_max:.6g}] m^2 (the least "
             f"is the optimum cone's pi (L tan beta)^2; the largest is set by "
             f"fin_gamma_max_deg = {math.degrees(spec.gamma_max):.4g} and the no-overlap limit)")
-    x0 = _start(N, beta, spec)
-    if x0 is None:  # pragma: no cover - area_range said it is reachable
+    starts = _starts(N, beta, spec)
+    if not starts:  # pragma: no cover - area_range said it is reachable
         raise DesignError(f"design: no feasible start found for {N} fins")
     solver, names, lbg, ubg, nx, gfun, dfun = _build(N, beta, medium, V, spec)
     par = [spec.mass, spec.length, spec.base_area]
     L = spec.length
-    lbx = [0.0, math.radians(1.0)]
+    lbx = [FIN_VERTEX_MIN * L, math.radians(1.0)]
     ubx = [(1 - 1e-6) * L, spec.gamma_max]
-    xs = list(x0)
     if nx == 3:
         lbx.append(-ca.inf)
         ubx.append(ca.inf)
-        xs.append(0.0)
     t0 = time.perf_counter()
-    sol = solver(x0=xs, p=par, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
+    runs = []
+    for x0 in starts:
+        xs = list(x0) + ([0.0] if nx == 3 else [])
+        sol = solver(x0=xs, p=par, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
+        runs.append((sol, dict(solver.stats())))
     dt = time.perf_counter() - t0
-    st = solver.stats()
+    good = [r for r in runs
+            if r[1]["return_status"] in ("Solve_Succeeded", "Solved_To_Acceptable_Level")]
+    sol, st = min(good, key=lambda r: float(r[0]["f"])) if good else runs[0]
     status = st["return_status"]
     x = np.array(sol["x"]).ravel()
     gv = np.array(gfun(x, par)).ravel()
     viol = max([0.0] + [max(lo - v, v - hi, 0.0) for v, lo, hi in zip(gv, lbg, ubg)]
                + [max(lo - v, v - hi, 0.0) for v, lo, hi in zip(x, lbx, ubx)])
-    if status not in ("Solve_Succeeded", "Solved_To_Acceptable_Level"):
+    if not good:
         if status in ("Infeasible_Problem_Detected", "Local_Infeasibility"):
             worst = max(range(len(gv)), key=lambda i: max(lbg[i] - gv[i], gv[i] - ubg[i]))
             raise DesignError(f"design: the constraint {names[worst]!r} cannot be met with "
@@ -319,7 +345,7 @@ def solve_fins(N: int, beta: float, medium: Medium, V: float, spec: DesignSpec) 
               if lo != hi and (abs(v - lo) < tol * max(1, abs(lo)) or abs(v - hi) < tol * max(1, abs(hi)))]
     if abs(x[1] - spec.gamma_max) < tol:
         active.append("fin_gamma_max")
-    if x[0] < tol * L:
+    if x[0] < (FIN_VERTEX_MIN + tol) * L:
         active.append("fin_vertex_min")
     body = FinnedBody(L, beta, N, float(x[0]), float(x[1]))
     f = float(sol["f"])
@@ -337,6 +363,7 @@ def solve_fins(N: int, beta: float, medium: Medium, V: float, spec: DesignSpec) 
     mp = body.mass_properties(mass=spec.mass)
     margin = worst_plane(body, medium, mp, V).margin
     return FinDesign(fins=N, body=body, objective=spec.objective, objective_value=value,
-                     margin=margin, status=status, iterations=int(st["iter_count"]),
+                     margin=margin, status=status,
+                     iterations=sum(int(r[1]["iter_count"]) for r in runs), starts=len(runs),
                      active=tuple(active), violation=float(viol), solve_time=dt,
                      constraints=dict(zip(names, gv.tolist())), sensitivities=sensitivities)

@@ -12,6 +12,7 @@ from __future__ import annotations
 import datetime
 import hashlib
 import math
+import textwrap
 
 import matplotlib
 
@@ -19,14 +20,17 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.backends.backend_pdf import PdfPages  # noqa: E402
+from matplotlib.collections import LineCollection, PolyCollection  # noqa: E402
 from mpl_toolkits.mplot3d.art3d import Poly3DCollection  # noqa: E402
 
 from models.files import atomic_output  # noqa: E402
 
+from .study_figures import studies_figure  # noqa: E402
+
 A4 = (8.27, 11.69)
 PAGES = ("Summary", "Drawings of the designed body", "The NLP, per fin count",
          "Comparison with the bodies a designer would otherwise pick", "Simulated motion",
-         "Key formulas", "Provenance")
+         "Key formulas", "Provenance", "Studies: the seed's claims")
 
 
 def _fmt(v, nd=4):
@@ -97,7 +101,9 @@ def _summary_lines(res, version):
     for name, t in res.trajectories.items():
         lines.append(f"  {name:22s} {t.verdict:9s} depth {t.final_depth:8.4g} m, "
                      f"max |alpha| {math.degrees(t.max_alpha):.3g} deg")
-    lines += ["", "NOTES"] + [f"  - {n}" for n in res.notes]
+    lines += ["", "NOTES"]
+    for n in res.notes:
+        lines += textwrap.wrap(n, 86, initial_indent="  - ", subsequent_indent="    ")
     lines += ["", "How to read: Delta > 0 (with tr A < 0) means small perturbations of the",
               "rectilinear motion decay; Delta = h + c/m, so a lighter body or a centre of mass",
               "nearer the vertex raises it. The fins keep the body an optimum body (least drag",
@@ -118,20 +124,19 @@ def _drawings(pdf, body):
     views = ((0, 1, "side view (x, y)"), (0, 2, "top view (x, z)"))
     for k, (i, j, title) in enumerate(views):
         ax = fig.add_axes([0.08, 0.74 - 0.2 * k, 0.86, 0.13])
-        for tri in F[:: max(1, len(F) // 6000)]:
-            p = V[tri][[0, 1, 2, 0]]
-            ax.plot(p[:, i], p[:, j], color="0.35", lw=0.15)
+        edges = V[F[:: max(1, len(F) // 6000)]][:, [0, 1, 2, 0]][:, :, [i, j]]
+        ax.add_collection(LineCollection(edges, colors="0.35", linewidths=0.15))
+        ax.autoscale_view()
         ax.set_title(title, fontsize=9)
         ax.set_xlabel("x [m]", fontsize=8)
         ax.tick_params(labelsize=7)
     ax = fig.add_axes([0.08, 0.08, 0.38, 0.38])
     sel = np.abs(V[F].mean(axis=1)[:, 0] - body.length) < 1e-9
-    for tri in F[sel]:
-        p = V[tri][[0, 1, 2, 0]]
-        ax.fill(p[:, 1], p[:, 2], color="0.75", lw=0)
-    for tri in F[~sel][:: max(1, len(F) // 4000)]:
-        p = V[tri][[0, 1, 2, 0]]
-        ax.plot(p[:, 1], p[:, 2], color="0.3", lw=0.15)
+    ax.add_collection(PolyCollection(V[F[sel]][:, :, [1, 2]], facecolors="0.75",
+                                     linewidths=0))
+    edges = V[F[~sel][:: max(1, len(F) // 4000)]][:, [0, 1, 2, 0]][:, :, [1, 2]]
+    ax.add_collection(LineCollection(edges, colors="0.3", linewidths=0.15))
+    ax.autoscale_view()
     ax.set_aspect("equal")
     ax.set_title("base view (y, z), from behind", fontsize=9)
     ax.tick_params(labelsize=7)
@@ -198,10 +203,24 @@ def _comparison_lines(res):
             lines.append(f"  {name}: skirt from x_s = {r['skirt_start']:.5f} m at "
                          f"{r['skirt_beta_deg']:.4f} deg")
     lines += ["", "The cone has the same length and mass but the least base area of an optimum",
-              "body (pi (L tan beta)^2); the skirt cones have the same S. The designed body is",
-              "an optimum body: its drag is f(beta) S, the least for its base area."]
-    lines += [f"Note: {n}" for n in res.notes]
+              "body (pi (L tan beta)^2); the skirt cones and ribbed bodies have the same S. The",
+              "skirt starts x_s are chosen by IPOPT: least drag with the designed Delta, and the",
+              "largest Delta. The designed body is an optimum body: its drag is f(beta) S, the",
+              "least for its base area; so is a ribbed body (x_f = 0), where one exists."]
+    for n in res.notes:
+        lines += textwrap.wrap(n, 86, initial_indent="Note: ", subsequent_indent="      ")
     return lines
+
+
+def _studies_page(pdf, res):
+    st = res.studies
+    fig = studies_figure(st["mass"], st["centre"], st["map"], res.case.spec.mass)
+    mm = st["map"]
+    fig.suptitle(f"{PAGES[7]} (homogeneous bodies, {res.case.velocity:g} m/s). Map: "
+                 f"{mm.margin.size} points, Delta* > 0 at {100 * mm.positive_fraction:.0f} % "
+                 f"of those where an optimum body exists", fontsize=9.5, x=0.02, ha="left")
+    pdf.savefig(fig)
+    plt.close(fig)
 
 
 def _simulation_page(pdf, res):
@@ -263,6 +282,8 @@ def write_design_report(res, path: str, version: str = "") -> str:
         _drawings(pdf, res.best.body)
         _text_page(pdf, PAGES[2], _nlp_lines(res), size=8.0)
         _text_page(pdf, PAGES[3], _comparison_lines(res), size=7.6)
+        if res.studies:
+            _studies_page(pdf, res)
         _simulation_page(pdf, res)
         _text_page(pdf, PAGES[5], FORMULAS, size=8.5)
         _text_page(pdf, PAGES[6], [f"limstab {version}", f"case file: {res.case.source}",

@@ -1,6 +1,7 @@
 """Benchmarks of the load routes (issue 2) and of the stability analysis and the Cauchy problem
-(issue 3, :mod:`stability`). Run all: ``python tests/benchmarks/run.py``; one part:
-``python tests/benchmarks/run.py loads`` or ``... stability``.
+(issue 3, :mod:`stability`) and of the design job (issue 4, :mod:`design_job`). Run all:
+``python tests/benchmarks/run.py``; one part: ``python tests/benchmarks/run.py loads``,
+``... stability`` or ``... design``.
 
 Prints, in one run: build and JIT-compile times and the time of one load evaluation by
 (a) the symbolic patch route (compiled CasADi Function), at its default resolution, with its
@@ -109,7 +110,7 @@ def main():
 if __name__ == "__main__":
     import sys
 
-    which = sys.argv[1:] or ["loads", "stability"]
+    which = sys.argv[1:] or ["loads", "stability", "design"]
     if "loads" in which:
         main()
     if "stability" in which:
@@ -119,3 +120,10 @@ if __name__ == "__main__":
         import stability
 
         stability.main()
+    if "design" in which:
+        import os
+
+        sys.path.insert(0, os.path.dirname(__file__))
+        import design_job
+
+        design_job.main()

@@ -57,10 +57,11 @@ def test_default_design_json(design_run):
 def test_report_pages_and_text(design_run):
     _, res, _, report = design_run
     reader = pypdf.PdfReader(str(report))
-    assert len(reader.pages) == 7
+    assert len(reader.pages) == 8
     text = "\n".join(p.extract_text() for p in reader.pages)
     for phrase in ("Summary", "Drawings of the designed body", "The NLP, per fin count",
-                   "Comparison", "Simulated motion", "Key formulas", "SHA-256"):
+                   "Comparison", "Simulated motion", "Key formulas", "SHA-256",
+                   "Studies: the seed's claims", "Delta* > 0 at"):
         assert phrase in text, phrase
     b = res["best"]
     assert f"{b['margin']:+.5f}" in text

@@ -1,0 +1,148 @@
+"""The comparison bodies of ``limstab design`` (same m, L and S, nose at the same angle beta).
+
+* **Cone with a skirt** (:class:`models.bodies.SkirtCone`), one free parameter, the skirt
+  start ``x_s``, chosen by the same NLP machinery as the fins (IPOPT through CasADi, exact
+  derivatives of the CasADi linear analysis, :func:`design.nlp.margin_expression`):
+
+  - ``least_drag``: minimize the drag at alpha = 0 subject to ``Delta(x_s) >= target`` (the
+    finned body's Delta: what does the same margin cost in drag?);
+  - ``best_margin``: maximize ``Delta(x_s)``.
+
+  Both over ``x_s in [X_S_MIN, X_S_MAX] L``: a skirt starting before 2 % of L is a cone of
+  the larger angle, one starting after 98 % of L a base flange (the drag grows without bound
+  as ``x_s -> L``). Delta is not monotone in ``x_s``: it rises with ``x_s`` (the skirt
+  steepens and its lift moves aft) to an interior maximum near the base (x_s = 0.963 L in the
+  default case) and falls after it, so the least-drag skirt is started from the best one,
+  where the margin constraint holds.
+* **Ribbed body** (the fin-less optimum body): ``x_f = 0``, the ridges start at the vertex,
+  ``gamma`` set by the base area (one root, the area grows with gamma; bisection on the closed
+  form); it exists for ``S <= S_pyramid = N (L tan beta)^2 tan(pi/N)``, and at equality it is
+  the regular N-sided pyramid. Reported for each fin count where it exists.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+
+from models.bodies import FinnedBody, SkirtCone
+from models.loads import loads_function
+from models.medium import Medium
+
+from .nlp import NLP_RESOLUTION, DesignError, _area, _mass_terms, margin_expression
+
+__all__ = ["SkirtDesign", "solve_skirt", "ribbed_body", "pyramid_area", "X_S_MIN", "X_S_MAX"]
+
+X_S_MIN, X_S_MAX = 0.02, 0.98
+"""Bounds of the skirt start, in units of L (module docstring)."""
+SKIRT_OBJECTIVES = ("least_drag", "best_margin")
+
+
+@dataclass(frozen=True)
+class SkirtDesign:
+    """The skirt NLP's solution: ``body``, IPOPT ``status`` and iterations, the objective
+    value (drag [N] or Delta), Delta at the NLP's quadrature, the ``active`` bounds."""
+
+    body: SkirtCone
+    objective: str
+    objective_value: float
+    margin: float
+    status: str
+    iterations: int
+    active: tuple
+
+
+_SOLVERS: dict = {}
+
+
+def _skirt_solver(objective: str, beta: float, medium: Medium, V: float):
+    key = (objective, beta, medium, V)
+    if key in _SOLVERS:
+        return _SOLVERS[key]
+    par = ca.MX.sym("par", 4)  # m [kg], L [m], S [m^2], target Delta
+    m, L, S, target = par[0], par[1], par[2], par[3]
+    xs = ca.MX.sym("x_s")
+    tmpl = SkirtCone(1.0, beta, 0.5, 2.0 * math.pi * math.tan(beta) ** 2)
+    p = ca.vertcat(beta, L, xs, S)
+    _, _, xc, *_ = _mass_terms(tmpl, p, m)
+    delta = margin_expression(tmpl, medium.friction, p, medium.params(), m, V)
+    F, _ = loads_function(tmpl, medium.friction, NLP_RESOLUTION)(
+        ca.DM([-V, 0.0, 0.0]), ca.DM.zeros(3), p, xc, medium.params())
+    drag = F[0]
+    if objective == "least_drag":
+        drag0 = S * float(medium.A1) * V**2  # a scale [N]: A1 V^2 S
+        nlp = {"x": xs, "p": par, "f": drag / drag0, "g": delta - target}
+    else:
+        nlp = {"x": xs, "p": par, "f": -delta, "g": ca.MX.zeros(0, 1)}
+    opts = {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes",
+            "ipopt.tol": 1e-10, "ipopt.acceptable_tol": 1e-8, "ipopt.max_iter": 200,
+            "expand": True}
+    solver = ca.nlpsol(f"skirt_{objective}", "ipopt", nlp, opts)
+    evals = ca.Function("skirt_eval", [xs, par], [delta, drag])
+    _SOLVERS[key] = (solver, evals)
+    return _SOLVERS[key]
+
+
+def solve_skirt(objective: str, beta: float, medium: Medium, V: float, mass: float,
+                length: float, base_area: float, target: float | None = None) -> SkirtDesign:
+    """The cone with a skirt of mass [kg], length [m], base area [m^2] that minimizes the drag
+    at ``V`` [m/s] with ``Delta >= target`` (``least_drag``) or maximizes Delta
+    (``best_margin``); raises :class:`DesignError` if ``target`` cannot be reached (naming
+    the largest Delta a skirt can have) or IPOPT fails."""
+    if objective not in SKIRT_OBJECTIVES:
+        raise ValueError(f"skirt objective {objective!r}: allowed {SKIRT_OBJECTIVES}")
+    solver, evals = _skirt_solver(objective, beta, medium, V)
+    lo, hi = X_S_MIN * length, X_S_MAX * length
+    par = [mass, length, base_area, 0.0 if target is None else float(target)]
+    if objective == "least_drag":
+        if target is None:
+            raise ValueError("least_drag needs a target Delta")
+        best = solve_skirt("best_margin", beta, medium, V, mass, length, base_area)
+        if best.margin < target:
+            raise DesignError(f"no cone with a skirt of this m, L, S reaches Delta = "
+                              f"{target:+.5f}: the largest is {best.margin:+.5f} (x_s = "
+                              f"{best.body.skirt_start:.4g} m)")
+        x0 = best.body.skirt_start  # feasible; Delta falls towards smaller x_s, and so does drag
+        bounds = {"lbg": 0.0, "ubg": ca.inf}
+    else:
+        x0 = 0.5 * (lo + hi)
+        bounds = {}
+    sol = solver(x0=x0, p=par, lbx=lo, ubx=hi, **bounds)
+    st = solver.stats()
+    if st["return_status"] not in ("Solve_Succeeded", "Solved_To_Acceptable_Level"):
+        raise DesignError(f"design: IPOPT failed for the skirt ({objective}): "
+                          f"{st['return_status']}")
+    x = float(sol["x"])
+    delta, drag = (float(v) for v in evals(x, par))
+    tol = 1e-7 * length
+    active = tuple(n for n, v in (("skirt_start_min", abs(x - lo) < tol),
+                                  ("skirt_start_max", abs(x - hi) < tol),
+                                  ("margin_target", objective == "least_drag"
+                                   and abs(delta - target) < 1e-7)) if v)
+    value = drag if objective == "least_drag" else delta
+    return SkirtDesign(body=SkirtCone(length, beta, x, base_area), objective=objective,
+                       objective_value=value, margin=delta, status=st["return_status"],
+                       iterations=int(st["iter_count"]), active=active)
+
+
+def pyramid_area(N: int, beta: float, length: float) -> float:
+    """Base area [m^2] of the regular N-sided pyramid circumscribed about the optimum cone:
+    ``N (L tan beta)^2 tan(pi/N)``."""
+    return N * (length * math.tan(beta)) ** 2 * math.tan(math.pi / N)
+
+
+def ribbed_body(N: int, beta: float, length: float, base_area: float) -> FinnedBody | None:
+    """The ribbed optimum body (``x_f = 0``) with N ribs of base area [m^2]; None if none
+    exists (``S`` outside ``(pi (L tan beta)^2, pyramid_area]``)."""
+    s_pyr = pyramid_area(N, beta, length)
+    s_oc = math.pi * (length * math.tan(beta)) ** 2
+    if not s_oc < base_area <= s_pyr * (1 + 1e-12):
+        return None
+    a, b = 1e-9, math.pi / N
+    for _ in range(80):  # the area grows with gamma at x_f = 0
+        mid = 0.5 * (a + b)
+        a, b = (mid, b) if _area(N, beta, length, 0.0, mid) < base_area else (a, mid)
+    return FinnedBody(length, beta, N, 0.0, float(np.clip(0.5 * (a + b), 1e-9, math.pi / N)))

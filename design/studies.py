@@ -1,0 +1,304 @@
+"""Studies that reproduce the seed's claims (PHYSICS.md section 9); each returns a frozen
+dataclass of data, drawn by :mod:`reports.study_figures`.
+
+* :func:`margin_vs_mass`: Delta of a homogeneous body against its mass at fixed shape (the
+  density scales), with the critical mass m_cr (Delta(m_cr) = 0): claim 2, heavier is worse.
+* :func:`margin_vs_centre`: Delta against the centre-of-mass position x_c at fixed mass and
+  radius of gyration about C: claim 2, a forward C is better.
+* :func:`margin_map`: the designed finned body's Delta* over (m, S) at fixed L (best fin count
+  of the set): claim 3, fins make an optimum body stable where the cone is not.
+* :func:`perturbed_motion`: the Cauchy problem from the same perturbation for several bodies.
+
+The sweeps are one mapped call (``Function.map``) of the CasADi linear system each.
+
+**The map, and why it is not 2 500 IPOPT solves.** At fixed L, S and N the constraint
+``base_area(x_f, gamma) = S`` leaves one free parameter: the feasible set is a curve, which is
+parameterized by gamma (x_f solved from the closed-form area by vectorized bisection; the
+area falls as x_f grows). For a homogeneous body of fixed shape Delta is affine in 1/m,
+``Delta = h + c/m`` (PHYSICS.md section 7; tested), so one mapped evaluation of ``h`` and ``c``
+at ``K`` points of each curve gives Delta at every mass at once; the maximum over the curve is
+taken on the grid and, where it is interior, polished by one parabola step whose vertex is
+evaluated (a second mapped call), so every map value is the Delta of an actual feasible body
+(a lower bound of the NLP optimum, equal to it to the polish error; the tests compare it with
+:func:`design.nlp.solve_fins`).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import casadi as ca
+import numpy as np
+
+from models.bodies import Cone, FinnedBody
+from models.bodies.finned import fin_area
+from models.loads import DEFAULT_RESOLUTION
+from models.medium import InputError, Medium
+
+from .nlp import FIN_VERTEX_MIN, RIDGE_MARGIN, margin_expression
+from .simulation import simulate
+from .stability import _inertia_about, _system, linear_stability
+
+__all__ = ["MassSweep", "CentreSweep", "MarginMap", "margin_vs_mass", "margin_vs_centre",
+           "margin_map", "perturbed_motion"]
+
+
+# -- sweeps of one body ------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class MassSweep:
+    """Delta [-] at the masses [kg] (homogeneous, fixed shape), the critical mass [kg] (None
+    if Delta > 0 at every mass: h >= 0), the static margin h, the body's name, speed [m/s]."""
+
+    name: str
+    masses: np.ndarray
+    margins: np.ndarray
+    critical_mass: float | None
+    static_margin: float
+    V: float
+
+
+@dataclass(frozen=True)
+class CentreSweep:
+    """Delta [-] and h [-] against x_c [m] at fixed mass [kg] and radius of gyration about C;
+    ``x_c_homogeneous`` [m] marks the homogeneous body, ``x_cp`` [m] the centre of pressure
+    (h = 0 there)."""
+
+    name: str
+    x_c: np.ndarray
+    margins: np.ndarray
+    static_margins: np.ndarray
+    x_c_homogeneous: float
+    x_cp: float
+    mass: float
+    V: float
+
+
+def _mapped(body, medium, V, xc, mass, J):
+    """Delta and h of ``body`` for columns of (x_c [m], m [kg], J [kg m^2]): one mapped call."""
+    n = len(xc)
+    f = _system(body, medium.friction, DEFAULT_RESOLUTION, False).map(n)
+    A, coef = f(V, 0.0, body.params(), np.asarray(xc)[None, :], medium.params(),
+                np.asarray(mass)[None, :], np.asarray(J)[None, :])
+    A = np.array(A).reshape(2, n, 2)
+    coef = np.array(coef)
+    det = A[0, :, 0] * A[1, :, 1] - A[0, :, 1] * A[1, :, 0]
+    L = float(body.length)
+    Ya, Ma = coef[1], coef[3]
+    return J * det / (L**3 * np.abs(Ya)), Ma / (L * Ya)
+
+
+def margin_vs_mass(body, medium: Medium, V: float, masses, name: str = "") -> MassSweep:
+    """Delta against mass [kg] for the homogeneous ``body`` at speed ``V`` [m/s] (the inertia
+    scales with the mass; x_c is the centroid); m_cr by :class:`design.stability.
+    LinearStability` (``-c/h``)."""
+    masses = np.asarray(masses, float)
+    if not (masses.size and np.all(np.isfinite(masses)) and np.all(masses > 0)):
+        raise InputError("study: masses must be finite and > 0 kg")
+    mp = body.mass_properties(mass=1.0)
+    J1 = _inertia_about(mp, 0.0)
+    margins, _ = _mapped(body, medium, V, np.full(masses.size, mp.x_c), masses, J1 * masses)
+    lin = linear_stability(body, medium, mp, V)
+    return MassSweep(name or body.kind, masses, margins, lin.critical_mass, lin.static_margin,
+                     float(V))
+
+
+def margin_vs_centre(body, medium: Medium, V: float, mass: float, x_c,
+                     name: str = "") -> CentreSweep:
+    """Delta and h against the centre of mass x_c [m] at mass [kg]; the radius of gyration
+    about C is the homogeneous body's (J fixed), so only the lever arm of the loads changes."""
+    x_c = np.asarray(x_c, float)
+    mp = body.mass_properties(mass=mass)
+    J = _inertia_about(mp, 0.0)
+    margins, h = _mapped(body, medium, V, x_c, np.full(x_c.size, mass), np.full(x_c.size, J))
+    lin = linear_stability(body, medium, mp, V)
+    return CentreSweep(name or body.kind, x_c, margins, h, mp.x_c, lin.x_cp, mass, float(V))
+
+
+# -- the (m, S) map ----------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class MarginMap:
+    """Delta* of the best finned body over (m [kg], S [m^2]) at fixed length [m]:
+    ``margin[i, j]`` at ``areas[i]``, ``masses[j]``; ``fins[i, j]`` the best fin count (0 and
+    NaN margin where no body of the set exists: ``S <= S_cone`` or above every fin count's
+    largest area); ``cone_margin[j]`` the optimum cone's Delta (its area is ``S_cone``);
+    ``per_fin_count`` N -> the map of that fin count; ``elapsed`` [s] and ``evaluations``."""
+
+    masses: np.ndarray
+    areas: np.ndarray
+    length: float
+    beta: float
+    margin: np.ndarray
+    fins: np.ndarray
+    cone_margin: np.ndarray
+    S_cone: float
+    design_point: tuple | None = None
+    per_fin_count: dict = field(default_factory=dict, repr=False)
+    gamma_max: float = math.radians(85.0)
+    elapsed: float = 0.0
+    evaluations: int = 0
+
+    @property
+    def positive_fraction(self) -> float:
+        """Share of the points where an optimum finned body exists that have Delta* > 0."""
+        ok = np.isfinite(self.margin)
+        return float(np.mean(self.margin[ok] > 0)) if ok.any() else float("nan")
+
+
+_MAP_FUNCTIONS: dict = {}
+
+
+def _hc_function(N: int, beta: float, medium: Medium, V: float):
+    """``(x_f, gamma, L) -> (h, c)`` of the homogeneous N-fin body (Delta = h + c/m) as one
+    expanded SX Function (cached): Delta at m = 1 and m = 2 kg, ``c = 2 (D1 - D2)``,
+    ``h = 2 D2 - D1`` (exact for Delta affine in 1/m)."""
+    key = (N, beta, medium, V)
+    if key not in _MAP_FUNCTIONS:
+        tmpl = FinnedBody(1.0, beta, N, 0.5, math.radians(min(80.0, 60.0 + 0.9 * 180.0 / N)))
+        z = ca.MX.sym("z", 3)
+        p = ca.vertcat(beta, z[2], z[0], z[1], 0.0)
+        d1, d2 = (margin_expression(tmpl, medium.friction, p, medium.params(), m, V)
+                  for m in (1.0, 2.0))
+        fn = ca.Function(f"hc_{N}", [z], [ca.vertcat(2 * d2 - d1, 2 * (d1 - d2))])
+        _MAP_FUNCTIONS[key] = fn.expand()
+    return _MAP_FUNCTIONS[key]
+
+
+def _area_np(N, beta, L, x_f, gamma):
+    """Closed-form base area [m^2] for arrays (CasADi expression evaluated on a DM)."""
+    a = fin_area(L, beta, ca.DM(np.ravel(x_f)), ca.DM(np.ravel(gamma)))
+    return math.pi * (L * math.tan(beta)) ** 2 + N * np.array(a).ravel()
+
+
+def _xf_on_curve(N, beta, L, S, gamma):
+    """x_f [m] with base area S at each gamma [rad] (vectorized bisection, 55 halvings to
+    3e-17 L); NaN where no x_f in the allowed range (overlap .. ridge) gives S."""
+    lo = np.maximum(L * (1 - np.cos(np.maximum(gamma - math.pi / N, 0.0))), FIN_VERTEX_MIN * L)
+    hi = (1 - RIDGE_MARGIN) * L * (1 - np.cos(gamma))
+    ok = (lo < hi) & (_area_np(N, beta, L, lo, gamma) >= S) & (_area_np(N, beta, L, hi, gamma) <= S)
+    a, b = lo.copy(), hi.copy()
+    for _ in range(55):
+        mid = 0.5 * (a + b)
+        big = _area_np(N, beta, L, mid, gamma) > S
+        a, b = np.where(big, mid, a), np.where(big, b, mid)
+    return np.where(ok, 0.5 * (a + b), np.nan)
+
+
+def _map_one(N, beta, medium, V, L, areas, masses, gamma_max, K):
+    """Delta* [nS, nM] of N fins (NaN where infeasible) and the number of evaluations."""
+    fn = _hc_function(N, beta, medium, V)
+    nS = len(areas)
+    # the gamma range of each S: from the curve's low end (the least gamma that reaches S,
+    # at the least x_f allowed there: the ribbed end x_f = FIN_VERTEX_MIN L or the overlap
+    # limit; bisection, the area grows with gamma there) to gamma_max; the points cluster
+    # (u^2) towards the low end, where Delta can have a cusp (design.nlp.FIN_VERTEX_MIN)
+    def x_low(g):
+        return np.maximum(L * (1 - np.cos(np.maximum(g - math.pi / N, 0.0))), FIN_VERTEX_MIN * L)
+
+    S_arr = np.asarray(areas, float)
+    g_a = np.full(nS, math.radians(0.5))
+    g_b = np.full(nS, gamma_max)
+    reach = _area_np(N, beta, L, x_low(g_b), g_b) >= S_arr
+    for _ in range(50):
+        mid = 0.5 * (g_a + g_b)
+        big = _area_np(N, beta, L, x_low(mid), mid) >= S_arr
+        g_a, g_b = np.where(big, g_a, mid), np.where(big, mid, g_b)
+    u = np.linspace(0.0, 1.0, K) ** 2
+    G = np.where(reach[:, None], g_b[:, None] + (gamma_max - g_b[:, None]) * u[None, :], np.nan)
+    X = np.full_like(G, np.nan)
+    fin = np.isfinite(G)
+    Srep = np.broadcast_to(np.asarray(areas)[:, None], G.shape)
+    X[fin] = _xf_on_curve(N, beta, L, Srep[fin], G[fin])
+    ok = np.isfinite(X)
+
+    def hc(x, g):
+        n = x.size
+        out = np.array(fn.map(n)(np.vstack([x, g, np.full(n, L)])))
+        return out[0], out[1]
+
+    H = np.full(G.shape, np.nan)
+    C = np.full(G.shape, np.nan)
+    H[ok], C[ok] = hc(X[ok], G[ok])
+    evals = int(ok.sum())
+    m = np.asarray(masses, float)
+    D = H[:, :, None] + C[:, :, None] / m[None, None, :]  # [nS, K, nM]
+    D = np.where(ok[:, :, None], D, -np.inf)
+    k = np.argmax(D, axis=1)  # [nS, nM]
+    best = np.take_along_axis(D, k[:, None, :], axis=1)[:, 0, :]
+    # polish interior maxima: the vertex of the parabola through the three grid values
+    i_s, j_m = np.nonzero((k > 0) & (k < K - 1) & np.isfinite(best))
+    if i_s.size:
+        kk = k[i_s, j_m]
+        d0, d1, d2 = (D[i_s, kk + o, j_m] for o in (-1, 0, 1))
+        ok3 = np.isfinite(d0) & np.isfinite(d2)
+        den = np.where(ok3, d0 - 2 * d1 + d2, 0.0)
+        with np.errstate(invalid="ignore"):
+            t = np.where(den < 0, 0.5 * (d0 - d2) / np.where(den < 0, den, -1.0), 0.0)
+        g_lo, g_hi = G[i_s, kk - 1], G[i_s, kk + 1]
+        gv = G[i_s, kk] + t * 0.5 * (g_hi - g_lo)
+        xv = _xf_on_curve(N, beta, L, areas[i_s], gv)
+        good = np.isfinite(xv) & (t != 0)
+        if good.any():
+            h2, c2 = hc(xv[good], gv[good])
+            dv = h2 + c2 / m[j_m[good]]
+            ii, jj = i_s[good], j_m[good]
+            best[ii, jj] = np.maximum(best[ii, jj], dv)
+            evals += int(good.sum())
+    best = np.where(np.isfinite(best), best, np.nan)
+    return best, evals
+
+
+def margin_map(beta: float, medium: Medium, V: float, length: float, masses, areas,
+               fins=(3, 4, 6), gamma_max: float = math.radians(85.0), points: int = 24,
+               design_point: tuple | None = None, progress=None) -> MarginMap:
+    """Delta* of the best finned optimum body (objective ``margin``, fin counts ``fins``, the
+    NLP's constraints with ``gamma <= gamma_max`` [rad]) on the grid ``masses`` [kg] x
+    ``areas`` [m^2] at ``length`` [m] and speed ``V`` [m/s]; ``points`` gamma values per
+    feasible curve (module docstring). ``design_point`` (m, S) is marked on the figure."""
+    masses = np.asarray(masses, float)
+    areas = np.asarray(areas, float)
+    for nm, v in (("masses", masses), ("areas", areas)):
+        if not (v.size and np.all(np.isfinite(v)) and np.all(v > 0)):
+            raise InputError(f"study: {nm} must be finite and > 0")
+    t0 = time.perf_counter()
+    per, evals = {}, 0
+    for N in fins:
+        if progress:
+            progress(f"  map: {N} fins ({areas.size} x {masses.size} points)")
+        per[N], e = _map_one(N, beta, medium, V, length, areas, masses, gamma_max, points)
+        evals += e
+    stack = np.stack([np.where(np.isfinite(per[N]), per[N], -np.inf) for N in fins])
+    kbest = np.argmax(stack, axis=0)
+    best = np.max(stack, axis=0)
+    fins_arr = np.where(np.isfinite(best), np.asarray(fins)[kbest], 0)
+    cone = Cone(length, beta)
+    cone_m = margin_vs_mass(cone, medium, V, masses).margins
+    return MarginMap(masses=masses, areas=areas, length=float(length), beta=float(beta),
+                     margin=np.where(np.isfinite(best), best, np.nan), fins=fins_arr,
+                     cone_margin=cone_m, S_cone=math.pi * (length * math.tan(beta)) ** 2,
+                     design_point=design_point, per_fin_count=per, gamma_max=gamma_max,
+                     elapsed=time.perf_counter() - t0, evaluations=evals)
+
+
+# -- the Cauchy problem from one perturbation ---------------------------------------------------
+
+def perturbed_motion(bodies: dict, medium: Medium, V: float, mass: float, simulation,
+                     depths: dict | None = None, progress=None) -> dict:
+    """Simulated motion (:func:`design.simulation.simulate`) of each homogeneous body of mass
+    [kg] from the same initial state (``simulation``: a :class:`design.case.SimulationSpec`:
+    alpha0, omega0, dof, roll, v_stop, v_min); ``depths`` name -> rectilinear depth [m] for the
+    verdict's depth test. Returns name -> Trajectory."""
+    out = {}
+    for name, b in bodies.items():
+        sim = simulation
+        out[name] = simulate(b, medium, b.mass_properties(mass=mass), V, sim.alpha0,
+                             sim.omega0, dof=sim.dof, chi=sim.roll if sim.dof == 6 else 0.0,
+                             v_stop=sim.v_stop, v_min=sim.v_min,
+                             depth_H=(depths or {}).get(name))
+        if progress:
+            progress(f"  {name}: {out[name].verdict}, depth {out[name].final_depth:.4g} m")
+    return out
+

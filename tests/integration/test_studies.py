@@ -1,0 +1,81 @@
+"""The studies (design.studies) against second routes: the mapped sweeps against one
+linear analysis per point, the critical mass against the sweep's zero, the (m, S) map
+against the IPOPT NLP (multi-start) at sample points.
+
+Tolerances: the mapped sweeps and the per-point analyses evaluate the same expressions, so
+they agree to round-off (1e-9 allows for the different evaluation order of the mapped code);
+the sweep's zero is located by linear interpolation in log m between grid points
+2.5 % apart, whose error (curvature x spacing^2) is below 1e-3 relative; the map and the NLP
+use the same quadrature and the maxima sit on the curve's ends (grid points, exact) or are
+polished by a parabola step (error ~ Delta'' dgamma^3, below 1e-6 at 24 points), with IPOPT
+at tol 1e-10.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from design.case import load_design_case
+from design.nlp import DesignError, solve_fins
+from design.stability import linear_stability
+from design.studies import margin_map, margin_vs_centre, margin_vs_mass
+from models.bodies import Cone, FinnedBody
+from models.bodies.base import MassProperties
+
+CASE = load_design_case(None)
+SP = CASE.spec
+MED, V, BETA = CASE.medium, CASE.velocity, CASE.beta
+CONE = Cone(SP.length, BETA)
+FINNED = FinnedBody(SP.length, BETA, 4, 0.6766, math.radians(85.0))
+
+
+def test_mass_sweep_against_per_point_analysis_and_critical_mass():
+    masses = np.geomspace(1.0, 30.0, 137)
+    sw = margin_vs_mass(CONE, MED, V, masses)
+    for k in (0, 60, 136):
+        lin = linear_stability(CONE, MED, CONE.mass_properties(mass=masses[k]), V)
+        assert sw.margins[k] == pytest.approx(lin.margin, abs=1e-9)
+    j = int(np.nonzero(np.diff(np.sign(sw.margins)))[0][0])  # Delta falls through 0 once
+    lm = np.log(masses[j:j + 2])
+    root = math.exp(np.interp(0.0, sw.margins[j:j + 2][::-1], lm[::-1]))
+    assert sw.critical_mass == pytest.approx(root, rel=1e-3)
+    assert np.all(np.diff(sw.margins) < 0)  # seed claim 2: heavier is less stable
+
+
+def test_centre_sweep_against_per_point_analysis():
+    xcs = np.linspace(0.3, 0.95, 27)
+    mp0 = FINNED.mass_properties(mass=SP.mass)
+    sw = margin_vs_centre(FINNED, MED, V, SP.mass, xcs)
+    for k in (0, 13, 26):
+        mp = MassProperties(mass=mp0.mass, density=mp0.density, volume=mp0.volume,
+                            x_c=float(xcs[k]), inertia=mp0.inertia, homogeneous=False)
+        lin = linear_stability(FINNED, MED, mp, V)
+        assert sw.margins[k] == pytest.approx(lin.margin, abs=1e-9)
+        assert sw.static_margins[k] == pytest.approx(lin.static_margin, abs=1e-9)
+    # h = (x_cp - x_c)/L is linear in x_c: its zero is the centre of pressure
+    assert np.interp(0.0, sw.static_margins[::-1], xcs[::-1]) == pytest.approx(sw.x_cp, abs=1e-9)
+    assert np.all(np.diff(sw.margins) < 0)  # seed claim 2: a forward C is better
+
+
+@pytest.mark.parametrize("gamma_max_deg", [85.0, 45.0])
+def test_map_against_the_nlp(gamma_max_deg):
+    S_cone = math.pi * (SP.length * math.tan(BETA)) ** 2
+    areas = np.array([0.9, 1.1, 1.6]) * S_cone
+    masses = np.array([2.25, 9.0, 30.0])
+    gmax = math.radians(gamma_max_deg)
+    mm = margin_map(BETA, MED, V, SP.length, masses, areas, fins=(4,), gamma_max=gmax)
+    assert np.all(np.isnan(mm.margin[0]))  # below the cone's area: no optimum body
+    for i in (1, 2):
+        for j in range(3):
+            spec = replace(SP, mass=float(masses[j]), base_area=float(areas[i]),
+                           gamma_max=gmax, fins=(4,))
+            try:
+                r = solve_fins(4, BETA, MED, V, spec)
+            except DesignError:
+                assert np.isnan(mm.margin[i, j])  # the map agrees it is infeasible
+                continue
+            assert mm.margin[i, j] == pytest.approx(r.objective_value, abs=1e-6), (i, j)
