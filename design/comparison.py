@@ -17,7 +17,8 @@
 * **Ribbed body** (the fin-less optimum body): ``x_f = 0``, the ridges start at the vertex,
   ``gamma`` set by the base area (one root, the area grows with gamma; bisection on the closed
   form); it exists for ``S <= S_pyramid = N (L tan beta)^2 tan(pi/N)``, and at equality it is
-  the regular N-sided pyramid. Reported for each fin count where it exists.
+  the regular N-sided pyramid. Reported for each fin count where it exists; it is a body of
+  its own, so its gamma is not held to the fins' ``gamma_max``.
 """
 
 from __future__ import annotations

@@ -183,8 +183,8 @@ def _build(N: int, beta: float, medium: Medium, V: float, spec: DesignSpec):
     add((S_b - S) / S, 0.0, 0.0, "base_area")
     add(x_f / (1 - ca.cos(gamma)) / L, -ca.inf, 1 - RIDGE_MARGIN, "ridge_before_base")
     # no overlap, gamma - arccos(1 - x_f/L) <= pi/N, written as 1 - cos(max(gamma - pi/N, 0))
-    # <= x_f/L: the same set, and smooth at the ribbed end x_f = 0 (arccos has an infinite
-    # slope there: IPOPT got NaN derivatives when started at x_f = 0)
+    # <= x_f/L: the same set, C1 (the second derivative jumps at gamma = pi/N) and finite at
+    # the ribbed end x_f = 0 (arccos has an infinite slope there: IPOPT got NaN derivatives)
     add(1 - ca.cos(ca.fmax(gamma - math.pi / N, 0.0)) - x_f / L, -ca.inf, 0.0,
         "fins_do_not_overlap")
     if spec.span_max is not None:
@@ -251,7 +251,7 @@ def _starts(N, beta, spec, n_starts: int = 3) -> list:
     bisection on the closed form (the area falls as x_f grows)."""
     L, S = spec.length, spec.base_area
     feasible = []
-    for gdeg in np.linspace(math.degrees(spec.gamma_max), 0.5, 240):
+    for gdeg in np.linspace(math.degrees(spec.gamma_max), 1.0, 240):  # 1 deg: gamma's bound
         g = math.radians(gdeg)
 
         def area(xf, g=g):

@@ -39,7 +39,7 @@ from models.medium import InputError, Medium
 
 from .nlp import FIN_VERTEX_MIN, RIDGE_MARGIN, margin_expression
 from .simulation import simulate
-from .stability import _inertia_about, _system, linear_stability
+from .stability import _inertia_about, _system, analysis_planes, worst_plane
 
 __all__ = ["MassSweep", "CentreSweep", "MarginMap", "margin_vs_mass", "margin_vs_centre",
            "margin_map", "perturbed_motion"]
@@ -76,18 +76,34 @@ class CentreSweep:
     V: float
 
 
-def _mapped(body, medium, V, xc, mass, J):
-    """Delta and h of ``body`` for columns of (x_c [m], m [kg], J [kg m^2]): one mapped call."""
+def _mapped(body, medium, V, xc, mass, J1):
+    """Delta and h of ``body`` for columns of (x_c [m], m [kg], J1 = J/m [m^2], the inertia
+    per kg about the plane normal, a function of the plane): one mapped call per plane of
+    :func:`design.stability.analysis_planes`, the worse plane (least Delta) at each column."""
     n = len(xc)
     f = _system(body, medium.friction, DEFAULT_RESOLUTION, False).map(n)
-    A, coef = f(V, 0.0, body.params(), np.asarray(xc)[None, :], medium.params(),
-                np.asarray(mass)[None, :], np.asarray(J)[None, :])
-    A = np.array(A).reshape(2, n, 2)
-    coef = np.array(coef)
-    det = A[0, :, 0] * A[1, :, 1] - A[0, :, 1] * A[1, :, 0]
     L = float(body.length)
-    Ya, Ma = coef[1], coef[3]
-    return J * det / (L**3 * np.abs(Ya)), Ma / (L * Ya)
+    out = None
+    for chi, j1 in J1.items():
+        J = j1 * np.asarray(mass, float)
+        A, coef = f(V, chi, body.params(), np.asarray(xc)[None, :], medium.params(),
+                    np.asarray(mass)[None, :], J[None, :])
+        A = np.array(A).reshape(2, n, 2)
+        coef = np.array(coef)
+        det = A[0, :, 0] * A[1, :, 1] - A[0, :, 1] * A[1, :, 0]
+        Ya, Ma = coef[1], coef[3]
+        d, h = J * det / (L**3 * np.abs(Ya)), Ma / (L * Ya)
+        if out is None:
+            out = (d, h)
+        else:
+            worse = d < out[0]
+            out = (np.where(worse, d, out[0]), np.where(worse, h, out[1]))
+    return out
+
+
+def _inertia_per_kg(body, mp) -> dict:
+    """Plane roll chi [rad] -> J/m [m^2] about the plane's normal, for each analysed plane."""
+    return {chi: _inertia_about(mp, chi) / mp.mass for chi in analysis_planes(body)}
 
 
 def margin_vs_mass(body, medium: Medium, V: float, masses, name: str = "") -> MassSweep:
@@ -98,9 +114,9 @@ def margin_vs_mass(body, medium: Medium, V: float, masses, name: str = "") -> Ma
     if not (masses.size and np.all(np.isfinite(masses)) and np.all(masses > 0)):
         raise InputError("study: masses must be finite and > 0 kg")
     mp = body.mass_properties(mass=1.0)
-    J1 = _inertia_about(mp, 0.0)
-    margins, _ = _mapped(body, medium, V, np.full(masses.size, mp.x_c), masses, J1 * masses)
-    lin = linear_stability(body, medium, mp, V)
+    margins, _ = _mapped(body, medium, V, np.full(masses.size, mp.x_c), masses,
+                         _inertia_per_kg(body, mp))
+    lin = worst_plane(body, medium, mp, V)
     return MassSweep(name or body.kind, masses, margins, lin.critical_mass, lin.static_margin,
                      float(V))
 
@@ -111,9 +127,8 @@ def margin_vs_centre(body, medium: Medium, V: float, mass: float, x_c,
     about C is the homogeneous body's (J fixed), so only the lever arm of the loads changes."""
     x_c = np.asarray(x_c, float)
     mp = body.mass_properties(mass=mass)
-    J = _inertia_about(mp, 0.0)
-    margins, h = _mapped(body, medium, V, x_c, np.full(x_c.size, mass), np.full(x_c.size, J))
-    lin = linear_stability(body, medium, mp, V)
+    margins, h = _mapped(body, medium, V, x_c, np.full(x_c.size, mass), _inertia_per_kg(body, mp))
+    lin = worst_plane(body, medium, mp, V)
     return CentreSweep(name or body.kind, x_c, margins, h, mp.x_c, lin.x_cp, mass, float(V))
 
 
@@ -152,17 +167,22 @@ _MAP_FUNCTIONS: dict = {}
 
 
 def _hc_function(N: int, beta: float, medium: Medium, V: float):
-    """``(x_f, gamma, L) -> (h, c)`` of the homogeneous N-fin body (Delta = h + c/m) as one
-    expanded SX Function (cached): Delta at m = 1 and m = 2 kg, ``c = 2 (D1 - D2)``,
-    ``h = 2 D2 - D1`` (exact for Delta affine in 1/m)."""
+    """``(x_f, gamma, L) -> (h, c)`` per analysed plane (rows ``[h_0, c_0, h_1, c_1, ...]``:
+    one plane for N >= 3, the fin plane and its normal for N = 2, as in the NLP) of the
+    homogeneous N-fin body (Delta = h + c/m) as one expanded SX Function (cached): Delta at
+    m = 1 and m = 2 kg, ``c = 2 (D1 - D2)``, ``h = 2 D2 - D1`` (exact for Delta affine in
+    1/m)."""
     key = (N, beta, medium, V)
     if key not in _MAP_FUNCTIONS:
         tmpl = FinnedBody(1.0, beta, N, 0.5, math.radians(min(80.0, 60.0 + 0.9 * 180.0 / N)))
         z = ca.MX.sym("z", 3)
         p = ca.vertcat(beta, z[2], z[0], z[1], 0.0)
-        d1, d2 = (margin_expression(tmpl, medium.friction, p, medium.params(), m, V)
-                  for m in (1.0, 2.0))
-        fn = ca.Function(f"hc_{N}", [z], [ca.vertcat(2 * d2 - d1, 2 * (d1 - d2))])
+        rows = []
+        for chi in ((0.0, math.pi / 2) if N == 2 else (0.0,)):
+            d1, d2 = (margin_expression(tmpl, medium.friction, p, medium.params(), m, V, chi)
+                      for m in (1.0, 2.0))
+            rows += [2 * d2 - d1, 2 * (d1 - d2)]
+        fn = ca.Function(f"hc_{N}", [z], [ca.vertcat(*rows)])
         _MAP_FUNCTIONS[key] = fn.expand()
     return _MAP_FUNCTIONS[key]
 
@@ -214,18 +234,20 @@ def _map_one(N, beta, medium, V, L, areas, masses, gamma_max, K):
     X[fin] = _xf_on_curve(N, beta, L, Srep[fin], G[fin])
     ok = np.isfinite(X)
 
-    def hc(x, g):
+    m = np.asarray(masses, float)
+
+    def delta(x, g, mm, pointwise=False):
+        """Delta at curve points (x, g) [n] of the worse plane: [n, nM] for the masses mm
+        [nM], or [n] with one mass per point (``pointwise``)."""
         n = x.size
         out = np.array(fn.map(n)(np.vstack([x, g, np.full(n, L)])))
-        return out[0], out[1]
+        h, c = out[0::2], out[1::2]  # [planes, n]
+        return np.min(h + c / mm[None, :], axis=0) if pointwise else \
+            np.min(h[:, :, None] + c[:, :, None] / mm[None, None, :], axis=0)
 
-    H = np.full(G.shape, np.nan)
-    C = np.full(G.shape, np.nan)
-    H[ok], C[ok] = hc(X[ok], G[ok])
+    D = np.full(G.shape + (m.size,), -np.inf)  # [nS, K, nM]
+    D[ok] = delta(X[ok], G[ok], m)
     evals = int(ok.sum())
-    m = np.asarray(masses, float)
-    D = H[:, :, None] + C[:, :, None] / m[None, None, :]  # [nS, K, nM]
-    D = np.where(ok[:, :, None], D, -np.inf)
     k = np.argmax(D, axis=1)  # [nS, nM]
     best = np.take_along_axis(D, k[:, None, :], axis=1)[:, 0, :]
     # polish interior maxima: the vertex of the parabola through the three grid values
@@ -237,14 +259,14 @@ def _map_one(N, beta, medium, V, L, areas, masses, gamma_max, K):
         den = np.where(ok3, d0 - 2 * d1 + d2, 0.0)
         with np.errstate(invalid="ignore"):
             t = np.where(den < 0, 0.5 * (d0 - d2) / np.where(den < 0, den, -1.0), 0.0)
-        g_lo, g_hi = G[i_s, kk - 1], G[i_s, kk + 1]
-        gv = G[i_s, kk] + t * 0.5 * (g_hi - g_lo)
+        # the grid is gamma_k = g_b + (gamma_max - g_b) (k/(K-1))^2: the vertex at index kk + t
+        g_b = G[i_s, 0]
+        gv = g_b + (gamma_max - g_b) * ((kk + t) / (K - 1)) ** 2
         xv = _xf_on_curve(N, beta, L, areas[i_s], gv)
         good = np.isfinite(xv) & (t != 0)
         if good.any():
-            h2, c2 = hc(xv[good], gv[good])
-            dv = h2 + c2 / m[j_m[good]]
             ii, jj = i_s[good], j_m[good]
+            dv = delta(xv[good], gv[good], m[jj], pointwise=True)
             best[ii, jj] = np.maximum(best[ii, jj], dv)
             evals += int(good.sum())
     best = np.where(np.isfinite(best), best, np.nan)
@@ -254,8 +276,10 @@ def _map_one(N, beta, medium, V, L, areas, masses, gamma_max, K):
 def margin_map(beta: float, medium: Medium, V: float, length: float, masses, areas,
                fins=(3, 4, 6), gamma_max: float = math.radians(85.0), points: int = 24,
                design_point: tuple | None = None, progress=None) -> MarginMap:
-    """Delta* of the best finned optimum body (objective ``margin``, fin counts ``fins``, the
-    NLP's constraints with ``gamma <= gamma_max`` [rad]) on the grid ``masses`` [kg] x
+    """Delta* of the best finned optimum body (objective ``margin`` whatever the design's
+    objective; fin counts ``fins``; the constraints base area, ridge, no overlap, ``x_f >=
+    FIN_VERTEX_MIN L`` and ``gamma <= gamma_max`` [rad], not the optional span and density
+    bounds) on the grid ``masses`` [kg] x
     ``areas`` [m^2] at ``length`` [m] and speed ``V`` [m/s]; ``points`` gamma values per
     feasible curve (module docstring). ``design_point`` (m, S) is marked on the figure."""
     masses = np.asarray(masses, float)

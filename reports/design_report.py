@@ -217,8 +217,9 @@ def _studies_page(pdf, res):
     fig = studies_figure(st["mass"], st["centre"], st["map"], res.case.spec.mass)
     mm = st["map"]
     fig.suptitle(f"{PAGES[7]} (homogeneous bodies, {res.case.velocity:g} m/s). Map: "
-                 f"{mm.margin.size} points, Delta* > 0 at {100 * mm.positive_fraction:.0f} % "
-                 f"of those where an optimum body exists", fontsize=9.5, x=0.02, ha="left")
+                 f"{int(np.isfinite(mm.margin).sum())} points with an optimum finned body, Delta* "
+                 f"> 0 at {100 * mm.positive_fraction:.0f} % of them (objective margin, no span "
+                 f"or density bounds)", fontsize=9.5, x=0.02, ha="left")
     pdf.savefig(fig)
     plt.close(fig)
 

@@ -31,7 +31,7 @@ def draw_mass_sweeps(ax, sweeps, design_mass=None):
 
 
 def draw_centre_sweeps(ax, sweeps):
-    """Delta against x_c/L for each :class:`design.studies.CentreSweep`; the homogeneous
+    """Delta against x_c [m] for each :class:`design.studies.CentreSweep`; the homogeneous
     body's x_c (marker) and the centre of pressure (h = 0, dashed)."""
     for k, sw in enumerate(sweeps):
         ax.plot(sw.x_c, sw.margins, color=f"C{k}", lw=1.4, label=f"{sw.name}")
@@ -46,7 +46,7 @@ def draw_centre_sweeps(ax, sweeps):
 
 
 def draw_margin_map(ax, mm):
-    """Delta* of the designed finned body over (m, S) (:class:`design.studies.MarginMap`):
+    """Delta* of the best finned body at each (m, S) (:class:`design.studies.MarginMap`):
     filled contours, the Delta* = 0 line, the region with no optimum body (S <= S_cone)
     hatched, and the design point."""
     M, S = np.meshgrid(mm.masses, mm.areas)
@@ -65,8 +65,8 @@ def draw_margin_map(ax, mm):
     ax.set_xscale("log")
     ax.set_xlabel("mass m [kg]")
     ax.set_ylabel("base area S [cm^2]")
-    ax.set_title(f"Delta* of the designed finned body (best of fins {sorted(mm.per_fin_count)}"
-                 f"), L = {mm.length:g} m; black line: Delta* = 0", fontsize=9)
+    ax.set_title(f"Delta* of the best finned body at each (m, S) (fins {sorted(mm.per_fin_count)}"
+                 f"), L = {mm.length:g} m; black line: Delta* = 0; star: the design", fontsize=9)
     plt.colorbar(cs, ax=ax, label="Delta*")
 
 

@@ -64,7 +64,8 @@ def main():
 
     print(f"\n(b) the (m, S) map, {MAP_POINTS} x {MAP_POINTS}, fins {sp.fins}")
     S_cone = math.pi * (sp.length * math.tan(beta)) ** 2
-    areas = np.linspace(0.8 * S_cone, 2 * sp.base_area, MAP_POINTS)
+    s_top = max(nlp.area_range(N, beta, sp)[1] for N in sp.fins)
+    areas = np.linspace(0.8 * S_cone, min(2 * sp.base_area, s_top), MAP_POINTS)  # as the job
     masses = np.geomspace(sp.mass / 4, 4 * sp.mass, MAP_POINTS)
     t0 = time.perf_counter()
     mm = margin_map(beta, med, V, sp.length, masses, areas, fins=sp.fins, gamma_max=sp.gamma_max)
@@ -72,7 +73,8 @@ def main():
     t0 = time.perf_counter()
     margin_map(beta, med, V, sp.length, masses, areas, fins=sp.fins, gamma_max=sp.gamma_max)
     t_warm = time.perf_counter() - t0
-    # the plain route: one linear analysis (default rule, VM) per curve point, in a loop
+    # the plain route: one linear analysis per curve point (same rule, VM; it gives h and c,
+    # so Delta at every mass), in a Python loop
     N = sp.fins[-1]
     gs = np.linspace(math.radians(60), sp.gamma_max, 20)
     xf = _xf_on_curve(N, beta, sp.length, np.full(gs.size, sp.base_area), gs)
@@ -81,7 +83,7 @@ def main():
     for x, g in pts:
         b = FinnedBody(sp.length, beta, N, x, g)
         mp = b.mass_properties(mass=1.0)
-        linear_stability(b, med, mp, V)
+        linear_stability(b, med, mp, V, res=nlp.NLP_RESOLUTION)
     t_pt = (time.perf_counter() - t0) / len(pts)
     t_loop = t_pt * mm.evaluations
     print(f"first call (with builds) {t_first:.1f} s, warm {t_warm:.1f} s; "

@@ -63,6 +63,8 @@ def test_centre_sweep_against_per_point_analysis():
 
 @pytest.mark.parametrize("gamma_max_deg", [85.0, 45.0])
 def test_map_against_the_nlp(gamma_max_deg):
+    """At gamma_max = 45 deg, m = 2.25 kg, S = 1.1 S_cone the optimum is at the ribbed end
+    (x_f -> 0), not at gamma_max: a second local maximum the multi-start NLP must find."""
     S_cone = math.pi * (SP.length * math.tan(BETA)) ** 2
     areas = np.array([0.9, 1.1, 1.6]) * S_cone
     masses = np.array([2.25, 9.0, 30.0])
@@ -75,7 +77,19 @@ def test_map_against_the_nlp(gamma_max_deg):
                            gamma_max=gmax, fins=(4,))
             try:
                 r = solve_fins(4, BETA, MED, V, spec)
-            except DesignError:
-                assert np.isnan(mm.margin[i, j])  # the map agrees it is infeasible
+            except DesignError as e:
+                assert "cannot be met" in str(e)  # infeasible, not an IPOPT failure
+                assert np.isnan(mm.margin[i, j])  # and the map agrees
                 continue
             assert mm.margin[i, j] == pytest.approx(r.objective_value, abs=1e-6), (i, j)
+            # every map value is the Delta of a feasible body: at most the NLP's optimum
+            assert mm.margin[i, j] <= r.objective_value + 1e-9
+
+
+def test_map_two_fins_takes_the_worse_plane():
+    S_cone = math.pi * (SP.length * math.tan(BETA)) ** 2
+    areas, masses = np.array([1.3 * S_cone]), np.array([9.0])
+    mm = margin_map(BETA, MED, V, SP.length, masses, areas, fins=(2,))
+    r = solve_fins(2, BETA, MED, V, replace(SP, base_area=float(areas[0]), fins=(2,)))
+    assert mm.margin[0, 0] == pytest.approx(r.objective_value, abs=1e-6)
+    assert mm.margin[0, 0] <= r.objective_value + 1e-9
