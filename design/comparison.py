@@ -33,7 +33,7 @@ from models.bodies import FinnedBody, SkirtCone
 from models.loads import loads_function
 from models.medium import Medium
 
-from .nlp import NLP_RESOLUTION, DesignError, _area, _mass_terms, margin_expression
+from .nlp import IPOPT_OPTIONS, NLP_RESOLUTION, DesignError, _area, _mass_terms, margin_expression
 
 __all__ = ["SkirtDesign", "solve_skirt", "ribbed_body", "pyramid_area", "X_S_MIN", "X_S_MAX"]
 
@@ -78,10 +78,7 @@ def _skirt_solver(objective: str, beta: float, medium: Medium, V: float):
         nlp = {"x": xs, "p": par, "f": drag / drag0, "g": delta - target}
     else:
         nlp = {"x": xs, "p": par, "f": -delta, "g": ca.MX.zeros(0, 1)}
-    opts = {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes",
-            "ipopt.tol": 1e-10, "ipopt.acceptable_tol": 1e-8, "ipopt.max_iter": 200,
-            "expand": True}
-    solver = ca.nlpsol(f"skirt_{objective}", "ipopt", nlp, opts)
+    solver = ca.nlpsol(f"skirt_{objective}", "ipopt", nlp, IPOPT_OPTIONS)
     evals = ca.Function("skirt_eval", [xs, par], [delta, drag])
     _SOLVERS[key] = (solver, evals)
     return _SOLVERS[key]

@@ -188,6 +188,23 @@ def _sensitivities(best: FinDesign) -> dict:
             f"d{q}_dbase_area": s["d_objective_d_base_area"]}
 
 
+def _studies_json(st: dict) -> dict | None:
+    """A summary of the studies (the grids are in the report): critical masses [kg], the
+    centres of pressure [m], and the map's extent, feasible points and share with Delta* > 0."""
+    if not st:
+        return None
+    mm = st["map"]
+    return {"critical_mass": {sw.name: sw.critical_mass for sw in st["mass"]},
+            "x_cp": {sw.name: sw.x_cp for sw in st["centre"]},
+            "map": {"masses": [float(mm.masses[0]), float(mm.masses[-1])],
+                    "base_areas": [float(mm.areas[0]), float(mm.areas[-1])],
+                    "points": int(mm.margin.size),
+                    "feasible_points": int(np.isfinite(mm.margin).sum()),
+                    "positive_fraction": mm.positive_fraction,
+                    "least_margin": float(np.nanmin(mm.margin)),
+                    "seconds": mm.elapsed}}
+
+
 def result_json(res: DesignResult, report: str | None) -> dict:
     """The JSON object of ``limstab design --json`` (SI units)."""
     best = res.rows["finned"]
@@ -215,5 +232,6 @@ def result_json(res: DesignResult, report: str | None) -> dict:
             "simulations": {k: {kk: v[kk] for kk in ("verdict", "depth", "max_alpha_deg",
                                                      "final_speed")} for k, v in sims.items()},
             "sensitivities": _sensitivities(res.best),
+            "studies": _studies_json(res.studies),
             "notes": list(res.notes),
             "report": report}

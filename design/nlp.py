@@ -62,6 +62,13 @@ finer rule (4, 12, 12, 2) at three designs: this rule gives Delta to 1e-7..2e-6 
 fewer axial or azimuthal points lose accuracy fast (n_axial = 4: 6e-3; n_azimuth = 5: 1e-4),
 more meridian panels gain nothing. The reported numbers are recomputed at the default rule."""
 WORST_SPEEDS = 6
+IPOPT_OPTIONS = {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes",
+                 "ipopt.tol": 1e-10, "ipopt.acceptable_tol": 1e-8, "ipopt.max_iter": 200,
+                 "expand": True}
+"""IPOPT through CasADi, quiet. ``expand``: the MX graph becomes one SX graph. Measured (fin
+NLP, N = 4, default case): the Hessian of the Lagrangian costs 27 ms per call instead of
+600 ms, a solve 0.3 s instead of 5.8 s; the price is a longer build (4-7 s, once per process
+and problem structure)."""
 FIN_VERTEX_MIN = 1e-5
 """The least fin vertex x_f in units of L. At the ribbed end x_f = 0 the derivatives of the
 fin geometry (arccos and sqrt of ``1 - ((x - x_f)/x)^2``) are infinite, and Delta can peak
@@ -217,12 +224,7 @@ def _build(N: int, beta: float, medium: Medium, V: float, spec: DesignSpec):
         for k, mk in enumerate(margins(medium, [V])):
             add(mk, spec.margin_target, ca.inf, f"margin_target_{k}")
     nlp = {"x": x, "p": par, "f": f, "g": ca.vertcat(*g)}
-    # expand: the MX graph becomes one SX graph. Measured (N = 4, default case): the Hessian
-    # of the Lagrangian costs 27 ms per call instead of 600 ms, a solve 0.1 s instead of 7 s;
-    # the price is a longer build (6 s, once per process and problem structure)
-    opts = {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes",
-            "ipopt.tol": 1e-10, "ipopt.acceptable_tol": 1e-8, "ipopt.max_iter": 200,
-            "ipopt.bound_relax_factor": 1e-12, "expand": True,
+    opts = {**IPOPT_OPTIONS, "ipopt.bound_relax_factor": 1e-12,
             # a small initial barrier keeps a start near a bound there: Delta along the
             # feasible curve can have its maximum at the ribbed end (see _starts)
             "ipopt.mu_init": 1e-6, "ipopt.bound_push": 1e-9, "ipopt.bound_frac": 1e-9}
@@ -277,13 +279,14 @@ def _starts(N, beta, spec, n_starts: int = 3) -> list:
 
 def area_range(N: int, beta: float, spec: DesignSpec) -> tuple[float, float]:
     """The least and the largest base area [m^2] of an N-fin optimum body of length L under
-    the gamma and overlap limits (scan of the closed-form area; for the error message)."""
+    the gamma, overlap and ``FIN_VERTEX_MIN`` limits (scan of the closed-form area; for the
+    error message)."""
     L = spec.length
     S_oc = math.pi * (L * math.tan(beta)) ** 2
     smax = S_oc
     for gdeg in np.linspace(1.0, math.degrees(spec.gamma_max), 90):
         g = math.radians(gdeg)
-        xmin = L * (1 - math.cos(max(g - math.pi / N, 0.0)))
+        xmin = max(L * (1 - math.cos(max(g - math.pi / N, 0.0))), FIN_VERTEX_MIN * L)
         if xmin < (1 - RIDGE_MARGIN) * L * (1 - math.cos(g)):
             smax = max(smax, _area(N, beta, L, xmin, g))
     return S_oc, smax

@@ -52,6 +52,13 @@ def test_default_design_json(design_run):
     sens = res["sensitivities"]
     assert set(sens) == {"dmargin_dmass", "dmargin_dlength", "dmargin_dbase_area"}
     assert sens["dmargin_dmass"] < 0  # seed claim 2: a lighter body has a larger margin
+    st = res["studies"]
+    # the cone's critical mass: the mass sweep's route and the comparison row's analysis
+    assert st["critical_mass"]["optimum cone"] == pytest.approx(
+        res["comparison"]["cone"]["critical_mass"], rel=1e-9)
+    assert st["critical_mass"]["designed finned body"] is None  # h > 0: no critical mass
+    mp = st["map"]
+    assert 0 < mp["feasible_points"] < mp["points"] and 0.5 < mp["positive_fraction"] <= 1
 
 
 def test_report_pages_and_text(design_run):
@@ -110,3 +117,56 @@ def test_bad_design_input_is_one_line_naming_the_parameter(capsys, tmp_path, cha
     assert rc == 2 and out == "" and len(err.splitlines()) == 1, err
     assert err.startswith("limstab: error: ") and name in err
     assert sorted(os.listdir(tmp_path)) == ["bad.toml"]
+
+
+def _design_json(tmp_path, design_lines):
+    text = open(os.path.join(os.path.dirname(__file__), "..", "..", "design", "cases",
+                             "design_default.toml")).read()
+    text = text.replace('objective = "margin"       # maximize Delta at motion.velocity',
+                        "\n".join(design_lines))
+    text = text.replace("fins = [3, 4, 6]", "fins = [4]")
+    case = tmp_path / "case.toml"
+    case.write_text(text)
+    import io
+    from contextlib import redirect_stdout
+    out = io.StringIO()
+    with redirect_stdout(out):
+        rc = main(["design", str(case), "--json", "--quiet", "--report",
+                   str(tmp_path / "r.pdf")])
+    assert rc == 0
+    return json.loads(out.getvalue())
+
+
+def test_cli_min_span(tmp_path):
+    """The least fins reaching Delta >= 0.03 through the CLI: the target holds (the NLP's
+    quadrature is 2e-6 relative to the reported rule, so 1e-6 absolute), the target is active,
+    and the span is below the margin objective's (fins as thin and short as the target
+    allows)."""
+    res = _design_json(tmp_path, ['objective = "min_span"', "margin_target = 0.03"])
+    assert res["objective"] == "min_span"
+    assert res["best"]["margin"] >= 0.03 - 1e-6
+    assert any(a.startswith("margin_target") for a in res["active_constraints"])
+    assert res["best"]["span"] < 0.0950  # the margin objective's 6-fin span (default case)
+    assert set(res["sensitivities"]) == {"dspan_dmass", "dspan_dlength", "dspan_dbase_area"}
+
+
+def test_cli_margin_worst(tmp_path):
+    """The worst Delta over [200, 600] m/s through the CLI against a second route: the
+    frozen Delta(V) of the reported body on the NLP's 6 speeds by a mapped linear analysis
+    at the default rule (agreement to the NLP quadrature's 2e-6 relative, 1e-6 absolute)."""
+    import numpy as np
+
+    from design.case import load_design_case
+    from design.nlp import WORST_SPEEDS
+    from design.stability import margin_vs_speed
+    from models.bodies import FinnedBody
+
+    res = _design_json(tmp_path, ['objective = "margin_worst"', "speed_min = 200.0",
+                                  "speed_max = 600.0"])
+    b = res["best"]
+    case = load_design_case(None)
+    body = FinnedBody(1.0, case.beta, 4, b["fin_vertex"], math.radians(b["fin_gamma_deg"]))
+    d, _ = margin_vs_speed(body, case.medium, body.mass_properties(mass=9.0),
+                           np.geomspace(200.0, 600.0, WORST_SPEEDS))
+    assert res["objective_value"] == pytest.approx(d.min(), abs=1e-6)
+    assert res["objective_value"] <= b["margin"] + 1e-9  # the worst case is no better
