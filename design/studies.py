@@ -219,7 +219,7 @@ def _map_one(N, beta, medium, V, L, areas, masses, gamma_max, K):
         return np.maximum(L * (1 - np.cos(np.maximum(g - math.pi / N, 0.0))), FIN_VERTEX_MIN * L)
 
     S_arr = np.asarray(areas, float)
-    g_a = np.full(nS, math.radians(0.5))
+    g_a = np.full(nS, math.radians(1.0))  # the NLP's bound on gamma
     g_b = np.full(nS, gamma_max)
     reach = _area_np(N, beta, L, x_low(g_b), g_b) >= S_arr
     for _ in range(50):

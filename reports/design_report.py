@@ -101,6 +101,19 @@ def _summary_lines(res, version):
     for name, t in res.trajectories.items():
         lines.append(f"  {name:22s} {t.verdict:9s} depth {t.final_depth:8.4g} m, "
                      f"max |alpha| {math.degrees(t.max_alpha):.3g} deg")
+    st = res.studies
+    if st:
+        mm = st["map"]
+        crit = "; ".join(f"{sw.name} {_fmt(sw.critical_mass, 4)}" + (" kg" if sw.critical_mass
+                                                                    else " (h >= 0)")
+                         for sw in st["mass"])
+        lines += ["", "STUDIES (the seed's claims, page 5)",
+                  f"  critical mass  {crit}",
+                  f"  (m, S) map     m in [{mm.masses[0]:.3g}, {mm.masses[-1]:.3g}] kg, S in "
+                  f"[{mm.areas[0]:.3g}, {mm.areas[-1]:.3g}] m^2: Delta* > 0 at "
+                  f"{100 * mm.positive_fraction:.0f} %",
+                  f"                 of the points with an optimum finned body; least Delta* "
+                  f"{np.nanmin(mm.margin):+.4f}"]
     lines += ["", "NOTES"]
     for n in res.notes:
         lines += textwrap.wrap(n, 86, initial_indent="  - ", subsequent_indent="    ")
@@ -216,10 +229,16 @@ def _studies_page(pdf, res):
     st = res.studies
     fig = studies_figure(st["mass"], st["centre"], st["map"], res.case.spec.mass)
     mm = st["map"]
-    fig.suptitle(f"{PAGES[7]} (homogeneous bodies, {res.case.velocity:g} m/s). Map: "
-                 f"{int(np.isfinite(mm.margin).sum())} points with an optimum finned body, Delta* "
-                 f"> 0 at {100 * mm.positive_fraction:.0f} % of them (objective margin, no span "
-                 f"or density bounds)", fontsize=9.5, x=0.02, ha="left")
+    n_ok = int(np.isfinite(mm.margin).sum())
+    fig.suptitle(
+        f"{PAGES[7]} (homogeneous bodies, {res.case.velocity:g} m/s)\n"
+        "Top: Delta = h + c/m falls as the mass grows; a body with h < 0 is stable only below "
+        "its critical mass m_cr.\nMiddle: at fixed mass and radius of gyration, moving the "
+        "centre of mass forward raises Delta (the zero lies aft of x_cp: damping).\n"
+        f"Bottom: the best Delta* at each (m, S), L = {mm.length:g} m: {n_ok} points with an "
+        f"optimum finned body, Delta* > 0 at {100 * mm.positive_fraction:.0f} % of them\n"
+        "(objective margin, no span or density bounds; near the cone's area S_cone the fins "
+        "vanish and the body is the cone).", fontsize=8, x=0.02, ha="left")
     pdf.savefig(fig)
     plt.close(fig)
 
