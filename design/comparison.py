@@ -35,11 +35,16 @@ from models.medium import Medium
 
 from .nlp import IPOPT_OPTIONS, NLP_RESOLUTION, DesignError, _area, _mass_terms, margin_expression
 
-__all__ = ["SkirtDesign", "solve_skirt", "ribbed_body", "pyramid_area", "X_S_MIN", "X_S_MAX"]
+__all__ = ["SkirtDesign", "MarginUnreachable", "solve_skirt", "ribbed_body", "pyramid_area", "X_S_MIN", "X_S_MAX"]
 
 X_S_MIN, X_S_MAX = 0.02, 0.98
 """Bounds of the skirt start, in units of L (module docstring)."""
 SKIRT_OBJECTIVES = ("least_drag", "best_margin")
+
+
+class MarginUnreachable(DesignError):
+    """No cone with a skirt of this m, L, S reaches the target Delta (the message names the
+    largest it can reach). A comparison outcome, unlike an IPOPT failure (a DesignError)."""
 
 
 @dataclass(frozen=True)
@@ -85,11 +90,13 @@ def _skirt_solver(objective: str, beta: float, medium: Medium, V: float):
 
 
 def solve_skirt(objective: str, beta: float, medium: Medium, V: float, mass: float,
-                length: float, base_area: float, target: float | None = None) -> SkirtDesign:
+                length: float, base_area: float, target: float | None = None,
+                best: SkirtDesign | None = None) -> SkirtDesign:
     """The cone with a skirt of mass [kg], length [m], base area [m^2] that minimizes the drag
     at ``V`` [m/s] with ``Delta >= target`` (``least_drag``) or maximizes Delta
-    (``best_margin``); raises :class:`DesignError` if ``target`` cannot be reached (naming
-    the largest Delta a skirt can have) or IPOPT fails."""
+    (``best_margin``); ``best``: the ``best_margin`` solution if already solved (the start of
+    ``least_drag``). Raises :class:`MarginUnreachable` if ``target`` cannot be reached
+    (naming the largest Delta a skirt can have), :class:`DesignError` if IPOPT fails."""
     if objective not in SKIRT_OBJECTIVES:
         raise ValueError(f"skirt objective {objective!r}: allowed {SKIRT_OBJECTIVES}")
     solver, evals = _skirt_solver(objective, beta, medium, V)
@@ -98,9 +105,9 @@ def solve_skirt(objective: str, beta: float, medium: Medium, V: float, mass: flo
     if objective == "least_drag":
         if target is None:
             raise ValueError("least_drag needs a target Delta")
-        best = solve_skirt("best_margin", beta, medium, V, mass, length, base_area)
+        best = best or solve_skirt("best_margin", beta, medium, V, mass, length, base_area)
         if best.margin < target:
-            raise DesignError(f"no cone with a skirt of this m, L, S reaches Delta = "
+            raise MarginUnreachable(f"no cone with a skirt of this m, L, S reaches Delta = "
                               f"{target:+.5f}: the largest is {best.margin:+.5f} (x_s = "
                               f"{best.body.skirt_start:.4g} m)")
         x0 = best.body.skirt_start  # feasible; Delta falls towards smaller x_s, and so does drag

@@ -29,7 +29,7 @@ from models.bodies import Cone, FinnedBody, SkirtCone
 from models.medium import InputError
 
 from .analysis import rectilinear_depth
-from .comparison import pyramid_area, ribbed_body, solve_skirt
+from .comparison import MarginUnreachable, pyramid_area, ribbed_body, solve_skirt
 from .nlp import DesignError, FinDesign, area_range, solve_fins
 from .stability import worst_plane
 from .studies import margin_map, margin_vs_centre, margin_vs_mass, perturbed_motion
@@ -117,14 +117,15 @@ def run_design(case, progress=None) -> DesignResult:
     bodies = {"finned": best.body, "cone": Cone(spec.length, case.beta)}
     notes = []
     sp = spec
+    best_skirt = solve_skirt("best_margin", case.beta, medium, V, sp.mass, sp.length,
+                             sp.base_area)
     try:
         sk = solve_skirt("least_drag", case.beta, medium, V, sp.mass, sp.length,
-                         sp.base_area, best.margin)
+                         sp.base_area, best.margin, best=best_skirt)
         bodies["skirt (same Delta)"] = sk.body
-    except DesignError as e:
+    except MarginUnreachable as e:  # a comparison outcome; an IPOPT failure raises
         notes.append(str(e))
-    bodies["skirt (best Delta)"] = solve_skirt("best_margin", case.beta, medium, V, sp.mass,
-                                               sp.length, sp.base_area).body
+    bodies["skirt (best Delta)"] = best_skirt.body
     for N in spec.fins:
         rb = ribbed_body(N, case.beta, sp.length, sp.base_area)
         if rb is not None:
@@ -215,7 +216,8 @@ def result_json(res: DesignResult, report: str | None) -> dict:
         if isinstance(r, FinDesign):
             s = body_summary(r.body, res.case)
             per[str(N)] = {**{k: s[k] for k in keys}, "status": r.status,
-                           "active_constraints": list(r.active), "iterations": r.iterations}
+                           "active_constraints": list(r.active), "iterations": r.iterations,
+                           "start_status": list(r.start_status)}
         else:
             per[str(N)] = {"error": r}
     sk = res.rows.get("skirt (same Delta)")

@@ -107,7 +107,7 @@ class FinDesign:
     """The solution for one fin count: ``body`` (a :class:`FinnedBody`), the objective value,
     IPOPT's ``status`` and iteration count (summed over the ``starts``), the names of the
     ``active`` constraints at the solution, the largest constraint violation ``violation``,
-    and the solve time [s] of all starts."""
+    and the time [s] of finding the starts and solving from all of them."""
 
     fins: int
     body: FinnedBody
@@ -120,6 +120,8 @@ class FinDesign:
     violation: float
     solve_time: float
     starts: int = 1
+    start_status: tuple = ()
+    """IPOPT's status from each start (the best successful one is ``status``)."""
     constraints: dict = field(repr=False, default_factory=dict)
     sensitivities: dict = field(default_factory=dict)
     """d(objective*)/d(mass [kg], length [m], base_area [m^2]) at the optimum: the parametric
@@ -189,6 +191,7 @@ def _build(N: int, beta: float, medium: Medium, V: float, spec: DesignSpec):
 
     add((S_b - S) / S, 0.0, 0.0, "base_area")
     add(x_f / (1 - ca.cos(gamma)) / L, -ca.inf, 1 - RIDGE_MARGIN, "ridge_before_base")
+    add(x_f / L, FIN_VERTEX_MIN, ca.inf, "fin_vertex_min")
     # no overlap, gamma - arccos(1 - x_f/L) <= pi/N, written as 1 - cos(max(gamma - pi/N, 0))
     # <= x_f/L: the same set, C1 (the second derivative jumps at gamma = pi/N) and finite at
     # the ribbed end x_f = 0 (arccos has an infinite slope there: IPOPT got NaN derivatives)
@@ -244,33 +247,39 @@ def _area(N, beta, L, x_f, gamma) -> float:
     return float(math.pi * (L * math.tan(beta)) ** 2 + N * fin_area(L, beta, x_f, gamma))
 
 
+def base_area_np(N, beta, L, x_f, gamma):
+    """Closed-form base area [m^2] for arrays (CasADi expression evaluated on a DM)."""
+    a = fin_area(L, beta, ca.DM(np.ravel(x_f)), ca.DM(np.ravel(gamma)))
+    return math.pi * (L * math.tan(beta)) ** 2 + N * np.array(a).ravel()
+
+
+def fin_vertex_on_curve(N, beta, L, S, gamma):
+    """The feasible curve ``base_area(x_f, gamma) = S``: x_f [m] at each gamma [rad] (arrays;
+    vectorized bisection, 55 halvings to 3e-17 L, the area falls as x_f grows); NaN where no
+    x_f in the allowed range (``FIN_VERTEX_MIN L`` and the overlap limit .. the ridge limit)
+    gives S."""
+    lo = np.maximum(L * (1 - np.cos(np.maximum(gamma - math.pi / N, 0.0))), FIN_VERTEX_MIN * L)
+    hi = (1 - RIDGE_MARGIN) * L * (1 - np.cos(gamma))
+    ok = ((lo < hi) & (base_area_np(N, beta, L, lo, gamma) >= S)
+          & (base_area_np(N, beta, L, hi, gamma) <= S))
+    a, b = lo.copy(), hi.copy()
+    for _ in range(55):
+        mid = 0.5 * (a + b)
+        big = base_area_np(N, beta, L, mid, gamma) > S
+        a, b = np.where(big, mid, a), np.where(big, b, mid)
+    return np.where(ok, 0.5 * (a + b), np.nan)
+
+
 def _starts(N, beta, spec, n_starts: int = 3) -> list:
-    """Feasible starts ``(x_f, gamma)`` spread along the feasible curve ``base_area = S``:
-    its largest gamma, its least (the ribbed or overlap end) and the middle. Delta along the
-    curve can have a local maximum at each end (measured: 4 fins, S = 1.1 S_cone, m = 2.25 kg,
-    gamma_max = 45 deg: +0.11685 at gamma_max, +0.11694 near x_f = 0), so IPOPT, a local
-    method, is started from each and the best solution kept. x_f from the base area by
-    bisection on the closed form (the area falls as x_f grows)."""
-    L, S = spec.length, spec.base_area
-    feasible = []
-    for gdeg in np.linspace(math.degrees(spec.gamma_max), 1.0, 240):  # 1 deg: gamma's bound
-        g = math.radians(gdeg)
-
-        def area(xf, g=g):
-            return _area(N, beta, L, xf, g)
-
-        xmax = min(L * (1 - 1e-6), (1 - RIDGE_MARGIN) * L * (1 - math.cos(g)))
-        xmin = max(L * (1 - math.cos(max(g - math.pi / N, 0.0))), FIN_VERTEX_MIN * L)
-        if xmin >= xmax or not (area(xmax) <= S <= area(xmin)):
-            continue
-        a, b = xmin, xmax
-        for _ in range(60):
-            mid = 0.5 * (a + b)
-            if area(mid) > S:
-                a = mid
-            else:
-                b = mid
-        feasible.append((0.5 * (a + b), g))
+    """Feasible starts ``(x_f, gamma)`` spread along the feasible curve ``base_area = S``
+    (:func:`fin_vertex_on_curve` on 240 gamma values in [1 deg, gamma_max]): its largest
+    gamma, its least (the ribbed or overlap end) and the middle. Delta along the curve can
+    have a local maximum at each end (measured: 4 fins, S = 1.1 S_cone, m = 2.25 kg,
+    gamma_max = 45 deg: +0.11685 at gamma_max, +0.11747 at the ribbed end), so IPOPT, a
+    local method, is started from each and the best solution kept."""
+    gs = np.linspace(spec.gamma_max, math.radians(1.0), 240)
+    xs = fin_vertex_on_curve(N, beta, spec.length, np.full(gs.size, spec.base_area), gs)
+    feasible = [(float(x), float(g)) for x, g in zip(xs, gs) if np.isfinite(x)]
     if not feasible:
         return []
     picks = sorted({0, len(feasible) - 1, (len(feasible) - 1) // 2})[:n_starts]
@@ -311,45 +320,49 @@ def solve_fins(N: int, beta: float, medium: Medium, V: float, spec: DesignSpec) 
             f"{math.degrees(beta):.4g} deg: allowed ({S_oc:.6g}, {S_max:.6g}] m^2 (the least "
             f"is the optimum cone's pi (L tan beta)^2; the largest is set by "
             f"fin_gamma_max_deg = {math.degrees(spec.gamma_max):.4g} and the no-overlap limit)")
+    t0 = time.perf_counter()
     starts = _starts(N, beta, spec)
     if not starts:  # pragma: no cover - area_range said it is reachable
         raise DesignError(f"design: no feasible start found for {N} fins")
     solver, names, lbg, ubg, nx, gfun, dfun = _build(N, beta, medium, V, spec)
     par = [spec.mass, spec.length, spec.base_area]
     L = spec.length
-    lbx = [FIN_VERTEX_MIN * L, math.radians(1.0)]
+    # x_f >= FIN_VERTEX_MIN L is the constraint "fin_vertex_min" (its multiplier enters the
+    # L sensitivity); the bound at half of it only keeps the iterates off x_f = 0
+    lbx = [0.5 * FIN_VERTEX_MIN * L, math.radians(1.0)]
     ubx = [(1 - 1e-6) * L, spec.gamma_max]
     if nx == 3:
         lbx.append(-ca.inf)
         ubx.append(ca.inf)
-    t0 = time.perf_counter()
     runs = []
     for x0 in starts:
         xs = list(x0) + ([0.0] if nx == 3 else [])
         sol = solver(x0=xs, p=par, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
         runs.append((sol, dict(solver.stats())))
     dt = time.perf_counter() - t0
-    good = [r for r in runs
-            if r[1]["return_status"] in ("Solve_Succeeded", "Solved_To_Acceptable_Level")]
-    sol, st = min(good, key=lambda r: float(r[0]["f"])) if good else runs[0]
+    ok_status = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
+    good = [r for r in runs if r[1]["return_status"] in ok_status]
+    infeasible = [r for r in runs if r[1]["return_status"] in
+                  ("Infeasible_Problem_Detected", "Local_Infeasibility")]
+    sol, st = (min(good, key=lambda r: float(r[0]["f"])) if good
+               else (infeasible or runs)[0])
     status = st["return_status"]
     x = np.array(sol["x"]).ravel()
     gv = np.array(gfun(x, par)).ravel()
     viol = max([0.0] + [max(lo - v, v - hi, 0.0) for v, lo, hi in zip(gv, lbg, ubg)]
                + [max(lo - v, v - hi, 0.0) for v, lo, hi in zip(x, lbx, ubx)])
     if not good:
-        if status in ("Infeasible_Problem_Detected", "Local_Infeasibility"):
+        if infeasible:
             worst = max(range(len(gv)), key=lambda i: max(lbg[i] - gv[i], gv[i] - ubg[i]))
             raise DesignError(f"design: the constraint {names[worst]!r} cannot be met with "
-                              f"{N} fins (IPOPT: {status})")
-        raise DesignError(f"design: IPOPT failed for {N} fins: {status}")
+                              f"{N} fins (IPOPT: {status}, from {len(runs)} starts)")
+        raise DesignError(f"design: IPOPT failed for {N} fins from all {len(runs)} starts: "
+                          + ", ".join(r[1]["return_status"] for r in runs))
     tol = 1e-7
     active = [n for n, v, lo, hi in zip(names, gv, lbg, ubg)
               if lo != hi and (abs(v - lo) < tol * max(1, abs(lo)) or abs(v - hi) < tol * max(1, abs(hi)))]
     if abs(x[1] - spec.gamma_max) < tol:
         active.append("fin_gamma_max")
-    if x[0] < (FIN_VERTEX_MIN + tol) * L:
-        active.append("fin_vertex_min")
     body = FinnedBody(L, beta, N, float(x[0]), float(x[1]))
     f = float(sol["f"])
     value = -f if spec.objective != "min_span" else f * L
@@ -368,5 +381,6 @@ def solve_fins(N: int, beta: float, medium: Medium, V: float, spec: DesignSpec) 
     return FinDesign(fins=N, body=body, objective=spec.objective, objective_value=value,
                      margin=margin, status=status,
                      iterations=sum(int(r[1]["iter_count"]) for r in runs), starts=len(runs),
+                     start_status=tuple(r[1]["return_status"] for r in runs),
                      active=tuple(active), violation=float(viol), solve_time=dt,
                      constraints=dict(zip(names, gv.tolist())), sensitivities=sensitivities)

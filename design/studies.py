@@ -33,13 +33,12 @@ import casadi as ca
 import numpy as np
 
 from models.bodies import Cone, FinnedBody
-from models.bodies.finned import fin_area
 from models.loads import DEFAULT_RESOLUTION
 from models.medium import InputError, Medium
 
-from .nlp import FIN_VERTEX_MIN, RIDGE_MARGIN, margin_expression
+from .nlp import FIN_VERTEX_MIN, base_area_np, fin_vertex_on_curve, margin_expression
 from .simulation import simulate
-from .stability import _inertia_about, _system, analysis_planes, worst_plane
+from .stability import _inertia_about, _system, analysis_planes, linear_stability, worst_plane
 
 __all__ = ["MassSweep", "CentreSweep", "MarginMap", "margin_vs_mass", "margin_vs_centre",
            "margin_map", "perturbed_motion"]
@@ -49,8 +48,10 @@ __all__ = ["MassSweep", "CentreSweep", "MarginMap", "margin_vs_mass", "margin_vs
 
 @dataclass(frozen=True)
 class MassSweep:
-    """Delta [-] at the masses [kg] (homogeneous, fixed shape), the critical mass [kg] (None
-    if Delta > 0 at every mass: h >= 0), the static margin h, the body's name, speed [m/s]."""
+    """Delta [-] at the masses [kg] (homogeneous, fixed shape), the critical mass [kg] (the
+    least over the analysed planes of ``c/(-h)`` where ``h < 0 < c``; None where no plane has
+    one: Delta keeps its sign at every mass), the static margin h of the plane with the least
+    Delta at 1 kg, the body's name, speed [m/s]."""
 
     name: str
     masses: np.ndarray
@@ -63,14 +64,15 @@ class MassSweep:
 @dataclass(frozen=True)
 class CentreSweep:
     """Delta [-] and h [-] against x_c [m] at fixed mass [kg] and radius of gyration about C;
-    ``x_c_homogeneous`` [m] marks the homogeneous body, ``x_cp`` [m] the centre of pressure
-    (h = 0 there)."""
+    ``x_c_homogeneous`` [m] and ``margin_homogeneous`` mark the homogeneous body, ``x_cp``
+    [m] the centre of pressure (h = 0 there)."""
 
     name: str
     x_c: np.ndarray
     margins: np.ndarray
     static_margins: np.ndarray
     x_c_homogeneous: float
+    margin_homogeneous: float
     x_cp: float
     mass: float
     V: float
@@ -116,9 +118,11 @@ def margin_vs_mass(body, medium: Medium, V: float, masses, name: str = "") -> Ma
     mp = body.mass_properties(mass=1.0)
     margins, _ = _mapped(body, medium, V, np.full(masses.size, mp.x_c), masses,
                          _inertia_per_kg(body, mp))
-    lin = worst_plane(body, medium, mp, V)
-    return MassSweep(name or body.kind, masses, margins, lin.critical_mass, lin.static_margin,
-                     float(V))
+    lins = [linear_stability(body, medium, mp, V, chi) for chi in analysis_planes(body)]
+    crit = [lin.critical_mass for lin in lins if lin.critical_mass is not None]
+    worst = min(lins, key=lambda lin: lin.margin)
+    return MassSweep(name or body.kind, masses, margins, min(crit) if crit else None,
+                     worst.static_margin, float(V))
 
 
 def margin_vs_centre(body, medium: Medium, V: float, mass: float, x_c,
@@ -129,7 +133,8 @@ def margin_vs_centre(body, medium: Medium, V: float, mass: float, x_c,
     mp = body.mass_properties(mass=mass)
     margins, h = _mapped(body, medium, V, x_c, np.full(x_c.size, mass), _inertia_per_kg(body, mp))
     lin = worst_plane(body, medium, mp, V)
-    return CentreSweep(name or body.kind, x_c, margins, h, mp.x_c, lin.x_cp, mass, float(V))
+    return CentreSweep(name or body.kind, x_c, margins, h, mp.x_c, lin.margin, lin.x_cp, mass,
+                       float(V))
 
 
 # -- the (m, S) map ----------------------------------------------------------------------------
@@ -187,26 +192,6 @@ def _hc_function(N: int, beta: float, medium: Medium, V: float):
     return _MAP_FUNCTIONS[key]
 
 
-def _area_np(N, beta, L, x_f, gamma):
-    """Closed-form base area [m^2] for arrays (CasADi expression evaluated on a DM)."""
-    a = fin_area(L, beta, ca.DM(np.ravel(x_f)), ca.DM(np.ravel(gamma)))
-    return math.pi * (L * math.tan(beta)) ** 2 + N * np.array(a).ravel()
-
-
-def _xf_on_curve(N, beta, L, S, gamma):
-    """x_f [m] with base area S at each gamma [rad] (vectorized bisection, 55 halvings to
-    3e-17 L); NaN where no x_f in the allowed range (overlap .. ridge) gives S."""
-    lo = np.maximum(L * (1 - np.cos(np.maximum(gamma - math.pi / N, 0.0))), FIN_VERTEX_MIN * L)
-    hi = (1 - RIDGE_MARGIN) * L * (1 - np.cos(gamma))
-    ok = (lo < hi) & (_area_np(N, beta, L, lo, gamma) >= S) & (_area_np(N, beta, L, hi, gamma) <= S)
-    a, b = lo.copy(), hi.copy()
-    for _ in range(55):
-        mid = 0.5 * (a + b)
-        big = _area_np(N, beta, L, mid, gamma) > S
-        a, b = np.where(big, mid, a), np.where(big, b, mid)
-    return np.where(ok, 0.5 * (a + b), np.nan)
-
-
 def _map_one(N, beta, medium, V, L, areas, masses, gamma_max, K):
     """Delta* [nS, nM] of N fins (NaN where infeasible) and the number of evaluations."""
     fn = _hc_function(N, beta, medium, V)
@@ -221,17 +206,17 @@ def _map_one(N, beta, medium, V, L, areas, masses, gamma_max, K):
     S_arr = np.asarray(areas, float)
     g_a = np.full(nS, math.radians(1.0))  # the NLP's bound on gamma
     g_b = np.full(nS, gamma_max)
-    reach = _area_np(N, beta, L, x_low(g_b), g_b) >= S_arr
+    reach = base_area_np(N, beta, L, x_low(g_b), g_b) >= S_arr
     for _ in range(50):
         mid = 0.5 * (g_a + g_b)
-        big = _area_np(N, beta, L, x_low(mid), mid) >= S_arr
+        big = base_area_np(N, beta, L, x_low(mid), mid) >= S_arr
         g_a, g_b = np.where(big, g_a, mid), np.where(big, mid, g_b)
     u = np.linspace(0.0, 1.0, K) ** 2
     G = np.where(reach[:, None], g_b[:, None] + (gamma_max - g_b[:, None]) * u[None, :], np.nan)
     X = np.full_like(G, np.nan)
     fin = np.isfinite(G)
     Srep = np.broadcast_to(np.asarray(areas)[:, None], G.shape)
-    X[fin] = _xf_on_curve(N, beta, L, Srep[fin], G[fin])
+    X[fin] = fin_vertex_on_curve(N, beta, L, Srep[fin], G[fin])
     ok = np.isfinite(X)
 
     m = np.asarray(masses, float)
@@ -262,7 +247,7 @@ def _map_one(N, beta, medium, V, L, areas, masses, gamma_max, K):
         # the grid is gamma_k = g_b + (gamma_max - g_b) (k/(K-1))^2: the vertex at index kk + t
         g_b = G[i_s, 0]
         gv = g_b + (gamma_max - g_b) * ((kk + t) / (K - 1)) ** 2
-        xv = _xf_on_curve(N, beta, L, areas[i_s], gv)
+        xv = fin_vertex_on_curve(N, beta, L, areas[i_s], gv)
         good = np.isfinite(xv) & (t != 0)
         if good.any():
             ii, jj = i_s[good], j_m[good]

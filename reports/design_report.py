@@ -104,9 +104,8 @@ def _summary_lines(res, version):
     st = res.studies
     if st:
         mm = st["map"]
-        crit = "; ".join(f"{sw.name} {_fmt(sw.critical_mass, 4)}" + (" kg" if sw.critical_mass
-                                                                    else " (h >= 0)")
-                         for sw in st["mass"])
+        crit = "; ".join(f"{sw.name} {_fmt(sw.critical_mass, 4)}"
+                         + (" kg" if sw.critical_mass else "") for sw in st["mass"])
         lines += ["", "STUDIES (the seed's claims, page 5)",
                   f"  critical mass  {crit}",
                   f"  (m, S) map     m in [{mm.masses[0]:.3g}, {mm.masses[-1]:.3g}] kg, S in "
@@ -172,7 +171,10 @@ def _nlp_lines(res):
     lines = ["Maximize the objective over the fin parameters (x_f, gamma) at fixed m, L, S,",
              "beta; IPOPT with exact first and second derivatives (CasADi). Constraints:",
              "base area = S; the ridge x* = x_f/(1 - cos gamma) starts before the base;",
-             "no overlap, gamma - arccos(1 - x_f/L) <= pi/N; gamma <= gamma_max.", "",
+             "no overlap, gamma - arccos(1 - x_f/L) <= pi/N; gamma <= gamma_max; x_f >= 1e-5 L",
+             "(the ribbed end, where the geometry's derivatives are infinite). IPOPT is local",
+             "and Delta can peak at either end of the feasible curve, so it is started from",
+             "both ends and the middle of the curve; the best solution is kept.", "",
              f"{'N':>3s} {'status':24s} {'x_f m':>9s} {'gamma deg':>10s} {'span m':>9s} "
              f"{'Delta':>9s} {'iter':>5s} {'time s':>7s}  active"]
     for N, r in res.per_fin_count.items():
@@ -184,10 +186,21 @@ def _nlp_lines(res):
                      f"{r.margin:+9.5f} {r.iterations:5d} {r.solve_time:7.2f}  "
                      f"{', '.join(r.active) or '-'}")
     lines += ["", f"best: N = {res.best.fins} (objective {res.best.objective} = "
-              f"{res.best.objective_value:.6g})",
-              "Active constraints are the design insight: with gamma at its bound the fins",
-              "are as thin as allowed; a larger gamma_max (thinner fins) would raise Delta.",
-              ""]
+              f"{res.best.objective_value:.6g}); statuses of the starts: "
+              f"{', '.join(res.best.start_status)}",
+              "Active constraints are the design insight:"]
+    act = res.best.active
+    if "fin_gamma_max" in act:
+        lines.append("  gamma at its bound: the fins are as thin as allowed; a larger gamma_max "
+                     "(thinner fins) would raise the objective.")
+    if "fin_vertex_min" in act:
+        lines.append("  x_f at its bound: the best body is (nearly) ribbed, fins from the vertex.")
+    for a in act:
+        if a not in ("fin_gamma_max", "fin_vertex_min"):
+            lines.append(f"  {a}: active (its bound limits the objective).")
+    if not act:
+        lines.append("  none: an interior optimum along the feasible curve.")
+    lines.append("")
     sens = res.best.sensitivities
     lines += ["Sensitivities of the optimum (best N; envelope theorem: the parameter gradient",
               "of the Lagrangian at the solution, with IPOPT's multipliers, by CasADi AD):",

@@ -35,8 +35,7 @@ def draw_centre_sweeps(ax, sweeps):
     body's x_c (marker) and the centre of pressure (h = 0, dashed)."""
     for k, sw in enumerate(sweeps):
         ax.plot(sw.x_c, sw.margins, color=f"C{k}", lw=1.4, label=f"{sw.name}")
-        ax.plot([sw.x_c_homogeneous], [np.interp(sw.x_c_homogeneous, sw.x_c, sw.margins)],
-                "o", color=f"C{k}", ms=4)
+        ax.plot([sw.x_c_homogeneous], [sw.margin_homogeneous], "o", color=f"C{k}", ms=4)
         ax.axvline(sw.x_cp, color=f"C{k}", ls="--", lw=0.8)
     ax.axhline(0.0, color="0.5", lw=0.8)
     ax.set_xlabel("centre of mass x_c [m] from the vertex (dot: homogeneous; dashed: x_cp)")

@@ -26,7 +26,7 @@ from design import nlp
 from design.case import load_design_case
 from design.job import MAP_POINTS
 from design.stability import linear_stability
-from design.studies import _xf_on_curve, margin_map
+from design.studies import margin_map
 from models.bodies import FinnedBody
 
 
@@ -77,7 +77,7 @@ def main():
     # so Delta at every mass), in a Python loop
     N = sp.fins[-1]
     gs = np.linspace(math.radians(60), sp.gamma_max, 20)
-    xf = _xf_on_curve(N, beta, sp.length, np.full(gs.size, sp.base_area), gs)
+    xf = nlp.fin_vertex_on_curve(N, beta, sp.length, np.full(gs.size, sp.base_area), gs)
     pts = [(float(x), float(g)) for x, g in zip(xf, gs) if np.isfinite(x)]
     t0 = time.perf_counter()
     for x, g in pts:

@@ -15,8 +15,15 @@ import numpy as np
 import pytest
 
 from design.case import load_design_case
-from design.comparison import X_S_MAX, X_S_MIN, pyramid_area, ribbed_body, solve_skirt
-from design.nlp import DesignError, _area
+from design.comparison import (
+    X_S_MAX,
+    X_S_MIN,
+    MarginUnreachable,
+    pyramid_area,
+    ribbed_body,
+    solve_skirt,
+)
+from design.nlp import _area
 from design.stability import worst_plane
 from models.bodies import SkirtCone
 
@@ -58,7 +65,7 @@ def test_least_drag_skirt_against_bisection():
 
 
 def test_unreachable_skirt_margin_names_the_largest():
-    with pytest.raises(DesignError, match="the largest is"):
+    with pytest.raises(MarginUnreachable, match="the largest is"):
         solve_skirt("least_drag", CASE.beta, CASE.medium, CASE.velocity, SP.mass, SP.length,
                     SP.base_area, 0.5)
 

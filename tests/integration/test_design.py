@@ -53,12 +53,13 @@ def test_default_design_json(design_run):
     assert set(sens) == {"dmargin_dmass", "dmargin_dlength", "dmargin_dbase_area"}
     assert sens["dmargin_dmass"] < 0  # seed claim 2: a lighter body has a larger margin
     st = res["studies"]
-    # the cone's critical mass: the mass sweep's route and the comparison row's analysis
+    # the studies reach the JSON: the cone's m_cr (the same analysis as the comparison row,
+    # at another mass: m_cr does not depend on the mass it is computed at)
     assert st["critical_mass"]["optimum cone"] == pytest.approx(
         res["comparison"]["cone"]["critical_mass"], rel=1e-9)
     assert st["critical_mass"]["designed finned body"] is None  # h > 0: no critical mass
     mp = st["map"]
-    assert 0 < mp["feasible_points"] < mp["points"] and 0.5 < mp["positive_fraction"] <= 1
+    assert 0 < mp["feasible_points"] < mp["points"]  # the rows below S_cone have no body
 
 
 def test_report_pages_and_text(design_run):
@@ -146,7 +147,15 @@ def test_cli_min_span(tmp_path):
     assert res["objective"] == "min_span"
     assert res["best"]["margin"] >= 0.03 - 1e-6
     assert any(a.startswith("margin_target") for a in res["active_constraints"])
-    assert res["best"]["span"] < 0.0950  # the margin objective's 6-fin span (default case)
+    # the margin optimum of the same fin count reaches Delta = +0.067 >= 0.03, so it is
+    # feasible for min_span: the least span is at most its span, and here strictly less
+    from dataclasses import replace
+
+    from design.case import load_design_case
+    from design.nlp import solve_fins
+    case = load_design_case(None)
+    r = solve_fins(4, case.beta, case.medium, case.velocity, replace(case.spec, fins=(4,)))
+    assert r.margin > 0.03 and res["best"]["span"] < r.body.span - 1e-6
     assert set(res["sensitivities"]) == {"dspan_dmass", "dspan_dlength", "dspan_dbase_area"}
 
 

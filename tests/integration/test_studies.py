@@ -93,3 +93,39 @@ def test_map_two_fins_takes_the_worse_plane():
     r = solve_fins(2, BETA, MED, V, replace(SP, base_area=float(areas[0]), fins=(2,)))
     assert mm.margin[0, 0] == pytest.approx(r.objective_value, abs=1e-6)
     assert mm.margin[0, 0] <= r.objective_value + 1e-9
+
+
+def test_ribbed_end_optimum_and_its_sensitivities():
+    """The optimum at the ribbed end (x_f >= FIN_VERTEX_MIN L active): the multi-start finds
+    it, and dDelta*/d(m, L, S) by the envelope theorem (which must carry the multiplier of
+    x_f/L >= 1e-5, a constraint that moves with L) agree with re-solving. Central differences
+    at relative steps 1e-3 (the optimum stays on the same active set, so O(h^2) ~ 1e-6, plus
+    IPOPT's tol 1e-10 / 2e-3): 1e-3 relative."""
+    S_cone = math.pi * (SP.length * math.tan(BETA)) ** 2
+    spec = replace(SP, mass=2.25, base_area=1.1 * S_cone, gamma_max=math.radians(45.0),
+                   fins=(4,))
+    r = solve_fins(4, BETA, MED, V, spec)
+    assert "fin_vertex_min" in r.active and r.objective_value > 0.1174
+    for key, name in (("mass", "d_objective_d_mass"), ("length", "d_objective_d_length"),
+                      ("base_area", "d_objective_d_base_area")):
+        v = getattr(spec, key)
+        h = 1e-3 * v
+        up = solve_fins(4, BETA, MED, V, replace(spec, **{key: v + h})).objective_value
+        dn = solve_fins(4, BETA, MED, V, replace(spec, **{key: v - h})).objective_value
+        fd = (up - dn) / (2 * h)
+        assert r.sensitivities[name] == pytest.approx(fd, rel=1e-3), (key, r.sensitivities[name], fd)
+
+
+def test_map_tends_to_the_cone_at_the_least_area():
+    """As S -> S_cone the fins vanish and Delta* -> the optimum cone's Delta (a second route:
+    the cone's own mass sweep), at first order in eps = S/S_cone - 1: the difference falls
+    tenfold per decade of eps (ratio 0.1 (1 + O(eps)); measured 0.101; a sqrt law would give
+    0.32, no convergence 1), and it is positive (the fins improve on the cone)."""
+    S_cone = math.pi * (SP.length * math.tan(BETA)) ** 2
+    eps = np.array([1e-4, 1e-3])
+    mm = margin_map(BETA, MED, V, SP.length, np.array([2.25, 9.0, 30.0]), S_cone * (1 + eps),
+                    fins=(4,))
+    cone = margin_vs_mass(CONE, MED, V, mm.masses).margins
+    d = mm.margin - cone[None, :]
+    assert np.all(d > 0)
+    assert np.all(np.abs(d[0] / d[1] - 0.1) < 0.02)
