@@ -107,7 +107,7 @@ class FinDesign:
     """The solution for one fin count: ``body`` (a :class:`FinnedBody`), the objective value,
     IPOPT's ``status`` and iteration count (summed over the ``starts``), the names of the
     ``active`` constraints at the solution, the largest constraint violation ``violation``,
-    and the time [s] of finding the starts and solving from all of them."""
+    and the time [s] of finding the starts and solving from all of them (not the build)."""
 
     fins: int
     body: FinnedBody
@@ -324,7 +324,9 @@ def solve_fins(N: int, beta: float, medium: Medium, V: float, spec: DesignSpec) 
     starts = _starts(N, beta, spec)
     if not starts:  # pragma: no cover - area_range said it is reachable
         raise DesignError(f"design: no feasible start found for {N} fins")
+    t_starts = time.perf_counter() - t0
     solver, names, lbg, ubg, nx, gfun, dfun = _build(N, beta, medium, V, spec)
+    t0 = time.perf_counter()  # the solve time: the starts and the solves, not the build
     par = [spec.mass, spec.length, spec.base_area]
     L = spec.length
     # x_f >= FIN_VERTEX_MIN L is the constraint "fin_vertex_min" (its multiplier enters the
@@ -339,7 +341,7 @@ def solve_fins(N: int, beta: float, medium: Medium, V: float, spec: DesignSpec) 
         xs = list(x0) + ([0.0] if nx == 3 else [])
         sol = solver(x0=xs, p=par, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
         runs.append((sol, dict(solver.stats())))
-    dt = time.perf_counter() - t0
+    dt = t_starts + time.perf_counter() - t0
     ok_status = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
     good = [r for r in runs if r[1]["return_status"] in ok_status]
     infeasible = [r for r in runs if r[1]["return_status"] in

@@ -186,13 +186,14 @@ def _nlp_lines(res):
                      f"{r.margin:+9.5f} {r.iterations:5d} {r.solve_time:7.2f}  "
                      f"{', '.join(r.active) or '-'}")
     lines += ["", f"best: N = {res.best.fins} (objective {res.best.objective} = "
-              f"{res.best.objective_value:.6g}); statuses of the starts: "
-              f"{', '.join(res.best.start_status)}",
-              "Active constraints are the design insight:"]
+              f"{res.best.objective_value:.6g})"]
+    lines += textwrap.wrap("IPOPT's status from each start: " + ", ".join(res.best.start_status),
+                           88, subsequent_indent="  ")
+    lines.append("Active constraints are the design insight:")
     act = res.best.active
     if "fin_gamma_max" in act:
-        lines.append("  gamma at its bound: the fins are as thin as allowed; a larger gamma_max "
-                     "(thinner fins) would raise the objective.")
+        lines += ["  gamma at its bound: the fins are as thin as allowed; a larger gamma_max",
+                  "  (thinner fins) would raise the objective."]
     if "fin_vertex_min" in act:
         lines.append("  x_f at its bound: the best body is (nearly) ribbed, fins from the vertex.")
     for a in act:
