@@ -152,6 +152,35 @@ def margin_expression(body, friction: str, p, mp, mass, V, chi=0.0,
     return J * det / (L**3 * ca.fabs(coef[1]))
 
 
+def _template(N: int, beta: float) -> FinnedBody:
+    """Any valid body of the family and structure (its numbers enter through ``p``): x_f =
+    L/2, gamma between eta(L) = 60 deg and the overlap limit 60 deg + 180/N deg."""
+    return FinnedBody(1.0, beta, N, 0.5, math.radians(min(80.0, 60.0 + 0.9 * 180.0 / N)))
+
+
+_MARGIN_FUNCTIONS: dict = {}
+
+
+def margin_function(N: int, beta: float, medium: Medium, V: float) -> ca.Function:
+    """``(z = [x_f m, gamma rad], m kg, L m) -> Delta`` of the homogeneous N-fin body at speed
+    V [m/s], one row per analysed plane (the fin plane and its normal for N = 2, else one),
+    expanded to SX once per (N, beta, medium, V) and cached (1.8 s to build for N = 4), for
+    numerical sweeps: the (m, S) map (:mod:`design.studies`) maps it over the curve points.
+    It is the same expression as the NLP's (:func:`margin_expression`)."""
+    key = (N, beta, medium, V)
+    if key not in _MARGIN_FUNCTIONS:
+        tmpl = _template(N, beta)
+        z, m, L = ca.MX.sym("z", 2), ca.MX.sym("m"), ca.MX.sym("L")
+        p = ca.vertcat(beta, L, z[0], z[1], 0.0)
+        chis = (0.0, math.pi / 2) if N == 2 else (0.0,)
+        ds = [margin_expression(tmpl, medium.friction, p, medium.params(), m, V, chi)
+              for chi in chis]
+        fn = ca.Function(f"margin_{N}", [z, m, L], [ca.vertcat(*ds)], ["z", "m", "L"],
+                         ["Delta"])
+        _MARGIN_FUNCTIONS[key] = fn.expand()
+    return _MARGIN_FUNCTIONS[key]
+
+
 _SOLVERS: dict = {}
 
 
@@ -166,17 +195,18 @@ def _build(N: int, beta: float, medium: Medium, V: float, spec: DesignSpec):
         return _SOLVERS[key]
     par = ca.MX.sym("par", 3)
     m, L, S = par[0], par[1], par[2]
-    # any valid body of the family and structure (its numbers enter through p): x_f = L/2,
-    # gamma between eta(L) = 60 deg and the overlap limit 60 deg + 180/N deg
-    tmpl = FinnedBody(1.0, beta, N, 0.5, math.radians(min(80.0, 60.0 + 0.9 * 180.0 / N)))
+    tmpl = _template(N, beta)
     z = ca.MX.sym("z", 2)
     x_f, gamma = z[0], z[1]
     p = ca.vertcat(beta, L, x_f, gamma, 0.0)
     S_b, vol, *_ = _mass_terms(tmpl, p, m)
-    chis = (0.0, math.pi / 2) if N == 2 else (0.0,)
     span = (L - x_f) * math.tan(beta) / ca.cos(gamma)
 
+    chis = (0.0, math.pi / 2) if N == 2 else (0.0,)
+
     def margins(med, speeds):
+        # inline MX expressions, expanded with the whole NLP by nlpsol: measured faster to
+        # build (N = 4: 4.9 s) than calls of the expanded margin_function (6.9 s)
         return [margin_expression(tmpl, med.friction, p, med.params(), m, v, chi)
                 for v in speeds for chi in chis]
 

@@ -15,8 +15,9 @@ The sweeps are one mapped call (``Function.map``) of the CasADi linear system ea
 ``base_area(x_f, gamma) = S`` leaves one free parameter: the feasible set is a curve, which is
 parameterized by gamma (x_f solved from the closed-form area by vectorized bisection; the
 area falls as x_f grows). For a homogeneous body of fixed shape Delta is affine in 1/m,
-``Delta = h + c/m`` (PHYSICS.md section 7; tested), so one mapped evaluation of ``h`` and ``c``
-at ``K`` points of each curve gives Delta at every mass at once; the maximum over the curve is
+``Delta = h + c/m`` (PHYSICS.md section 7; tested): Delta at m = 1 and 2 kg by the NLP's own
+SX Function (:func:`design.nlp.margin_function`, mapped over the ``K`` points of every curve)
+gives ``h`` and ``c``, hence Delta at every mass at once; the maximum over the curve is
 taken on the grid and, where it is interior, polished by one parabola step whose vertex is
 evaluated (a second mapped call), so every map value is the Delta of an actual feasible body
 (a lower bound of the NLP optimum, equal to it to the polish error; the tests compare it with
@@ -29,14 +30,13 @@ import math
 import time
 from dataclasses import dataclass, field
 
-import casadi as ca
 import numpy as np
 
-from models.bodies import Cone, FinnedBody
+from models.bodies import Cone
 from models.loads import DEFAULT_RESOLUTION
 from models.medium import InputError, Medium
 
-from .nlp import FIN_VERTEX_MIN, base_area_np, fin_vertex_on_curve, margin_expression
+from .nlp import FIN_VERTEX_MIN, base_area_np, fin_vertex_on_curve, margin_function
 from .simulation import simulate
 from .stability import _inertia_about, _system, analysis_planes, linear_stability, worst_plane
 
@@ -168,33 +168,9 @@ class MarginMap:
         return float(np.mean(self.margin[ok] > 0)) if ok.any() else float("nan")
 
 
-_MAP_FUNCTIONS: dict = {}
-
-
-def _hc_function(N: int, beta: float, medium: Medium, V: float):
-    """``(x_f, gamma, L) -> (h, c)`` per analysed plane (rows ``[h_0, c_0, h_1, c_1, ...]``:
-    one plane for N >= 3, the fin plane and its normal for N = 2, as in the NLP) of the
-    homogeneous N-fin body (Delta = h + c/m) as one expanded SX Function (cached): Delta at
-    m = 1 and m = 2 kg, ``c = 2 (D1 - D2)``, ``h = 2 D2 - D1`` (exact for Delta affine in
-    1/m)."""
-    key = (N, beta, medium, V)
-    if key not in _MAP_FUNCTIONS:
-        tmpl = FinnedBody(1.0, beta, N, 0.5, math.radians(min(80.0, 60.0 + 0.9 * 180.0 / N)))
-        z = ca.MX.sym("z", 3)
-        p = ca.vertcat(beta, z[2], z[0], z[1], 0.0)
-        rows = []
-        for chi in ((0.0, math.pi / 2) if N == 2 else (0.0,)):
-            d1, d2 = (margin_expression(tmpl, medium.friction, p, medium.params(), m, V, chi)
-                      for m in (1.0, 2.0))
-            rows += [2 * d2 - d1, 2 * (d1 - d2)]
-        fn = ca.Function(f"hc_{N}", [z], [ca.vertcat(*rows)])
-        _MAP_FUNCTIONS[key] = fn.expand()
-    return _MAP_FUNCTIONS[key]
-
-
 def _map_one(N, beta, medium, V, L, areas, masses, gamma_max, K):
     """Delta* [nS, nM] of N fins (NaN where infeasible) and the number of evaluations."""
-    fn = _hc_function(N, beta, medium, V)
+    fn = margin_function(N, beta, medium, V)  # shared with the NLP (built once)
     nS = len(areas)
     # the gamma range of each S: from the curve's low end (the least gamma that reaches S,
     # at the least x_f allowed there: the ribbed end x_f = FIN_VERTEX_MIN L or the overlap
@@ -225,8 +201,10 @@ def _map_one(N, beta, medium, V, L, areas, masses, gamma_max, K):
         """Delta at curve points (x, g) [n] of the worse plane: [n, nM] for the masses mm
         [nM], or [n] with one mass per point (``pointwise``)."""
         n = x.size
-        out = np.array(fn.map(n)(np.vstack([x, g, np.full(n, L)])))
-        h, c = out[0::2], out[1::2]  # [planes, n]
+        f = fn.map(n)
+        zz = np.vstack([x, g])
+        d1, d2 = (np.array(f(zz, mk, L)) for mk in (1.0, 2.0))  # [planes, n]
+        h, c = 2 * d2 - d1, 2 * (d1 - d2)  # exact for Delta = h + c/m
         return np.min(h + c / mm[None, :], axis=0) if pointwise else \
             np.min(h[:, :, None] + c[:, :, None] / mm[None, None, :], axis=0)
 
