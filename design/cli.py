@@ -243,7 +243,7 @@ def _cmd_design(args) -> int:
         if not args.quiet:
             print(f"limstab design: {msg}", file=sys.stderr, flush=True)
 
-    res = run_design(case, progress)
+    res = run_design(case, progress, parallel=True)
     from reports.design_report import write_design_report
     progress(f"writing the report {args.report} ...")
     try:

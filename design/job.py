@@ -82,8 +82,14 @@ def body_summary(body, case) -> dict:
     return out
 
 
-def run_design(case, progress=None) -> DesignResult:
-    """Solve the design case (module docstring). ``progress(msg)`` is called as it goes."""
+def run_design(case, progress=None, parallel: bool = False) -> DesignResult:
+    """Solve the design case (module docstring). ``progress(msg)`` is called as it goes.
+
+    ``parallel``: compute the report's (m, S) map (:func:`design_map`, which needs nothing
+    the NLPs compute) in a second process while the NLPs run (the CLI does, on a machine
+    with two cores or more: ~9 s of the ~50 s job). A script must then guard its top level
+    with ``if __name__ == "__main__":`` (the process is spawned and imports the script), so
+    the default is serial."""
     say = progress or (lambda msg: None)
     spec, medium, V = case.spec, case.medium, case.velocity
     S_oc = math.pi * (spec.length * math.tan(case.beta)) ** 2
@@ -93,6 +99,7 @@ def run_design(case, progress=None) -> DesignResult:
             f"optimum body of length {spec.length:g} m at beta = {math.degrees(case.beta):.4g} "
             f"deg, the optimum cone's pi (L tan beta)^2 = {S_oc:.6g} m^2: allowed "
             f"({S_oc:.6g}, ...) m^2 (the largest depends on the fin count)")
+    map_result = _start_map(case, parallel, say)
     per = {}
     for N in spec.fins:
         say(f"NLP: {N} fins ...")
@@ -143,7 +150,7 @@ def run_design(case, progress=None) -> DesignResult:
         notes.append("noses at the drag-optimum angle: compare the drag column (a skirt with "
                      "a drag-optimum nose can go slightly deeper, PHYSICS.md section 9)")
     say("studies: Delta against mass and centre of mass, the (m, S) map ...")
-    studies = run_studies(case, bodies, say)
+    studies = run_studies(case, bodies, say, map_result)
     say("simulations ...")
     sims = {k: bodies[k] for k in ("finned", "cone", "skirt (same Delta)") if k in bodies}
     trajs = perturbed_motion(sims, medium, V, spec.mass, case.simulation,
@@ -156,28 +163,64 @@ MAP_POINTS = 50
 """The (m, S) map of the report: MAP_POINTS x MAP_POINTS."""
 
 
-def run_studies(case, bodies, say=lambda msg: None) -> dict:
+def design_map(case, progress=None):
+    """The report's (m, S) map around the design (:func:`design.studies.margin_map`): m in
+    [m/4, 4 m] and S from 0.8 S_cone to min(2 S, the largest area of the fin counts),
+    MAP_POINTS each, at the case's fin counts and gamma_max."""
+    sp = case.spec
+    S_cone = math.pi * (sp.length * math.tan(case.beta)) ** 2
+    s_top = max(area_range(N, case.beta, sp)[1] for N in sp.fins)
+    areas = np.linspace(0.8 * S_cone, min(2 * sp.base_area, s_top), MAP_POINTS)
+    masses = np.geomspace(sp.mass / 4, 4 * sp.mass, MAP_POINTS)
+    return margin_map(case.beta, case.medium, case.velocity, sp.length, masses, areas,
+                      fins=sp.fins, gamma_max=sp.gamma_max,
+                      design_point=(sp.mass, sp.base_area), progress=progress)
+
+
+def _start_map(case, parallel: bool, say):
+    """A callable ``get(say) -> MarginMap``: the map computed now in a spawned process
+    (``parallel`` and two cores or more; a failure to start falls back to serial), else
+    when called."""
+    import os
+
+    if parallel and (os.cpu_count() or 1) >= 2:
+        import multiprocessing
+        from concurrent.futures import ProcessPoolExecutor
+
+        try:
+            ex = ProcessPoolExecutor(max_workers=1,
+                                     mp_context=multiprocessing.get_context("spawn"))
+            fut = ex.submit(design_map, case)
+        except (OSError, RuntimeError):  # pragma: no cover - no second process here
+            pass
+        else:
+            say("  (m, S) map: computing in a second process")
+
+            def get(say):
+                try:
+                    return fut.result()  # an error in the map is raised here
+                finally:
+                    ex.shutdown()
+
+            return get
+    return lambda say: design_map(case, say)
+
+
+def run_studies(case, bodies, say=lambda msg: None, map_result=None) -> dict:
     """The studies of the report (:mod:`design.studies`) around the design: Delta against
     mass (m/10 .. 10 m) and centre of mass (0.3 L .. 0.95 L) for the designed body and the
-    cone; the map over m in [m/4, 4 m] and S from 0.8 S_cone to min(2 S, the largest area
-    of the fin counts)."""
+    cone, and the (m, S) map (:func:`design_map`; ``map_result``: a callable from
+    :func:`_start_map` if it is already on its way)."""
     sp, med, V = case.spec, case.medium, case.velocity
     masses = np.geomspace(sp.mass / 10, sp.mass * 10, 41)
     named = {"designed finned body": bodies["finned"], "optimum cone": bodies["cone"]}
     mass = [margin_vs_mass(b, med, V, masses, n) for n, b in named.items()]
     xcs = np.linspace(0.3, 0.95, 40) * sp.length
     centre = [margin_vs_centre(b, med, V, sp.mass, xcs, n) for n, b in named.items()]
-    S_cone = math.pi * (sp.length * math.tan(case.beta)) ** 2
-    s_top = max(area_range(N, case.beta, sp)[1] for N in sp.fins)
-    areas = np.linspace(0.8 * S_cone, min(2 * sp.base_area, s_top), MAP_POINTS)
-    mm = margin_map(case.beta, med, V, sp.length, np.geomspace(sp.mass / 4, 4 * sp.mass,
-                                                               MAP_POINTS), areas,
-                    fins=sp.fins, gamma_max=sp.gamma_max,
-                    design_point=(sp.mass, sp.base_area), progress=say)
+    mm = (map_result or (lambda say: design_map(case, say)))(say)
     say(f"  map: {mm.margin.size} points in {mm.elapsed:.1f} s; Delta* > 0 at "
         f"{100 * mm.positive_fraction:.0f} % of the points where an optimum body exists")
     return {"mass": mass, "centre": centre, "map": mm}
-
 
 
 def _sensitivities(best: FinDesign) -> dict:

@@ -179,3 +179,19 @@ def test_cli_margin_worst(tmp_path):
                            np.geomspace(200.0, 600.0, WORST_SPEEDS))
     assert res["objective_value"] == pytest.approx(d.min(), abs=1e-6)
     assert res["objective_value"] <= b["margin"] + 1e-9  # the worst case is no better
+
+
+def test_map_in_a_second_process_equals_the_serial_map():
+    """The CLI computes the (m, S) map in a spawned process while the NLPs run: the same
+    numbers, bit for bit, as computing it in this process."""
+    import numpy as np
+
+    from design.case import load_design_case
+    from design.job import _start_map, design_map
+    case = load_design_case(None)
+    msgs = []
+    par = _start_map(case, True, msgs.append)(msgs.append)
+    ser = design_map(case)
+    assert any("second process" in m for m in msgs)
+    np.testing.assert_array_equal(par.margin, ser.margin)
+    np.testing.assert_array_equal(par.fins, ser.fins)
