@@ -91,7 +91,7 @@ def run_design(case, progress=None, parallel: bool = False) -> DesignResult:
     with ``if __name__ == "__main__":`` (the process is spawned and imports the script), so
     the default is serial."""
     say = progress or (lambda msg: None)
-    spec, medium, V = case.spec, case.medium, case.velocity
+    spec = case.spec
     S_oc = math.pi * (spec.length * math.tan(case.beta)) ** 2
     if not spec.base_area > S_oc:
         raise DesignError(
@@ -99,7 +99,16 @@ def run_design(case, progress=None, parallel: bool = False) -> DesignResult:
             f"optimum body of length {spec.length:g} m at beta = {math.degrees(case.beta):.4g} "
             f"deg, the optimum cone's pi (L tan beta)^2 = {S_oc:.6g} m^2: allowed "
             f"({S_oc:.6g}, ...) m^2 (the largest depends on the fin count)")
-    map_result = _start_map(case, parallel, say)
+    map_result, stop_map = _start_map(case, parallel, say)
+    try:
+        return _run(case, say, map_result)
+    finally:
+        stop_map()
+
+
+def _run(case, say, map_result) -> DesignResult:
+    """The job after the input checks: NLPs, comparison bodies, studies, simulations."""
+    spec, medium, V = case.spec, case.medium, case.velocity
     per = {}
     for N in spec.fins:
         say(f"NLP: {N} fins ...")
@@ -178,19 +187,18 @@ def design_map(case, progress=None):
 
 
 def _start_map(case, parallel: bool, say):
-    """A callable ``get(say) -> MarginMap``: the map computed now in a spawned process
-    (``parallel`` and two cores or more; a failure to start falls back to serial), else
-    when called."""
+    """``(get, stop)``: ``get(say) -> MarginMap`` and ``stop()``. With ``parallel`` and two
+    cores or more the map is computed now in a spawned process (a failure to start falls
+    back to serial; an error in the map is raised by ``get``; ``stop`` ends the process if
+    the job fails before it is collected), else by ``get``."""
     import os
 
     if parallel and (os.cpu_count() or 1) >= 2:
         import multiprocessing
-        from concurrent.futures import ProcessPoolExecutor
 
         try:
-            ex = ProcessPoolExecutor(max_workers=1,
-                                     mp_context=multiprocessing.get_context("spawn"))
-            fut = ex.submit(design_map, case)
+            pool = multiprocessing.get_context("spawn").Pool(1)
+            job = pool.apply_async(design_map, (case,))
         except (OSError, RuntimeError):  # pragma: no cover - no second process here
             pass
         else:
@@ -198,12 +206,12 @@ def _start_map(case, parallel: bool, say):
 
             def get(say):
                 try:
-                    return fut.result()  # an error in the map is raised here
+                    return job.get()
                 finally:
-                    ex.shutdown()
+                    pool.terminate()
 
-            return get
-    return lambda say: design_map(case, say)
+            return get, pool.terminate
+    return (lambda say: design_map(case, say)), (lambda: None)
 
 
 def run_studies(case, bodies, say=lambda msg: None, map_result=None) -> dict:

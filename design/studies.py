@@ -170,7 +170,7 @@ class MarginMap:
 
 def _map_one(N, beta, medium, V, L, areas, masses, gamma_max, K):
     """Delta* [nS, nM] of N fins (NaN where infeasible) and the number of evaluations."""
-    fn = margin_function(N, beta, medium, V)  # shared with the NLP (built once)
+    fn = margin_function(N, beta, medium, V)  # the NLP's expression, expanded once
     nS = len(areas)
     # the gamma range of each S: from the curve's low end (the least gamma that reaches S,
     # at the least x_f allowed there: the ribbed end x_f = FIN_VERTEX_MIN L or the overlap
@@ -242,9 +242,8 @@ def margin_map(beta: float, medium: Medium, V: float, length: float, masses, are
     """Delta* of the best finned optimum body (objective ``margin`` whatever the design's
     objective; fin counts ``fins``; the constraints base area, ridge, no overlap, ``x_f >=
     FIN_VERTEX_MIN L`` and ``gamma <= gamma_max`` [rad], not the optional span and density
-    bounds) on the grid ``masses`` [kg] x
-    ``areas`` [m^2] at ``length`` [m] and speed ``V`` [m/s]; ``points`` gamma values per
-    feasible curve (module docstring). ``design_point`` (m, S) is marked on the figure."""
+    bounds) on the grid ``masses`` [kg] x ``areas`` [m^2] at ``length`` [m] and speed ``V``
+    [m/s]; ``points`` gamma values per feasible curve (module docstring). ``design_point`` (m, S) is marked on the figure."""
     masses = np.asarray(masses, float)
     areas = np.asarray(areas, float)
     for nm, v in (("masses", masses), ("areas", areas)):
@@ -278,9 +277,8 @@ def perturbed_motion(bodies: dict, medium: Medium, V: float, mass: float, simula
     [kg] from the same initial state (``simulation``: a :class:`design.case.SimulationSpec`:
     alpha0, omega0, dof, roll, v_stop, v_min); ``depths`` name -> rectilinear depth [m] for the
     verdict's depth test. Returns name -> Trajectory."""
-    out = {}
+    out, sim = {}, simulation
     for name, b in bodies.items():
-        sim = simulation
         out[name] = simulate(b, medium, b.mass_properties(mass=mass), V, sim.alpha0,
                              sim.omega0, dof=sim.dof, chi=sim.roll if sim.dof == 6 else 0.0,
                              v_stop=sim.v_stop, v_min=sim.v_min,

@@ -190,7 +190,11 @@ def test_map_in_a_second_process_equals_the_serial_map():
     from design.job import _start_map, design_map
     case = load_design_case(None)
     msgs = []
-    par = _start_map(case, True, msgs.append)(msgs.append)
+    get, stop = _start_map(case, True, msgs.append)
+    try:
+        par = get(msgs.append)
+    finally:
+        stop()
     ser = design_map(case)
     assert any("second process" in m for m in msgs)
     np.testing.assert_array_equal(par.margin, ser.margin)
