@@ -162,7 +162,7 @@ def analyze(case) -> dict:
     lin = worst_plane(body, medium, mp, V)
     sr = speed_range(body, medium, mp, V, v_min=case.simulation.v_min, n=SPEEDS)
     if sr.margin_min < 0 < lin.margin:
-        notes.append(f"the frozen Delta turns negative at {sr.v_at_margin_min:.4g} m/s, within "
+        notes.append(f"the frozen Delta turns negative at {sr.v_at_min:.4g} m/s, within "
                      f"the speed range [{sr.v_min:.4g}, {V:g}] m/s")
     if not mp.homogeneous:
         notes.append("inhomogeneous mass distribution: x_c, J or J_x prescribed in [mass]")

@@ -10,9 +10,13 @@
                                                   comparison bodies, simulations, PDF report
     limstab --version
 
-Bad input (an invalid parameter, a TOML syntax error, a missing file, a bad option) exits with
-code 2 and one line ``limstab: error: <message>`` on stderr, no traceback; every check runs
-before anything is written, and the STL is written atomically (:meth:`models.mesh.TriMesh.write_stl`).
+Exit codes (:mod:`models.errors`): 0 done; 2 bad or infeasible input (an invalid parameter, a
+TOML syntax error, a missing file, a bad option, a design no body can meet), one line
+``limstab: error: <message>`` on stderr naming the parameter, its value and the allowed range;
+3 a numerical failure on valid input (IPOPT, the integrator), one line ``limstab: numerical
+failure: <message>`` saying what failed and what to change; 1 (with a traceback) a bug. No
+traceback for 2 or 3; every input check runs before anything is written, and every file is
+written to a temporary name and renamed (:func:`models.files.atomic_output`).
 """
 
 from __future__ import annotations
@@ -22,7 +26,7 @@ import json
 import math
 import sys
 
-from models.medium import InputError
+from models.errors import InputError, NumericalError
 
 from .analysis import RESULT_KEYS, analyze
 from .case import load_case
@@ -30,6 +34,7 @@ from .case import load_case
 PROG = "limstab"
 FIGURE_FORMATS = (".png", ".pdf", ".svg")  # = reports.figures.FORMATS (tested)
 EXIT_INPUT = 2
+EXIT_NUMERICAL = 3
 
 
 class _UsageError(Exception):
@@ -246,28 +251,42 @@ def _cmd_design(args) -> int:
     res = run_design(case, progress, parallel=True)
     from reports.design_report import write_design_report
     progress(f"writing the report {args.report} ...")
+    failure = None
     try:
         write_design_report(res, args.report, _version())
-    except OSError as e:
-        raise InputError(f"cannot write {args.report!r}: {e.strerror or e}") from None
-    out = result_json(res, args.report)
+    except OSError as e:  # the results are printed all the same: the job is not lost
+        failure = InputError(f"cannot write {args.report!r}: {e.strerror or e}; the results "
+                             "are on stdout")
+    out = result_json(res, None if failure else args.report)
     if args.json:
         print(json.dumps(_json_ready(out), indent=2, allow_nan=False))
     else:
-        b = out["best"]
-        print(f"best: {b['fins']} fins, x_f = {b['fin_vertex']:.5f} m, gamma = "
-              f"{b['fin_gamma_deg']:.4f} deg, span = {b['span']:.5f} m")
-        mcr = "none" if b["critical_mass"] is None else f"{b['critical_mass']:.5g} kg"
-        print(f"  Delta = {b['margin']:+.5f}, h = {b['static_margin']:+.5f}, m_cr = {mcr}, "
-              f"drag = {b['drag']:.6g} N, depth = {_fmt(b['depth'])} m")
-        print(f"  IPOPT: {out['status']}; active: {', '.join(out['active_constraints']) or '-'}")
-        for name, r in out["comparison"].items():
-            print(f"  {name:20s} Delta {r['margin']:+.5f}  h {r['static_margin']:+.5f}  "
-                  f"drag {r['drag']:10.6g} N  depth {_fmt(r['depth'])} m")
-        for name, r in out["simulations"].items():
-            print(f"  simulated {name:20s} {r['verdict']}, depth {r['depth']:.5g} m")
-        print(f"report: {args.report}")
+        _print_design(out)
+    if failure is not None:
+        raise failure
     return 0
+
+
+def _print_design(out: dict) -> None:
+    """The plain-text summary of ``limstab design`` (the keys of ``--json``)."""
+    b = out["best"]
+    print(f"best: {b['fins']} fins, x_f = {b['fin_vertex']:.5f} m, gamma = "
+          f"{b['fin_gamma_deg']:.4f} deg, span = {b['span']:.5f} m")
+    mcr = "none" if b["critical_mass"] is None else f"{b['critical_mass']:.5g} kg"
+    print(f"  Delta = {_fmt(b['margin'])}, h = {_fmt(b['static_margin'])}, m_cr = {mcr}, "
+          f"drag = {_fmt(b['drag'])} N, depth = {_fmt(b['depth'])} m")
+    print(f"  IPOPT: {out['status']}; active: {', '.join(out['active_constraints']) or '-'}")
+    for name, r in out["comparison"].items():
+        if r.get("error"):
+            print(f"  {name:20s} not computed: {r['error']}")
+            continue
+        print(f"  {name:20s} Delta {r['margin']:+.5f}  h {r['static_margin']:+.5f}  "
+              f"drag {r['drag']:10.6g} N  depth {_fmt(r['depth'])} m")
+    for name, r in out["simulations"].items():
+        print(f"  simulated {name:20s} {r['verdict']}, depth {r['depth']:.5g} m")
+    for name, why in out["failures"].items():
+        print(f"  {name}: not computed: {why}")
+    print(f"report: {out['report'] or 'not written'}")
 
 
 def _cmd_mesh(args) -> int:
@@ -301,6 +320,9 @@ def main(argv=None) -> int:
     except InputError as e:
         print(f"{PROG}: error: {_one_line(e)}", file=sys.stderr)
         return EXIT_INPUT
+    except NumericalError as e:
+        print(f"{PROG}: numerical failure: {_one_line(e)}", file=sys.stderr)
+        return EXIT_NUMERICAL
 
 
 if __name__ == "__main__":  # pragma: no cover

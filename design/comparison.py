@@ -33,7 +33,15 @@ from models.bodies import FinnedBody, SkirtCone
 from models.loads import loads_function
 from models.medium import Medium
 
-from .nlp import IPOPT_OPTIONS, NLP_RESOLUTION, DesignError, _area, _mass_terms, margin_expression
+from .nlp import (
+    IPOPT_OPTIONS,
+    NLP_RESOLUTION,
+    DesignError,
+    SolverError,
+    _area,
+    _mass_terms,
+    margin_expression,
+)
 
 __all__ = ["SkirtDesign", "MarginUnreachable", "solve_skirt", "ribbed_body", "pyramid_area", "X_S_MIN", "X_S_MAX"]
 
@@ -44,7 +52,7 @@ SKIRT_OBJECTIVES = ("least_drag", "best_margin")
 
 class MarginUnreachable(DesignError):
     """No cone with a skirt of this m, L, S reaches the target Delta (the message names the
-    largest it can reach). A comparison outcome, unlike an IPOPT failure (a DesignError)."""
+    largest it can reach). A comparison outcome, unlike an IPOPT failure (a SolverError)."""
 
 
 @dataclass(frozen=True)
@@ -96,7 +104,8 @@ def solve_skirt(objective: str, beta: float, medium: Medium, V: float, mass: flo
     at ``V`` [m/s] with ``Delta >= target`` (``least_drag``) or maximizes Delta
     (``best_margin``); ``best``: the ``best_margin`` solution if already solved (the start of
     ``least_drag``). Raises :class:`MarginUnreachable` if ``target`` cannot be reached
-    (naming the largest Delta a skirt can have), :class:`DesignError` if IPOPT fails."""
+    (naming the largest Delta a skirt can have), :class:`design.nlp.SolverError` if IPOPT
+    fails."""
     if objective not in SKIRT_OBJECTIVES:
         raise ValueError(f"skirt objective {objective!r}: allowed {SKIRT_OBJECTIVES}")
     solver, evals = _skirt_solver(objective, beta, medium, V)
@@ -118,8 +127,9 @@ def solve_skirt(objective: str, beta: float, medium: Medium, V: float, mass: flo
     sol = solver(x0=x0, p=par, lbx=lo, ubx=hi, **bounds)
     st = solver.stats()
     if st["return_status"] not in ("Solve_Succeeded", "Solved_To_Acceptable_Level"):
-        raise DesignError(f"design: IPOPT failed for the skirt ({objective}): "
-                          f"{st['return_status']}")
+        raise SolverError(f"design: IPOPT failed for the cone with a skirt ({objective}): "
+                          f"{st['return_status']}; the skirt is a comparison row, the design "
+                          "stands without it")
     x = float(sol["x"])
     delta, drag = (float(v) for v in evals(x, par))
     tol = 1e-7 * length

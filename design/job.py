@@ -26,22 +26,31 @@ import numpy as np
 
 from models import optimum
 from models.bodies import Cone, FinnedBody, SkirtCone
-from models.medium import InputError
+from models.errors import InputError, NumericalError
 
 from .analysis import rectilinear_depth
 from .comparison import MarginUnreachable, pyramid_area, ribbed_body, solve_skirt
-from .nlp import DesignError, FinDesign, area_range, solve_fins
+from .nlp import DesignError, FinDesign, SolverError, area_range, solve_fins
 from .stability import worst_plane
 from .studies import margin_map, margin_vs_centre, margin_vs_mass, perturbed_motion
 
-__all__ = ["DesignResult", "run_design", "body_summary"]
+__all__ = ["DesignResult", "run_design", "body_summary", "failed_row", "ROW_KEYS"]
+
+FAILURES = (InputError, NumericalError)
+"""What a comparison row, a study or a simulation may fail with without stopping the job: the
+row is marked with the reason (``error``) and the job goes on (a bug still raises)."""
+ROW_KEYS = ("kind", "beta_deg", "drag", "depth", "static_margin", "margin", "critical_mass",
+            "stable", "base_area", "density", "x_c", "span")
+"""Keys of every comparison row (:func:`body_summary`), with ``error`` (None, or why the row
+could not be computed)."""
 
 
 @dataclass(frozen=True)
 class DesignResult:
     """What ``limstab design`` found: ``best`` and ``per_fin_count`` (FinDesign, or an error
     string per fin count), ``rows`` (comparison table: name -> summary dict), the bodies, the
-    simulated trajectories, and ``notes``."""
+    simulated trajectories, and ``notes``; ``failures``: what could not be computed (a
+    simulation or a study: name -> reason; failed comparison rows carry their ``error``)."""
 
     case: object
     best: FinDesign
@@ -51,6 +60,25 @@ class DesignResult:
     trajectories: dict = field(repr=False)
     notes: tuple = ()
     studies: dict = field(repr=False, default_factory=dict)
+    failures: dict = field(default_factory=dict)
+
+
+def failed_row(kind: str, reason: str, **known) -> dict:
+    """A comparison row that could not be computed: every key None but ``kind``, the
+    ``known`` ones (e.g. the fin geometry) and the ``error`` (the one-line reason)."""
+    return {**dict.fromkeys(ROW_KEYS), "kind": kind, **known,
+            "error": " ".join(str(reason).split())}
+
+
+def _geometry_keys(body) -> dict:
+    """The keys of a row that need no analysis: the fin or skirt geometry."""
+    if isinstance(body, FinnedBody):
+        return {"fins": body.fins, "fin_vertex": body.fin_vertex,
+                "fin_gamma_deg": math.degrees(body.fin_gamma), "span": body.span}
+    if isinstance(body, SkirtCone):
+        return {"skirt_start": body.skirt_start,
+                "skirt_beta_deg": math.degrees(body.skirt_beta)}
+    return {}
 
 
 def body_summary(body, case) -> dict:
@@ -72,13 +100,9 @@ def body_summary(body, case) -> dict:
            "static_margin": lin.static_margin, "margin": lin.margin,
            "critical_mass": lin.critical_mass, "stable": bool(lin.stable),
            "base_area": body.base_area, "density": mp.density, "x_c": mp.x_c,
-           "span": float(getattr(body, "span", body.length * math.tan(body.beta)))}
-    if isinstance(body, FinnedBody):
-        out.update({"fins": body.fins, "fin_vertex": body.fin_vertex,
-                    "fin_gamma_deg": math.degrees(body.fin_gamma)})
-    if isinstance(body, SkirtCone):
-        out.update({"skirt_start": body.skirt_start,
-                    "skirt_beta_deg": math.degrees(body.skirt_beta)})
+           "span": float(getattr(body, "span", body.length * math.tan(body.beta))),
+           "error": None}
+    out.update(_geometry_keys(body))
     return out
 
 
@@ -109,7 +133,7 @@ def run_design(case, progress=None, parallel: bool = False) -> DesignResult:
 def _run(case, say, map_result) -> DesignResult:
     """The job after the input checks: NLPs, comparison bodies, studies, simulations."""
     spec, medium, V = case.spec, case.medium, case.velocity
-    per = {}
+    per, numerical = {}, {}
     for N in spec.fins:
         say(f"NLP: {N} fins ...")
         try:
@@ -118,30 +142,41 @@ def _run(case, say, map_result) -> DesignResult:
             say(f"  {N} fins: x_f = {r.body.fin_vertex:.4f} m, gamma = "
                 f"{math.degrees(r.body.fin_gamma):.3f} deg, Delta = {r.margin:+.4f} "
                 f"({r.status}, {r.iterations} iterations, {r.solve_time:.1f} s)")
-        except InputError as e:  # DesignError, or a geometry the fin count cannot have
+        except FAILURES as e:  # infeasible for this fin count, or IPOPT failed on it
             per[N] = str(e)
+            numerical[N] = isinstance(e, NumericalError)
             say(f"  {N} fins: {e}")
     solved = [r for r in per.values() if isinstance(r, FinDesign)]
     if not solved:
-        raise DesignError("design: no fin count gives a solution: "
-                          + "; ".join(f"{n} fins: {m}" for n, m in per.items()))
+        why = "; ".join(f"{n} fins: {m}" for n, m in per.items())
+        if any(numerical.values()):
+            raise SolverError(f"design: no fin count gives a solution: {why}")
+        raise DesignError(f"design: no fin count gives a solution: {why}")
     if spec.objective == "min_span":
         best = min(solved, key=lambda r: r.body.span)
     else:
         best = max(solved, key=lambda r: r.objective_value)
     say("comparison bodies ...")
     bodies = {"finned": best.body, "cone": Cone(spec.length, case.beta)}
+    failed = {}  # comparison rows that could not be computed: name -> reason
     notes = []
     sp = spec
-    best_skirt = solve_skirt("best_margin", case.beta, medium, V, sp.mass, sp.length,
-                             sp.base_area)
     try:
-        sk = solve_skirt("least_drag", case.beta, medium, V, sp.mass, sp.length,
-                         sp.base_area, best.margin, best=best_skirt)
-        bodies["skirt (same Delta)"] = sk.body
-    except MarginUnreachable as e:  # a comparison outcome; an IPOPT failure raises
-        notes.append(str(e))
-    bodies["skirt (best Delta)"] = best_skirt.body
+        best_skirt = solve_skirt("best_margin", case.beta, medium, V, sp.mass, sp.length,
+                                 sp.base_area)
+    except FAILURES as e:
+        best_skirt = None
+        failed["skirt (best Delta)"] = ("skirt", str(e))
+    if best_skirt is not None:
+        try:
+            sk = solve_skirt("least_drag", case.beta, medium, V, sp.mass, sp.length,
+                             sp.base_area, best.margin, best=best_skirt)
+            bodies["skirt (same Delta)"] = sk.body
+        except MarginUnreachable as e:  # a comparison outcome, not a failure
+            notes.append(str(e))
+        except FAILURES as e:
+            failed["skirt (same Delta)"] = ("skirt", str(e))
+        bodies["skirt (best Delta)"] = best_skirt.body
     for N in spec.fins:
         rb = ribbed_body(N, case.beta, sp.length, sp.base_area)
         if rb is not None:
@@ -152,20 +187,35 @@ def _run(case, say, map_result) -> DesignResult:
                      f"{'/'.join(str(n) for n in spec.fins)} ribs has this base area: the "
                      f"largest is the {min(spec.fins)}-sided pyramid's {s_pyr:.5g} m^2 "
                      f"< S = {sp.base_area:.5g} m^2")
-    rows = {name: body_summary(b, case) for name, b in bodies.items()}
+    rows = {}
+    for name, b in bodies.items():
+        try:
+            rows[name] = body_summary(b, case)
+        except FAILURES as e:
+            rows[name] = failed_row(b.kind, str(e), **_geometry_keys(b))
+    rows.update({name: failed_row(kind, why) for name, (kind, why) in failed.items()})
+    for name, r in rows.items():
+        if r["error"]:
+            say(f"  {name}: not computed: {r['error']}")
+            notes.append(f"{name}: not computed: {r['error']}")
     if case.criterion == "depth":
         notes.append("noses at the depth-optimum angle: compare the depth column")
     else:
         notes.append("noses at the drag-optimum angle: compare the drag column (a skirt with "
                      "a drag-optimum nose can go slightly deeper, PHYSICS.md section 9)")
+    failures = {}
     say("studies: Delta against mass and centre of mass, the (m, S) map ...")
-    studies = run_studies(case, bodies, say, map_result)
+    studies = run_studies(case, bodies, say, map_result, failures)
     say("simulations ...")
-    sims = {k: bodies[k] for k in ("finned", "cone", "skirt (same Delta)") if k in bodies}
+    sims = {k: bodies[k] for k in ("finned", "cone", "skirt (same Delta)")
+            if k in bodies and not rows[k]["error"]}
     trajs = perturbed_motion(sims, medium, V, spec.mass, case.simulation,
-                             {k: rows[k]["depth"] for k in sims}, say)
+                             {k: rows[k]["depth"] for k in sims}, say, failures)
+    for name, why in failures.items():
+        notes.append(f"{name}: not computed: {why}")
     return DesignResult(case=case, best=best, per_fin_count=per, rows=rows, bodies=bodies,
-                        trajectories=trajs, notes=tuple(notes), studies=studies)
+                        trajectories=trajs, notes=tuple(notes), studies=studies,
+                        failures=failures)
 
 
 MAP_POINTS = 50
@@ -214,20 +264,36 @@ def _start_map(case, parallel: bool, say):
     return (lambda say: design_map(case, say)), (lambda: None)
 
 
-def run_studies(case, bodies, say=lambda msg: None, map_result=None) -> dict:
+def run_studies(case, bodies, say=lambda msg: None, map_result=None,
+                failures: dict | None = None) -> dict:
     """The studies of the report (:mod:`design.studies`) around the design: Delta against
     mass (m/10 .. 10 m) and centre of mass (0.3 L .. 0.95 L) for the designed body and the
     cone, and the (m, S) map (:func:`design_map`; ``map_result``: a callable from
-    :func:`_start_map` if it is already on its way)."""
+    :func:`_start_map` if it is already on its way). A study that fails with an input or a
+    numerical error is None, and its reason goes to ``failures`` (``"study: <name>"``)."""
     sp, med, V = case.spec, case.medium, case.velocity
+    failures = {} if failures is None else failures
+
+    def attempt(name, compute):
+        try:
+            return compute()
+        except FAILURES as e:
+            failures[f"study: {name}"] = " ".join(str(e).split())
+            say(f"  study {name}: not computed: {e}")
+            return None
+
     masses = np.geomspace(sp.mass / 10, sp.mass * 10, 41)
     named = {"designed finned body": bodies["finned"], "optimum cone": bodies["cone"]}
-    mass = [margin_vs_mass(b, med, V, masses, n) for n, b in named.items()]
+    mass = attempt("Delta against mass", lambda: [margin_vs_mass(b, med, V, masses, n)
+                                                   for n, b in named.items()])
     xcs = np.linspace(0.3, 0.95, 40) * sp.length
-    centre = [margin_vs_centre(b, med, V, sp.mass, xcs, n) for n, b in named.items()]
-    mm = (map_result or (lambda say: design_map(case, say)))(say)
-    say(f"  map: {mm.margin.size} points in {mm.elapsed:.1f} s; Delta* > 0 at "
-        f"{100 * mm.positive_fraction:.0f} % of the points where an optimum body exists")
+    centre = attempt("Delta against the centre of mass",
+                     lambda: [margin_vs_centre(b, med, V, sp.mass, xcs, n)
+                              for n, b in named.items()])
+    mm = attempt("(m, S) map", lambda: (map_result or (lambda say: design_map(case, say)))(say))
+    if mm is not None:
+        say(f"  map: {mm.margin.size} points in {mm.elapsed:.1f} s; Delta* > 0 at "
+            f"{100 * mm.positive_fraction:.0f} % of the points where an optimum body exists")
     return {"mass": mass, "centre": centre, "map": mm}
 
 
@@ -246,9 +312,10 @@ def _studies_json(st: dict) -> dict | None:
     if not st:
         return None
     mm = st["map"]
-    return {"critical_mass": {sw.name: sw.critical_mass for sw in st["mass"]},
-            "x_cp": {sw.name: sw.x_cp for sw in st["centre"]},
-            "map": {"masses": [float(mm.masses[0]), float(mm.masses[-1])],
+    return {"critical_mass": (None if st["mass"] is None else
+                              {sw.name: sw.critical_mass for sw in st["mass"]}),
+            "x_cp": None if st["centre"] is None else {sw.name: sw.x_cp for sw in st["centre"]},
+            "map": None if mm is None else {"masses": [float(mm.masses[0]), float(mm.masses[-1])],
                     "base_areas": [float(mm.areas[0]), float(mm.areas[-1])],
                     "points": int(mm.margin.size),
                     "feasible_points": int(np.isfinite(mm.margin).sum()),
@@ -265,8 +332,11 @@ def result_json(res: DesignResult, report: str | None) -> dict:
     per = {}
     for N, r in res.per_fin_count.items():
         if isinstance(r, FinDesign):
-            s = body_summary(r.body, res.case)
-            per[str(N)] = {**{k: s[k] for k in keys}, "status": r.status,
+            try:
+                s = body_summary(r.body, res.case)
+            except FAILURES as e:
+                s = failed_row(r.body.kind, str(e), **_geometry_keys(r.body))
+            per[str(N)] = {**{k: s.get(k) for k in keys}, "status": r.status,
                            "active_constraints": list(r.active), "iterations": r.iterations,
                            "start_status": list(r.start_status)}
         else:
@@ -279,7 +349,7 @@ def result_json(res: DesignResult, report: str | None) -> dict:
     return {"status": res.best.status, "objective": res.best.objective,
             "objective_value": res.best.objective_value,
             "active_constraints": list(res.best.active),
-            "best": {k: best[k] for k in keys},
+            "best": {k: best.get(k) for k in keys},
             "per_fin_count": per, "skirt": skirt,
             "comparison": res.rows,
             "simulations": {k: {kk: v[kk] for kk in ("verdict", "depth", "max_alpha_deg",
@@ -287,4 +357,5 @@ def result_json(res: DesignResult, report: str | None) -> dict:
             "sensitivities": _sensitivities(res.best),
             "studies": _studies_json(res.studies),
             "notes": list(res.notes),
+            "failures": dict(res.failures),
             "report": report}

@@ -42,8 +42,9 @@ import numpy as np
 
 from models.bodies import FinnedBody
 from models.bodies.finned import fin_area
+from models.errors import InputError, NumericalError
 from models.loads import Resolution
-from models.medium import InputError, Medium
+from models.medium import Medium
 from models.motion import linear_system
 
 from .stability import high_speed_medium
@@ -78,7 +79,12 @@ active constraint ``fin_vertex_min``); the ribbed body itself is a comparison ro
 
 class DesignError(InputError):
     """The design problem has no solution (message: the constraint and the nearest feasible
-    value) or the solver failed."""
+    value): infeasible input, exit code 2."""
+
+
+class SolverError(NumericalError):
+    """IPOPT failed on a design problem that has solutions (message: what was solved, the
+    statuses, what to change): a numerical failure, exit code 3."""
 
 
 @dataclass(frozen=True)
@@ -388,8 +394,9 @@ def solve_fins(N: int, beta: float, medium: Medium, V: float, spec: DesignSpec) 
             worst = max(range(len(gv)), key=lambda i: max(lbg[i] - gv[i], gv[i] - ubg[i]))
             raise DesignError(f"design: the constraint {names[worst]!r} cannot be met with "
                               f"{N} fins (IPOPT: {status}, from {len(runs)} starts)")
-        raise DesignError(f"design: IPOPT failed for {N} fins from all {len(runs)} starts: "
-                          + ", ".join(r[1]["return_status"] for r in runs))
+        raise SolverError(f"design: IPOPT failed for {N} fins from all {len(runs)} starts ("
+                          + ", ".join(r[1]["return_status"] for r in runs) + "); try another "
+                          "fin count, a base area or fin_gamma_max_deg further from its limits")
     tol = 1e-7
     active = [n for n, v, lo, hi in zip(names, gv, lbg, ubg)
               if lo != hi and (abs(v - lo) < tol * max(1, abs(lo)) or abs(v - hi) < tol * max(1, abs(hi)))]

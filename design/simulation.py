@@ -44,14 +44,24 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.integrate import solve_ivp
 
+from models.errors import InputError, NumericalError
 from models.jit import compiled_by_key
 from models.loads import DEFAULT_RESOLUTION, Resolution
-from models.medium import InputError, check_finite
+from models.medium import check_finite
 from models.motion import planar_rhs, rhs_jacobian, spatial_rhs
 
-from .stability import compile_key
+from .stability import compile_key, default_v_min
 
-__all__ = ["Trajectory", "simulate", "simulate_case", "VERDICTS", "identified_eigenvalues"]
+__all__ = ["Trajectory", "simulate", "simulate_case", "VERDICTS", "identified_eigenvalues",
+           "IntegrationError"]
+
+
+class IntegrationError(NumericalError):
+    """The integrator failed on valid input (a numerical failure, exit code 3)."""
+
+
+_WHAT_TO_CHANGE = ("a smaller initial angle of attack, a higher simulation.v_stop or "
+                   "another dof may avoid the failing state")
 
 VERDICTS = ("stable", "unstable", "capsized")
 TURN_MIN = math.radians(5.0)
@@ -143,9 +153,9 @@ def simulate(body, medium, mass_props, V0: float, alpha0: float = 0.0, omega0: f
     roll ``chi`` [rad]) until rest, capsizing or ``max_path`` [m].
 
     ``v_stop`` [m/s] (default ``max(0.2, 1e-3 V0)``) ends the motion; ``v_min`` [m/s] bounds
-    the judged path (default ``sqrt(10 C1 / A1)``, where the strength part of the drag is 10 %
-    of the lateral derivative ``Y_a ~ A1 S`` of a slender optimum body: the frozen theory's
-    lower bound, :func:`design.stability.default_v_min`; ``v_stop`` if that is lower); ``depth_H`` [m] is the rectilinear depth for the
+    the judged path (default :func:`design.stability.default_v_min`, the lower bound of the
+    speed-range criterion: ``sqrt(C1 S / (0.1 Y_a))``, at most ``V0/2``); ``depth_H`` [m] is
+    the rectilinear depth for the
     depth-loss test (skipped if None). ``rtol``/``atol`` are the integrator's tolerances on the
     scaled state (lengths / L, velocities / V0, angles). ``progress`` prints the speed and the
     path to stderr as the integration goes. ``mesh`` (a :class:`models.mesh.TriMesh` of the
@@ -160,9 +170,8 @@ def simulate(body, medium, mass_props, V0: float, alpha0: float = 0.0, omega0: f
     L = float(body.length)
     v_stop = max(0.2, 1e-3 * V0) if v_stop is None else check_finite(
         "simulate.v_stop", v_stop, 0.0, V0, lo_open=True, hi_open=True)
-    if v_min is None:
-        v_min = min(max(v_stop, math.sqrt(10 * medium.C1 / medium.A1) if medium.A1 > 0
-                        else v_stop), 0.5 * V0)
+    if v_min is None:  # the one default, shared with the speed-range criterion
+        v_min = default_v_min(body, medium, mass_props, V0, compile_=jit)
     v_min = check_finite("simulate.v_min", v_min, 0.0, V0, hi_open=True)
     max_path = 1e4 * L if max_path is None else check_finite("simulate.max_path", max_path,
                                                              0.0, None, lo_open=True)
@@ -241,10 +250,12 @@ def simulate(body, medium, mass_props, V0: float, alpha0: float = 0.0, omega0: f
         sol = solve_ivp(rhs, (0.0, tau_max), X0 / scale, method="LSODA", rtol=rtol,
                         atol=atol, jac=jac, events=(ev_stop, ev_capsize),
                         dense_output=True)
-    except Exception as e:  # pragma: no cover - integrator failure is reported, not raised raw
-        raise InputError(f"simulate: the integration failed ({e})") from e
-    if sol.status < 0:  # pragma: no cover - a step failure is an error, not a verdict
-        raise InputError(f"simulate: the integration failed: {sol.message}")
+    except (ArithmeticError, RuntimeError, ValueError) as e:
+        raise IntegrationError(f"simulate: LSODA failed ({e}) from V0 = {V0:g} m/s, alpha0 = "
+                               f"{math.degrees(alpha0):g} deg; {_WHAT_TO_CHANGE}") from e
+    if sol.status < 0:
+        raise IntegrationError(f"simulate: LSODA stopped at t = {sol.t[-1] * T:.4g} s: "
+                               f"{sol.message}; {_WHAT_TO_CHANGE}")
     wall = time.perf_counter() - t0
     if progress:
         print(file=sys.stderr)
@@ -350,7 +361,7 @@ def simulate_case(case, dof: int | None = None, progress: bool = False):
     from models.optimum import depth as closed_depth
 
     from .analysis import rectilinear_depth
-    from .stability import default_v_min, high_speed_medium, worst_plane
+    from .stability import worst_plane
 
     sim = case.simulation
     dof = sim.dof if dof is None else dof
@@ -363,13 +374,9 @@ def simulate_case(case, dof: int | None = None, progress: bool = False):
     except InputError:
         H = None
     lin = worst_plane(body, medium, mp, V0, compile_=True)  # compiled once, cached
-    v_min = sim.v_min
-    if v_min is None:  # the speed-range criterion's bound (design.stability.default_v_min)
-        high = worst_plane(body, high_speed_medium(medium), mp, V0, compile_=True)
-        v_min = min(default_v_min(body, medium, high), 0.5 * V0)
     chi = sim.roll if dof == 6 else 0.0
     traj = simulate(body, medium, mp, V0, sim.alpha0, sim.omega0, dof=dof, chi=chi,
-                    v_stop=sim.v_stop, v_min=v_min, depth_H=H, progress=progress)
+                    v_stop=sim.v_stop, v_min=sim.v_min, depth_H=H, progress=progress)
     out = traj.summary()
     lam = lin.eigenvalues[0]
     out.update({"alpha0_deg": math.degrees(sim.alpha0), "depth_H": H,

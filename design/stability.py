@@ -229,12 +229,25 @@ def margin_vs_speed(body, medium, mass_props, speeds, chi: float = 0.0,
     return J * det / (L**3 * np.abs(Ya)), A[0, :, 0] + A[1, :, 1]
 
 
-def default_v_min(body, medium, lin_high: LinearStability) -> float:
-    """Lower speed bound [m/s] of the speed-range criterion: where the strength part of the
-    drag, ``C1 S / V^2``, reaches 10 % of the lateral derivative ``Y_a`` (of the high-velocity
-    limit): ``V_min = sqrt(10 C1 S / Y_a)``. Below it the frozen Delta is dominated by the
-    strength term and turns negative for every body (PHYSICS.md section 7); 0 for C1 = 0."""
-    return math.sqrt(10 * medium.C1 * body.base_area / lin_high.Y_a)
+V_MIN_STRENGTH_SHARE = 0.1
+"""The strength part of the drag per ``V^2``, ``C1 S / V^2``, is this share of the lateral
+derivative ``Y_a`` at the default lower speed bound (:func:`default_v_min`)."""
+
+
+def default_v_min(body, medium, mass_props, V: float, high: LinearStability | None = None,
+                  compile_: bool = False) -> float:
+    """The default lower speed bound ``V_min`` [m/s] of the speed-range criterion and of the
+    judged path of a simulation (one definition, used by both): where the strength part of
+    the drag per ``V^2``, ``C1 S / V^2``, reaches :data:`V_MIN_STRENGTH_SHARE` of the lateral
+    derivative ``Y_a`` of the high-velocity limit (worst plane),
+    ``V_min = sqrt(C1 S / (0.1 Y_a))``, and at most ``V/2`` (the default may exceed a low
+    design speed ``V``). Below it the frozen coefficients are dominated by the strength term
+    and the frozen criterion fails for every body (module docstring); 0 for ``C1 = 0``.
+    ``high``: the high-velocity worst-plane analysis, if already computed."""
+    if high is None:
+        high = worst_plane(body, high_speed_medium(medium), mass_props, V, compile_=compile_)
+    v = math.sqrt(medium.C1 * body.base_area / (V_MIN_STRENGTH_SHARE * high.Y_a))
+    return min(v, 0.5 * V)
 
 
 @dataclass(frozen=True)
@@ -266,8 +279,8 @@ def speed_range(body, medium, mass_props, v_max: float, v_min: float | None = No
     ``v_max / 2``."""
     v_max = check_finite("motion.velocity", v_max, 0.0, None, lo_open=True)
     high = worst_plane(body, high_speed_medium(medium), mass_props, v_max, res, compile_)
-    if v_min is None:  # the default may exceed a low design speed: half the range at most
-        v_min = min(default_v_min(body, medium, high), 0.5 * v_max)
+    if v_min is None:
+        v_min = default_v_min(body, medium, mass_props, v_max, high)
     v_min = check_finite("simulation.v_min", v_min, 0.0, v_max, hi_open=True)
     lo = max(v_min, 1e-3 * v_max)
     speeds = np.geomspace(lo, v_max, n)

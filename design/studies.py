@@ -33,8 +33,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from models.bodies import Cone
+from models.errors import InputError, NumericalError
 from models.loads import DEFAULT_RESOLUTION
-from models.medium import InputError, Medium
+from models.medium import Medium
 
 from .nlp import FIN_VERTEX_MIN, base_area_np, fin_vertex_on_curve, margin_function
 from .simulation import simulate
@@ -272,17 +273,28 @@ def margin_map(beta: float, medium: Medium, V: float, length: float, masses, are
 # -- the Cauchy problem from one perturbation ---------------------------------------------------
 
 def perturbed_motion(bodies: dict, medium: Medium, V: float, mass: float, simulation,
-                     depths: dict | None = None, progress=None) -> dict:
+                     depths: dict | None = None, progress=None,
+                     failures: dict | None = None) -> dict:
     """Simulated motion (:func:`design.simulation.simulate`) of each homogeneous body of mass
     [kg] from the same initial state (``simulation``: a :class:`design.case.SimulationSpec`:
     alpha0, omega0, dof, roll, v_stop, v_min); ``depths`` name -> rectilinear depth [m] for the
-    verdict's depth test. Returns name -> Trajectory."""
+    verdict's depth test. Returns name -> Trajectory. With ``failures`` (a dict), a body
+    whose simulation fails (an integrator failure) is left out and its reason recorded
+    there (``"simulation: <name>"``); without it the error is raised."""
     out, sim = {}, simulation
     for name, b in bodies.items():
-        out[name] = simulate(b, medium, b.mass_properties(mass=mass), V, sim.alpha0,
-                             sim.omega0, dof=sim.dof, chi=sim.roll if sim.dof == 6 else 0.0,
-                             v_stop=sim.v_stop, v_min=sim.v_min,
-                             depth_H=(depths or {}).get(name))
+        try:
+            out[name] = simulate(b, medium, b.mass_properties(mass=mass), V, sim.alpha0,
+                                 sim.omega0, dof=sim.dof,
+                                 chi=sim.roll if sim.dof == 6 else 0.0, v_stop=sim.v_stop,
+                                 v_min=sim.v_min, depth_H=(depths or {}).get(name))
+        except NumericalError as e:
+            if failures is None:
+                raise
+            failures[f"simulation: {name}"] = " ".join(str(e).split())
+            if progress:
+                progress(f"  {name}: simulation failed: {e}")
+            continue
         if progress:
             progress(f"  {name}: {out[name].verdict}, depth {out[name].final_depth:.4g} m")
     return out

@@ -36,6 +36,7 @@ from .bodies.base import PlanePatch, RevolutionPatch
 from .jit import jit_options
 from .medium import FRICTION_MODELS, InputError, Medium
 from .quadrature import composite01, gauss01
+from .safe_math import safe_acos
 from .stress import planar_state, switch_velocity, traction  # noqa: F401  (re-exported)
 
 TWO_PI = 2 * math.pi
@@ -85,11 +86,6 @@ def _gauss_pieces(pieces, n, f):
 _KERNELS: dict = {}
 
 
-def _acos(c):
-    """arccos clipped to [0, pi] outside [-1, 1], with zero (not NaN) derivative there."""
-    return ca.if_else(c >= 1.0, 0.0, ca.if_else(c <= -1.0, math.pi, ca.acos(c)))
-
-
 def ring_kernel(friction: str, n: int, split: int = 2) -> ca.Function:
     """Kernel: ``int t dphi`` and ``int R x t dphi`` over the loaded part of one ring.
 
@@ -117,11 +113,11 @@ def ring_kernel(friction: str, n: int, split: int = 2) -> ca.Function:
     centre = (plo + phi_hi) / 2
     psi = ca.atan2(d, b)
     psi = psi - TWO_PI * ca.floor((psi - centre + math.pi) / TWO_PI)
-    th0 = _acos(-a / rho)
+    th0 = safe_acos(-a / rho)
     partial = ca.logic_and(a < rho, a > -rho)
     if friction == "mixed":
         usw = switch_velocity(mp)
-        ths = _acos((usw - a) / rho)
+        ths = safe_acos((usw - a) / rho)
         partial = ca.logic_or(partial, ca.logic_and(usw - a < rho, usw - a > -rho))
         # the outer pieces (un below the switch velocity) are narrow at speed: fewer points
         rel = [(-th0, -ths, 1, max(n // 2, 2)), (-ths, ths, split, n), (ths, th0, 1, max(n // 2, 2))]

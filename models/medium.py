@@ -28,11 +28,9 @@ from dataclasses import dataclass, replace
 import casadi as ca
 import numpy as np
 
+from .errors import InputError  # noqa: F401  (re-exported: models.medium.InputError)
+
 FRICTION_MODELS = ("none", "constant", "coulomb", "mixed")
-
-
-class InputError(ValueError):
-    """Bad user input: the message names the parameter, its value and the allowed range."""
 
 
 def check_finite(name: str, value, lo=None, hi=None, lo_open=False, hi_open=False) -> float:

@@ -43,6 +43,11 @@ def _fmt(v, nd=4):
     return str(v)
 
 
+def _num(v, spec: str) -> str:
+    """``format(v, spec)``, or "n/a" where a failed row has no value."""
+    return "n/a" if v is None else format(v, spec)
+
+
 def _text_page(pdf, title, lines, size=9.0):
     fig = plt.figure(figsize=A4)
     fig.text(0.07, 0.955, title, fontsize=14, weight="bold", va="top")
@@ -87,13 +92,11 @@ def _summary_lines(res, version):
         f"  fin geometry      x_f = {b['fin_vertex']:.5f} m, gamma = {b['fin_gamma_deg']:.4f} deg, "
         f"span = {b['span']:.5f} m",
         f"  active            {', '.join(res.best.active) or 'none (interior optimum)'}",
-        f"  margin Delta      {b['margin']:+.5f}   (static margin h = {b['static_margin']:+.5f})",
-        "  critical mass     "
-        + (f"{b['critical_mass']:.5g} kg" if b["critical_mass"] is not None else
-           ("none (h >= 0: no mass limit)" if b["static_margin"] >= 0 else
-            "none (h < 0 and c <= 0: unstable at any mass)"))
-        + f"; density {b['density']:.5g} kg/m^3",
-        f"  drag, depth       D = {b['drag']:.5g} N at V, H = {_fmt(b['depth'], 5)} m",
+        f"  margin Delta      {_num(b['margin'], '+.5f')}   (static margin h = "
+        f"{_num(b['static_margin'], '+.5f')})",
+        "  critical mass     " + _critical_mass_text(b)
+        + f"; density {_num(b['density'], '.5g')} kg/m^3",
+        f"  drag, depth       D = {_num(b['drag'], '.5g')} N at V, H = {_fmt(b['depth'], 5)} m",
         "",
         "SIMULATION (Cauchy problem, perturbation alpha0 = "
         f"{math.degrees(c.simulation.alpha0):g} deg)",
@@ -101,18 +104,23 @@ def _summary_lines(res, version):
     for name, t in res.trajectories.items():
         lines.append(f"  {name:22s} {t.verdict:9s} depth {t.final_depth:8.4g} m, "
                      f"max |alpha| {math.degrees(t.max_alpha):.3g} deg")
+    for name in res.failures:
+        if name.startswith("simulation: "):
+            lines.append(f"  {name[12:]:22s} not simulated (see the notes)")
     st = res.studies
     if st:
+        lines += ["", "STUDIES (the seed's claims, page 5)"]
+        if st["mass"] is not None:
+            crit = "; ".join(f"{sw.name} {_fmt(sw.critical_mass, 4)}"
+                             + (" kg" if sw.critical_mass else "") for sw in st["mass"])
+            lines.append(f"  critical mass  {crit}")
         mm = st["map"]
-        crit = "; ".join(f"{sw.name} {_fmt(sw.critical_mass, 4)}"
-                         + (" kg" if sw.critical_mass else "") for sw in st["mass"])
-        lines += ["", "STUDIES (the seed's claims, page 5)",
-                  f"  critical mass  {crit}",
-                  f"  (m, S) map     m in [{mm.masses[0]:.3g}, {mm.masses[-1]:.3g}] kg, S in "
-                  f"[{mm.areas[0]:.3g}, {mm.areas[-1]:.3g}] m^2: Delta* > 0 at "
-                  f"{100 * mm.positive_fraction:.0f} %",
-                  f"                 of the points with an optimum finned body; least Delta* "
-                  f"{np.nanmin(mm.margin):+.4f}"]
+        if mm is not None:
+            lines += [f"  (m, S) map     m in [{mm.masses[0]:.3g}, {mm.masses[-1]:.3g}] kg, S "
+                      f"in [{mm.areas[0]:.3g}, {mm.areas[-1]:.3g}] m^2: Delta* > 0 at "
+                      f"{100 * mm.positive_fraction:.0f} %",
+                      "                 of the points with an optimum finned body; least "
+                      f"Delta* {np.nanmin(mm.margin):+.4f}"]
     lines += ["", "NOTES"]
     for n in res.notes:
         lines += textwrap.wrap(n, 86, initial_indent="  - ", subsequent_indent="    ")
@@ -121,6 +129,16 @@ def _summary_lines(res, version):
               "nearer the vertex raises it. The fins keep the body an optimum body (least drag",
               "for its base area): every loaded surface has the optimum inclination beta."]
     return lines
+
+
+def _critical_mass_text(b) -> str:
+    if b["critical_mass"] is not None:
+        return f"{b['critical_mass']:.5g} kg"
+    if b["static_margin"] is None:
+        return "n/a"
+    if b["static_margin"] >= 0:
+        return "none (h >= 0: no mass limit)"
+    return "none (h < 0 and c <= 0: unstable at any mass)"
 
 
 def _drawings(pdf, body):
@@ -221,12 +239,15 @@ def _comparison_lines(res):
     lines = [f"Same mass m = {res.case.spec.mass:g} kg and length, homogeneous; design speed "
              f"{res.case.velocity:g} m/s.", "", head]
     for name, r in res.rows.items():
+        if r.get("error"):
+            lines.append(f"{name:20s} not computed (see below)")
+            continue
         vals = [r[c] for c in cols]
         lines.append(f"{name:20s} {vals[0]:8.4f} {vals[1]:9.5g} {_fmt(vals[2], 5):>8s} "
                      f"{vals[3]:+8.4f} {vals[4]:+8.4f} {_fmt(vals[5], 4):>8s} "
                      f"{vals[6]:9.5g} {vals[7]:7.4f}")
     for name, r in res.rows.items():
-        if "skirt_start" in r:
+        if r.get("skirt_start") is not None:
             lines.append(f"  {name}: skirt from x_s = {r['skirt_start']:.5f} m at "
                          f"{r['skirt_beta_deg']:.4f} deg")
     lines += ["", "The cone has the same length and mass but the least base area of an optimum",
@@ -241,16 +262,19 @@ def _comparison_lines(res):
 
 def _studies_page(pdf, res):
     st = res.studies
-    fig = studies_figure(st["mass"], st["centre"], st["map"], res.case.spec.mass)
+    fig = studies_figure(st["mass"], st["centre"], st["map"], res.case.spec.mass,
+                         res.failures)
     mm = st["map"]
-    n_ok = int(np.isfinite(mm.margin).sum())
+    bottom = ("Bottom: the (m, S) map could not be computed" if mm is None else
+              f"Bottom: the best Delta* at each (m, S), L = {mm.length:g} m: "
+              f"{int(np.isfinite(mm.margin).sum())} points with an optimum finned body, "
+              f"Delta* > 0 at {100 * mm.positive_fraction:.0f} % of them")
     fig.suptitle(
         f"{PAGES[7]} (homogeneous bodies, {res.case.velocity:g} m/s)\n"
         "Top: Delta = h + c/m falls as the mass grows; a body with h < 0 is stable only below "
         "its critical mass m_cr.\nMiddle: at fixed mass and radius of gyration, moving the "
         "centre of mass forward raises Delta (the zero lies aft of x_cp: damping).\n"
-        f"Bottom: the best Delta* at each (m, S), L = {mm.length:g} m: {n_ok} points with an "
-        f"optimum finned body, Delta* > 0 at {100 * mm.positive_fraction:.0f} % of them\n"
+        f"{bottom}\n"
         "(objective margin, no span or density bounds; near the cone's area S_cone the fins "
         "vanish and the body is the cone).", fontsize=8, x=0.02, ha="left")
     pdf.savefig(fig)

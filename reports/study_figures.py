@@ -69,10 +69,25 @@ def draw_margin_map(ax, mm):
     plt.colorbar(cs, ax=ax, label="Delta*")
 
 
-def studies_figure(mass_sweeps, centre_sweeps, margin_map, design_mass=None):
-    """The three studies on one A4 figure."""
+def _not_computed(ax, what, why):
+    ax.set_axis_off()
+    ax.text(0.5, 0.5, f"{what}: not computed\n{why}", ha="center", va="center", fontsize=8,
+            wrap=True, transform=ax.transAxes)
+
+
+def studies_figure(mass_sweeps, centre_sweeps, margin_map, design_mass=None,
+                   failures: dict | None = None):
+    """The three studies on one A4 figure; a study that is None gets a panel saying why
+    (``failures``: ``"study: <name>"`` -> reason, :func:`design.job.run_studies`)."""
+    failures = failures or {}
     fig, axs = plt.subplots(3, 1, figsize=(8.27, 11.69), constrained_layout=True)
-    draw_mass_sweeps(axs[0], mass_sweeps, design_mass)
-    draw_centre_sweeps(axs[1], centre_sweeps)
-    draw_margin_map(axs[2], margin_map)
+    for ax, data, draw, name in (
+            (axs[0], mass_sweeps, lambda ax, d: draw_mass_sweeps(ax, d, design_mass),
+             "Delta against mass"),
+            (axs[1], centre_sweeps, draw_centre_sweeps, "Delta against the centre of mass"),
+            (axs[2], margin_map, draw_margin_map, "(m, S) map")):
+        if data is None:
+            _not_computed(ax, name, failures.get(f"study: {name}", ""))
+        else:
+            draw(ax, data)
     return fig

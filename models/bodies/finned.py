@@ -31,13 +31,10 @@ import casadi as ca
 
 from ..medium import InputError, check_finite
 from ..quadrature import gauss01
+from ..safe_math import safe_acos, safe_sqrt
 from .base import BodyBase, PlanePatch, RevolutionPatch, VolumeMoments, solid_of_revolution_moments
 
 MOMENT_ORDER = 40  # Gauss points over [x*, L] for the fin volume moments
-
-
-def _clip(v, lo, hi):
-    return ca.fmin(ca.fmax(v, lo), hi)
 
 
 def ridge_start(x_f, gamma):
@@ -54,8 +51,8 @@ def fin_section(x, beta, x_f, gamma):
     t = ca.tan(beta)
     rf = (x - x_f) * t
     rho = x * t
-    eta = ca.acos(_clip(rf / rho, -1.0, 1.0))
-    teta = ca.sqrt(ca.fmax(rho**2 - rf**2, 0.0)) / rf
+    eta = safe_acos(rf / rho)
+    teta = safe_sqrt(rho**2 - rf**2) / rf
     cg, sg, tg = ca.cos(gamma), ca.sin(gamma), ca.tan(gamma)
     d = gamma - eta
     A = rf**2 * (tg - teta) - rho**2 * d
@@ -212,7 +209,7 @@ class FinnedBody(BodyBase):
                                "cone front")]
 
         def eta_at(x):
-            return ca.acos(_clip((x - xf) / x, -1.0, 1.0))
+            return safe_acos((x - xf) / x)
 
         for phk in fin_azimuths(N, phase):
             centre = phk + math.pi / N
@@ -235,7 +232,7 @@ class FinnedBody(BodyBase):
                     e2=(0.0, side * sp, -side * cp),
                     nu=(-sb, cb * cp, cb * sp),
                     u0=xs, u1=L,
-                    s_lo=lambda u: t * ca.sqrt(ca.fmax(xf * (2 * u - xf), 0.0)),
+                    s_lo=lambda u: t * safe_sqrt(xf * (2 * u - xf)),
                     s_hi=lambda u: (u - xf) * t * ca.tan(gamma),
                     name="fin face"))
         if include_base:
@@ -247,7 +244,7 @@ class FinnedBody(BodyBase):
 
             def opening(s):
                 r = rho_L + (r_tip - rho_L) * s
-                return ca.fmax(gamma - ca.acos(_clip(rf_L / r, -1.0, 1.0)), 0.0)
+                return ca.fmax(gamma - safe_acos(rf_L / r), 0.0)
 
             for phk in fin_azimuths(N, phase):
                 out.append(RevolutionPatch(L, rho_L, L, r_tip, 1.0, 0.0, lambda s, c=phk: c,

@@ -1,0 +1,44 @@
+"""Elementary functions with finite derivatives at their branch points, for CasADi graphs.
+
+``sqrt(y)`` at ``y = 0`` and ``arccos(c)`` at ``c = +-1`` have infinite slopes. In an
+algorithmic derivative an infinite partial times a zero seed is NaN, and it spreads to every
+output of a Function whose geometry touches such a point: the ribbed bodies and pyramids
+(``x_f = 0``, where the ridge lies on the cone, ``r_f = rho`` and ``eta = arccos(1)``) gave
+``Y_a = NaN``. These versions evaluate the function at a harmless point where the argument is
+outside the open domain and select the branch after ("double where"), so both forward and
+reverse derivatives there are 0, the one-sided derivative from inside the domain is the true
+one, and every value is the true (clipped) value:
+
+    safe_sqrt(y)  = sqrt(max(y, 0)),                 d/dy = 0 for y <= 0
+    safe_acos(c)  = arccos(min(max(c, -1), 1)),       d/dc = 0 for |c| >= 1
+
+Where a quantity's true slope is infinite (e.g. a fin's section in ``x_f`` at ``x_f = 0``) the
+derivative at the point itself is 0, not infinity; the design NLP keeps ``x_f >= 1e-5 L``
+(:mod:`design.nlp`), where every slope is finite and exact.
+"""
+
+from __future__ import annotations
+
+import math
+
+import casadi as ca
+
+__all__ = ["clip", "safe_sqrt", "safe_acos"]
+
+
+def clip(v, lo, hi):
+    """``min(max(v, lo), hi)`` (CasADi ``fmin``/``fmax``)."""
+    return ca.fmin(ca.fmax(v, lo), hi)
+
+
+def safe_sqrt(y):
+    """``sqrt(max(y, 0))`` with zero derivative for ``y <= 0`` (module docstring)."""
+    inside = y > 0
+    return ca.if_else(inside, ca.sqrt(ca.if_else(inside, y, 1.0)), 0.0)
+
+
+def safe_acos(c):
+    """``arccos(clip(c, -1, 1))`` [rad] with zero derivative for ``|c| >= 1``."""
+    inside = ca.logic_and(c > -1.0, c < 1.0)
+    inner = ca.acos(ca.if_else(inside, c, 0.0))
+    return ca.if_else(inside, inner, ca.if_else(c >= 1.0, 0.0, math.pi))
