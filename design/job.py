@@ -256,9 +256,13 @@ def _start_map(case, parallel: bool, say):
 
             def get(say):
                 try:
-                    return job.get()
-                finally:
+                    out = job.get()
+                except BaseException:
                     pool.terminate()
+                    raise
+                pool.close()  # a clean exit of the worker (a coverage run saves its data)
+                pool.join()
+                return out
 
             return get, pool.terminate
     return (lambda say: design_map(case, say)), (lambda: None)
@@ -342,7 +346,7 @@ def result_json(res: DesignResult, report: str | None) -> dict:
         else:
             per[str(N)] = {"error": r}
     sk = res.rows.get("skirt (same Delta)")
-    skirt = None if sk is None else {k: sk[k] for k in ("skirt_start", "skirt_beta_deg",
+    skirt = None if sk is None else {k: sk.get(k) for k in ("skirt_start", "skirt_beta_deg",
                                                         "margin", "static_margin", "drag",
                                                         "depth")}
     sims = {name: t.summary() for name, t in res.trajectories.items()}

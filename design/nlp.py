@@ -55,7 +55,8 @@ __all__ = ["DesignSpec", "FinDesign", "DesignError", "OBJECTIVES", "solve_fins",
 OBJECTIVES = ("margin", "margin_high_speed", "margin_worst", "min_span")
 RIDGE_MARGIN = 1e-3
 """The ridge must start before ``(1 - RIDGE_MARGIN) L`` (a fin of zero length is no fin)."""
-NLP_RESOLUTION = Resolution(panels=1, n_axial=6, n_azimuth=6, azimuth_split=2)
+NLP_RESOLUTION = Resolution(panels=1, n_axial=6, n_azimuth=6, azimuth_split=2,
+                            contact_split=False)
 """Patch quadrature inside the NLP. In rectilinear motion (where the linear coefficients are
 taken) every surface element is loaded and the integrands are smooth. Measured against a 4x
 finer rule (4, 12, 12, 2) at three designs: this rule gives Delta to 1e-7..2e-6 relative

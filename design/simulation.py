@@ -15,8 +15,11 @@ control would be accurate, but it is not cheap: an unstable slender body settles
 kink there (the lee side loads and unloads). Measured on the unstable steel optimum cone in clay
 (planar, alpha0 = 0.5 deg, V0 = 600 m/s, 2-core Xeon): DOP853 90 000 load evaluations (20 s),
 RK45 23 000 (5 s), LSODA 2 500 (1.4 s, same depth to 1e-7), BDF 3 100, Radau 76 000. So LSODA,
-with the Jacobian of the right-hand side from CasADi (evaluated in the virtual machine: it is
-needed a few dozen times a run).
+with the Jacobian of the right-hand side from CasADi (compiled at -O0: it is needed a few dozen
+times a run, so a fast compile matters more than fast code). The loads are continuous in the
+state (:mod:`models.loads`: the contact split moves continuously, and a flat face whose normal
+velocity is uniform enters contact over ``U_SWEEP``): an unstable pyramid, which settles where
+a lee face is at the contact boundary, used to stall the integrator.
 
 Verdict (judged on the part of the path where ``V >= v_min``; below it the frozen-coefficient
 theory does not apply and little path is left, PHYSICS.md section 7):
@@ -90,8 +93,9 @@ class Trajectory:
     the initial velocity, ``lateral`` [m] normal to it; ``states`` the raw states. Scalars:
     ``verdict``, ``capsized``, ``final_speed`` [m/s], ``max_alpha`` [rad], ``growth`` (largest
     ``|alpha|`` after the first body length over its first-body-length value), ``decay``
-    (the same over the last fifth of the judged path), ``judged_path`` [m], ``turn`` [rad] (angle between the
-    initial velocity and the velocity at the end of the judged path), ``reason``."""
+    (the same over the last fifth of the judged path), ``judged_path`` [m] (where the speed is
+    at least ``v_min`` [m/s]), ``turn`` [rad] (angle between the initial velocity and the
+    velocity at the end of the judged path), ``reason``."""
 
     dof: int
     t: np.ndarray = field(repr=False)
@@ -112,6 +116,7 @@ class Trajectory:
     judged_path: float
     turn: float
     reason: str
+    v_min: float
     n_rhs: int
     n_jac: int
     wall_time: float
@@ -128,6 +133,7 @@ class Trajectory:
                 "decay": self.decay,
                 "lateral": float(self.lateral[-1]), "path": float(self.path[-1]),
                 "time": float(self.t[-1]), "judged_path": self.judged_path,
+                "v_min": self.v_min,
                 "path_turn_deg": math.degrees(self.turn),
                 "reason": self.reason, "rhs_evaluations": self.n_rhs,
                 "jacobian_evaluations": self.n_jac,
@@ -171,7 +177,7 @@ def simulate(body, medium, mass_props, V0: float, alpha0: float = 0.0, omega0: f
     v_stop = max(0.2, 1e-3 * V0) if v_stop is None else check_finite(
         "simulate.v_stop", v_stop, 0.0, V0, lo_open=True, hi_open=True)
     if v_min is None:  # the one default, shared with the speed-range criterion
-        v_min = default_v_min(body, medium, mass_props, V0, compile_=jit)
+        v_min = default_v_min(body, medium, mass_props, V0)
     v_min = check_finite("simulate.v_min", v_min, 0.0, V0, hi_open=True)
     max_path = 1e4 * L if max_path is None else check_finite("simulate.max_path", max_path,
                                                              0.0, None, lo_open=True)
@@ -200,9 +206,11 @@ def simulate(body, medium, mass_props, V0: float, alpha0: float = 0.0, omega0: f
         name = build.__name__
         f = compiled_by_key(compile_key(name, body, medium.friction, res),
                             lambda: build(body, medium.friction, res))
+        # the Jacobian is needed a few dozen times a run: -O0 compiles it 4x faster than
+        # -O1 (spatial, 4 fins: 42 s instead of 186 s) for a cost the run does not notice
         fjac = compiled_by_key(compile_key(f"{name}_jac", body, medium.friction, res),
                                lambda: rhs_jacobian(build(body, medium.friction, res)),
-                               opt="-O1")
+                               opt="-O0")
     else:
         f = build(body, medium.friction, res, mesh=mesh)
         fjac = rhs_jacobian(f)
@@ -330,6 +338,7 @@ def simulate(body, medium, mass_props, V0: float, alpha0: float = 0.0, omega0: f
                       capsized=capsized, final_speed=float(speed[-1]),
                       max_alpha=float(np.max(np.abs(alpha))), growth=growth, decay=decay,
                       judged_path=float(s_j), turn=turn, reason="; ".join(reasons),
+                      v_min=float(v_min),
                       n_rhs=count[0],
                       n_jac=count[1],
                       wall_time=wall)
@@ -373,7 +382,7 @@ def simulate_case(case, dof: int | None = None, progress: bool = False):
             H = rectilinear_depth(body, medium, mp.mass, V0, mp.x_c)
     except InputError:
         H = None
-    lin = worst_plane(body, medium, mp, V0, compile_=True)  # compiled once, cached
+    lin = worst_plane(body, medium, mp, V0)  # a few calls: the virtual machine (~25 ms)
     chi = sim.roll if dof == 6 else 0.0
     traj = simulate(body, medium, mp, V0, sim.alpha0, sim.omega0, dof=dof, chi=chi,
                     v_stop=sim.v_stop, v_min=sim.v_min, depth_H=H, progress=progress)

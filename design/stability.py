@@ -150,7 +150,7 @@ def compile_key(name: str, body, friction: str, res: Resolution) -> tuple:
     (:func:`models.jit.compiled_by_key`): name, body family, structure, friction model,
     quadrature resolution."""
     return (name, f"{type(body).__module__}.{type(body).__qualname__}", body.structure(),
-            friction, (res.panels, res.n_axial, res.n_azimuth, res.azimuth_split))
+            friction, res.astuple())
 
 
 def _system(body, friction, res, compile_: bool):
@@ -232,6 +232,8 @@ def margin_vs_speed(body, medium, mass_props, speeds, chi: float = 0.0,
 V_MIN_STRENGTH_SHARE = 0.1
 """The strength part of the drag per ``V^2``, ``C1 S / V^2``, is this share of the lateral
 derivative ``Y_a`` at the default lower speed bound (:func:`default_v_min`)."""
+V_MIN_FLOOR = 1e-3
+"""The least speed-range bound, in units of the upper speed."""
 
 
 def default_v_min(body, medium, mass_props, V: float, high: LinearStability | None = None,
@@ -240,14 +242,15 @@ def default_v_min(body, medium, mass_props, V: float, high: LinearStability | No
     judged path of a simulation (one definition, used by both): where the strength part of
     the drag per ``V^2``, ``C1 S / V^2``, reaches :data:`V_MIN_STRENGTH_SHARE` of the lateral
     derivative ``Y_a`` of the high-velocity limit (worst plane),
-    ``V_min = sqrt(C1 S / (0.1 Y_a))``, and at most ``V/2`` (the default may exceed a low
-    design speed ``V``). Below it the frozen coefficients are dominated by the strength term
-    and the frozen criterion fails for every body (module docstring); 0 for ``C1 = 0``.
+    ``V_min = sqrt(C1 S / (0.1 Y_a))``, at most ``V/2`` (the default may exceed a low
+    design speed ``V``) and at least ``1e-3 V`` (the geometric speed grid cannot start at 0;
+    this is the bound for ``C1 = 0``). Below it the frozen coefficients are dominated by the
+    strength term and the frozen criterion fails for every body (module docstring).
     ``high``: the high-velocity worst-plane analysis, if already computed."""
     if high is None:
         high = worst_plane(body, high_speed_medium(medium), mass_props, V, compile_=compile_)
     v = math.sqrt(medium.C1 * body.base_area / (V_MIN_STRENGTH_SHARE * high.Y_a))
-    return min(v, 0.5 * V)
+    return max(min(v, 0.5 * V), V_MIN_FLOOR * V)
 
 
 @dataclass(frozen=True)
@@ -282,7 +285,7 @@ def speed_range(body, medium, mass_props, v_max: float, v_min: float | None = No
     if v_min is None:
         v_min = default_v_min(body, medium, mass_props, v_max, high)
     v_min = check_finite("simulation.v_min", v_min, 0.0, v_max, hi_open=True)
-    lo = max(v_min, 1e-3 * v_max)
+    lo = max(v_min, V_MIN_FLOOR * v_max)
     speeds = np.geomspace(lo, v_max, n)
     margins, traces = margin_vs_speed(body, medium, mass_props, speeds, high.chi, res, compile_)
     k = int(np.argmin(margins))

@@ -16,9 +16,24 @@ How the contact region is integrated (never by masking quadrature points):
   tau_s``), so no rule straddles the kink of ``min``.
 * On a strip of a plane patch (fixed ``u``) ``U.nu`` is linear in ``s``: the loaded part and
   the mixed-model split point are closed forms.
-* Along the meridian / ``u`` the ring and strip integrals are integrated by composite
-  Gauss-Legendre after the smoothstep map (:mod:`models.quadrature`), which keeps the rule
-  accurate where a ring passes from full to partial contact (a square-root end behaviour).
+* Along the meridian / ``u`` the ring and strip integrals have kinks (square-root ends) at
+  the stations where the contact topology changes: a ring passes from full to partial
+  contact or from partial to none, a strip's contact boundary reaches one of its edges.
+  These stations depend on the state (a pitch rate moves them along the body), so they are
+  computed in the graph (:func:`stations_function`): on a ring ``U.nu = a + b cos(phi) + d
+  sin(phi)`` with ``a, b, d`` affine in the meridian coordinate, so the stations are the roots
+  of the quadratic ``a^2 = b^2 + d^2`` (closed form); on a plane ``U.nu`` is affine in
+  ``(u, s)`` and the stations are where the line ``U.nu = 0`` crosses the strip's edges
+  (bisection, 48 halvings). Each patch's panels are cut there too, and each piece is
+  integrated by Gauss-Legendre after the smoothstep map (:mod:`models.quadrature`), which is
+  spectrally accurate on a piece with square-root ends. The cuts move continuously with the
+  state (a station leaving the range becomes an empty piece at its end), so the loads stay
+  continuous: the integrator sees no jumps of the quadrature error. Without this split a pitch rate comparable to
+  ``V sin(beta) / L`` put a kink inside a panel: 1e-3..1e-2 relative error in the loads of a
+  slender cone at ``q = omega L / V = 0.05..0.5`` (found by the property-based tests,
+  ``tests/property``). Not split (smaller kinks that remain inside a piece): the mixed
+  model's switch stations and, on a finned body's cone sectors, where a loaded arc's end
+  crosses the sector's moving edge.
 
 Each ring or strip is one call of a small kernel ``casadi.Function``; the kernels are mapped
 over all stations (``Function.map``), which keeps the graph small and fast to compile.
@@ -35,33 +50,49 @@ import numpy as np
 from .bodies.base import PlanePatch, RevolutionPatch
 from .jit import jit_options
 from .medium import FRICTION_MODELS, InputError, Medium
-from .quadrature import composite01, gauss01
+from .quadrature import composite01, gauss01, smooth_gauss01
 from .safe_math import safe_acos
-from .stress import planar_state, switch_velocity, traction  # noqa: F401  (re-exported)
+from .stress import planar_state, point_velocity, switch_velocity, traction  # noqa: F401
 
 TWO_PI = 2 * math.pi
 _EPS_RHO = 1e-9  # m/s: regularization of sqrt(b^2 + d^2) on a ring
+U_SWEEP = 1e-3
+"""m/s: the least change of U.nu over which a plane strip passes from no contact to full
+contact (:func:`strip_kernel`); the loads of a face are exact unless its normal velocity is
+within U_SWEEP / 2 of zero everywhere on the strip."""
 
 
 @dataclass(frozen=True)
 class Resolution:
     """Quadrature of the patch loads.
 
-    ``panels`` equal panels along each patch's meridian or ``u`` direction, ``n_axial`` Gauss
-    points per panel, ``n_azimuth`` Gauss points per contact piece of a ring or strip; each
-    loaded arc of a ring is cut into ``azimuth_split`` equal pieces first.
+    Along each patch's meridian or ``u`` direction: ``panels`` equal panels, with
+    ``contact_split`` each further cut at the (up to two) contact-topology stations of the
+    state (module docstring); without it not (the NLP, which evaluates rectilinear motion
+    only, where every ring is fully loaded). ``n_axial`` Gauss points per panel, ``n_azimuth`` Gauss points per contact piece
+    of a ring or strip; each loaded arc of a ring is cut into ``azimuth_split`` equal pieces
+    first.
     """
 
     panels: int = 2
     n_axial: int = 8
     n_azimuth: int = 8
     azimuth_split: int = 2
+    contact_split: bool = True
 
     def __post_init__(self):
         for name in ("panels", "n_axial", "n_azimuth", "azimuth_split"):
             v = getattr(self, name)
             if not (isinstance(v, int) and 1 <= v <= 256):
                 raise InputError(f"resolution.{name} = {v!r} must be an integer in [1, 256]")
+        if not isinstance(self.contact_split, bool):
+            raise InputError(f"resolution.contact_split = {self.contact_split!r} must be "
+                             "True or False")
+
+    def astuple(self) -> tuple:
+        """The fields, for compile-cache keys."""
+        return (self.panels, self.n_axial, self.n_azimuth, self.azimuth_split,
+                self.contact_split)
 
 
 DEFAULT_RESOLUTION = Resolution()
@@ -166,16 +197,24 @@ def strip_kernel(friction: str, n: int) -> ca.Function:
 
     c0 = at(0.0)[2]
     c1 = at(1.0)[2] - c0  # U.nu = c0 + c1 s
-    tiny = 1e-12 * (ca.fabs(c0) + 1.0)
-    rising, falling = c1 > tiny, c1 < -tiny
-    c1s = ca.if_else(ca.logic_or(rising, falling), c1, 1.0)
-    root = -c0 / c1s
+    # A face whose U.nu hardly varies across the strip would switch contact as a whole, a
+    # jump of C1 times its area in the loads (an unstable pyramid settles exactly there and
+    # the integrator chatters): the contact boundary is swept across the strip while U.nu at
+    # its middle changes by U_SWEEP, i.e. the slope is taken as at least U_SWEEP / width.
+    # Exact wherever U.nu at the middle is more than U_SWEEP / 2 from 0 or varies by more
+    # than U_SWEEP across the strip.
+    s_mid = (slo + shi) / 2
+    c_mid = c0 + c1 * s_mid
+    c_min = U_SWEEP / ca.fmax(shi - slo, 1e-12)
+    c1e = ca.if_else(ca.fabs(c1) < c_min, c_min, c1)
+    rising = c1e > 0
+    root = s_mid - c_mid / c1e
     lo = ca.if_else(rising, ca.fmax(slo, root), slo)
-    hi = ca.if_else(falling, ca.fmin(shi, root), ca.if_else(ca.logic_or(rising, c0 > 0), shi, slo))
+    hi = ca.if_else(rising, shi, ca.fmin(shi, root))
     hi = ca.fmax(hi, lo)  # empty where the root lies outside [s_lo, s_hi]
     if friction == "mixed":
-        ssw = (switch_velocity(mp) - c0) / c1s
-        mid = ca.if_else(ca.logic_or(rising, falling), ca.fmin(ca.fmax(ssw, lo), hi), lo)
+        ssw = s_mid + (switch_velocity(mp) - c_mid) / c1e
+        mid = ca.fmin(ca.fmax(ssw, lo), hi)
         pieces = [(lo, mid), (mid, hi)]
     else:
         pieces = [(lo, hi)]
@@ -192,10 +231,103 @@ def strip_kernel(friction: str, n: int) -> ca.Function:
 
 # -- stations of the patches --------------------------------------------------------------------
 
-def _ring_stations(patch: RevolutionPatch, res: Resolution):
-    """Columns ``[x, r, nx, nr, phi_lo, phi_hi]`` and weights ``w dl r`` of a patch's rings."""
-    sig, wts = composite01(res.n_axial, res.panels, True)
+BISECTIONS = 48
+"""Halvings of the bisection for a strip's contact stations (relative precision 2^-48)."""
+
+
+def _quadratic_roots(A, B, C):
+    """The real roots ``(r1, r2)`` of ``A x^2 + B x + C`` as expressions, continuous in the
+    coefficients: where the roots turn complex both are the vertex ``-B / 2A`` (where they
+    merged); a root that runs to infinity is clipped by the caller to an end of [0, 1], and
+    both ends are the same break (:func:`_pieces`). Cancellation-free form
+    ``q = -(B + sign(B) sqrt(D))/2``, ``r = q/A, C/q``."""
+    scale = ca.fabs(A) + ca.fabs(B) + ca.fabs(C) + 1e-300
+    D = B**2 - 4 * A * C
+    real = D >= 0
+    sq = ca.sqrt(ca.if_else(real, D, 0.0))
+    q = -(B + ca.if_else(B >= 0, 1.0, -1.0) * sq) / 2
+    quad = ca.fabs(A) > 1e-12 * scale
+    safe_A = ca.if_else(quad, A, 1.0)
+    safe_q = ca.if_else(ca.fabs(q) > 1e-300 * scale, q, 1.0)
+    safe_B = ca.if_else(ca.fabs(B) > 1e-300 * scale, B, 1.0)
+    vertex = -B / (2 * safe_A)
+    r1 = ca.if_else(quad, ca.if_else(real, q / safe_A, vertex), -C / safe_B)
+    r2 = ca.if_else(quad, ca.if_else(real, C / safe_q, vertex), 2.0)
+    return r1, r2
+
+
+def _bisect(g, lo, hi):
+    """A root of the expression-valued ``g`` on ``[lo, hi]`` by :data:`BISECTIONS` halvings,
+    in units of the range, ``(u - lo)/(hi - lo)``; 1.0 (an end: no break) where ``g`` has
+    the same sign at both ends."""
+    g_lo, g_hi = g(lo), g(hi)
+    change = g_lo * g_hi < 0
+    a, b = 0.0, 1.0
+    for _ in range(BISECTIONS):
+        m = (a + b) / 2
+        left = g(lo + (hi - lo) * m) * g_lo <= 0  # the sign changes in [a, m]
+        a, b = ca.if_else(left, a, m), ca.if_else(left, m, b)
+    return ca.if_else(change, (a + b) / 2, 1.0)
+
+
+def _sorted(values):
+    """The expressions sorted ascending (a min/max network: continuous in the values)."""
+    v = list(values)
+    for i in range(len(v)):
+        for j in range(len(v) - 1 - i):
+            v[j], v[j + 1] = ca.fmin(v[j], v[j + 1]), ca.fmax(v[j], v[j + 1])
+    return v
+
+
+def _pieces(res: Resolution, stations):
+    """Nodes and weights (expressions) on [0, 1]: ``panels`` equal panels, each further cut
+    at the contact ``stations`` (clipped to [0, 1]; None: no contact split), each piece with
+    an ``n_axial``-point smoothstep-Gauss rule. The breaks are sorted by a min/max network,
+    so the nodes move continuously with the stations, and a station at either end adds an
+    empty piece: the loads stay continuous in the state (a jump of the quadrature error
+    where a station appears would stall an integrator: an unstable pyramid took 184 000
+    load evaluations)."""
+    if stations is None:
+        sig, wts = composite01(res.n_axial, res.panels, True)
+        return list(sig), list(wts)
+    u, w = smooth_gauss01(res.n_axial)
+    fixed = [k / res.panels for k in range(1, res.panels)]
+    edges = [0.0, *_sorted([ca.fmin(ca.fmax(r, 0.0), 1.0) for r in stations] + fixed), 1.0]
+    nodes, weights = [], []
+    for a, b in zip(edges[:-1], edges[1:]):
+        nodes += [a + (b - a) * float(x) for x in u]
+        weights += [(b - a) * float(wx) for wx in w]
+    return nodes, weights
+
+
+def _un(P, nu, state):
+    Uc, Om, xc = state[0], state[1], state[2]
+    U, _ = point_velocity(P, Uc, Om, xc)
+    return ca.dot(U, nu)
+
+
+def _ring_stations(patch: RevolutionPatch, res: Resolution, state):
+    """Columns ``[x, r, nx, nr, phi_lo, phi_hi]`` and weights ``w dl r`` of a patch's rings,
+    the meridian cut at the contact stations of ``state = (U_c, Omega, x_c)``."""
     dx, dr = patch.x1 - patch.x0, patch.r1 - patch.r0
+    breaks = None
+    if res.contact_split:
+        coef = []  # (a, b, d) of U.nu = a + b cos phi + d sin phi at both ends of the meridian
+        for sg in (0.0, 1.0):
+            x, r = patch.x0 + sg * dx, patch.r0 + sg * dr
+
+            def un(phi, x=x, r=r):
+                c, s = math.cos(phi), math.sin(phi)
+                return _un(ca.vertcat(x, r * c, r * s), ca.vertcat(patch.nx, patch.nr * c,
+                                                                    patch.nr * s), state)
+
+            u0, u90, u180 = un(0.0), un(math.pi / 2), un(math.pi)
+            coef.append(((u0 + u180) / 2, (u0 - u180) / 2, u90 - (u0 + u180) / 2))
+        (a0, b0, d0), (a_1, b_1, d_1) = coef
+        a1, b1, d1 = a_1 - a0, b_1 - b0, d_1 - d0
+        breaks = _quadratic_roots(a1**2 - b1**2 - d1**2, 2 * (a0 * a1 - b0 * b1 - d0 * d1),
+                                  a0**2 - b0**2 - d0**2)
+    sig, wts = _pieces(res, breaks)
     length = ca.fabs(patch.nr * dx - patch.nx * dr)  # meridian length (normal is unit)
     cols, ws = [], []
     for s, w in zip(sig, wts):
@@ -206,12 +338,23 @@ def _ring_stations(patch: RevolutionPatch, res: Resolution):
     return cols, ws
 
 
-def _strip_stations(patch: PlanePatch, res: Resolution):
-    """Columns ``[Q, e2, nu, s_lo, s_hi]`` and weights ``w du |e1 x e2|`` of a plane patch."""
-    sig, wts = composite01(res.n_axial, res.panels, True)
+def _strip_stations(patch: PlanePatch, res: Resolution, state):
+    """Columns ``[Q, e2, nu, s_lo, s_hi]`` and weights ``w du |e1 x e2|`` of a plane patch,
+    the ``u`` range cut where the contact line ``U.nu = 0`` of ``state`` crosses an edge."""
     O, e1, e2, nu = (ca.vertcat(*v) for v in (patch.origin, patch.e1, patch.e2, patch.nu))
     area = ca.norm_2(ca.cross(e1, e2))
     du = patch.u1 - patch.u0
+    breaks = None
+    if res.contact_split:
+        c00 = _un(O + patch.u0 * e1, nu, state)  # U.nu = c00 + cu (u - u0) + cs s
+        cu = (_un(O + patch.u1 * e1, nu, state) - c00) / du
+        cs = _un(O + patch.u0 * e1 + e2, nu, state) - c00
+
+        def edge(s_of):
+            return lambda u: c00 + cu * (u - patch.u0) + cs * s_of(u)
+
+        breaks = [_bisect(edge(f), patch.u0, patch.u1) for f in (patch.s_lo, patch.s_hi)]
+    sig, wts = _pieces(res, breaks)
     cols, ws = [], []
     for s, w in zip(sig, wts):
         u = patch.u0 + s * du
@@ -221,33 +364,36 @@ def _strip_stations(patch: PlanePatch, res: Resolution):
 
 
 def stations_function(body, res: Resolution, base: bool = False) -> ca.Function:
-    """``p -> (ring columns, ring weights, strip columns, strip weights)`` of the body's lateral
-    surface (``base=False``) or of its base (``base=True``)."""
+    """``(p, U_c, Omega, x_c) -> (ring columns, ring weights, strip columns, strip
+    weights)`` of the body's lateral surface (``base=False``) or of its base (``base=True``);
+    the stations depend on the state through the contact split (module docstring)."""
     key = ("stations", type(body), body.structure(), res, base)
     if key in _KERNELS:
         return _KERNELS[key]
     p = ca.SX.sym("p", len(body.PARAM_NAMES))
+    state = (ca.SX.sym("U_c", 3), ca.SX.sym("Omega", 3), ca.SX.sym("x_c"))
     rings, rw, strips, sw = [], [], [], []
     lateral = body.family_patches(p, include_base=False)
     patches = body.family_patches(p, include_base=True)[len(lateral):] if base else lateral
     for patch in patches:
         if isinstance(patch, RevolutionPatch):
-            c, w = _ring_stations(patch, res)
+            c, w = _ring_stations(patch, res, state)
             rings += c
             rw += w
         else:
-            c, w = _strip_stations(patch, res)
+            c, w = _strip_stations(patch, res, state)
             strips += c
             sw += w
     outs = [ca.horzcat(*rings), ca.vertcat(*rw)] if rings else [ca.DM.zeros(6, 0), ca.DM.zeros(0, 1)]
     outs += [ca.horzcat(*strips), ca.vertcat(*sw)] if strips else [ca.DM.zeros(11, 0), ca.DM.zeros(0, 1)]
-    fn = ca.Function(f"{body.kind}_stations", [p], outs, ["p"], ["rings", "ring_w", "strips", "strip_w"])
+    fn = ca.Function(f"{body.kind}_stations", [p, *state], outs,
+                     ["p", "U_c", "Omega", "x_c"], ["rings", "ring_w", "strips", "strip_w"])
     _KERNELS[key] = fn
     return fn
 
 
 def _group_loads(st, friction, res, p, Uc, Om, xc, mp):
-    rings, rw, strips, sw = st(p)
+    rings, rw, strips, sw = st(p, Uc, Om, xc)
     total = ca.MX.zeros(6, 1)
     if st.size2_out(0):
         total += ca.mtimes(ring_kernel(friction, res.n_azimuth, res.azimuth_split).map(
@@ -281,7 +427,7 @@ def loads_function(body, friction: str, res: Resolution = DEFAULT_RESOLUTION,
                                                        ("x_c", xc), ("mp", mp))]
         base = _group_loads(stations_function(body, res, True), friction, res, *bsym)
         base_fn = ca.Function("base_loads", bsym, [base])
-        r_max = ca.mmax(stations_function(body, res, True)(p)[0][1, :])
+        r_max = ca.mmax(stations_function(body, res, True)(p, Uc, Om, xc)[0][1, :])
         loaded = Uc[0] + ca.norm_2(Om[1:3]) * r_max > 0
         total += ca.if_else(loaded, base_fn(p, Uc, Om, xc, mp), ca.MX.zeros(6, 1), True)
     opts = jit_options() if jit else {}

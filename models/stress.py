@@ -18,6 +18,7 @@ import casadi as ca
 import numpy as np
 
 from .medium import tangential_stress
+from .safe_math import safe_sqrt
 
 EPS_UT = 1e-6
 
@@ -44,10 +45,19 @@ def traction(P, nu, U_c, Omega, x_c, mp, friction: str, smooth: float = 0.0):
     return t, ca.cross(R, t), un
 
 
+NEVER_SWITCHES = 1e30
+"""m/s: the switch velocity of a mixed model with ``k = 0`` (it never reaches the cap)."""
+
+
 def switch_velocity(mp):
     """Normal velocity [m/s] where the mixed model switches, ``k (A1 un^2 + C1) = tau_s``
-    (0 if the cap is active at every speed; huge if k = 0)."""
-    return ca.sqrt(ca.fmax(mp[4] - mp[2] * mp[1], 0.0) / ca.fmax(mp[2] * mp[0], 1e-300))
+    (0 if the cap is active at every speed; :data:`NEVER_SWITCHES` if k = 0). Its derivatives
+    are finite everywhere (with k = 0 a division by ``max(k A1, 1e-300)`` had an infinite
+    slope in k, and an infinite partial times a zero seed made the loads' Jacobian NaN)."""
+    kA = mp[2] * mp[0]
+    pos = kA > 0
+    ratio = ca.fmax(mp[4] - mp[2] * mp[1], 0.0) / ca.if_else(pos, kA, 1.0)
+    return ca.if_else(pos, safe_sqrt(ratio), NEVER_SWITCHES)
 
 
 def planar_state(V, alpha, omega=0.0):

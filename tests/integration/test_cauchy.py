@@ -147,3 +147,21 @@ def test_large_perturbation_of_a_stable_body_decays():
     tr = simulate(body, CLAY, mp, V0, math.radians(10.0), depth_H=H)
     assert tr.verdict == "stable", tr.reason
     assert abs(tr.alpha[-1]) < 1e-3 * math.radians(10.0)
+
+
+@pytest.mark.parametrize("gamma_deg", [45.0, 30.0], ids=["pyramid", "ribbed"])
+def test_pyramid_and_ribbed_body_simulate_at_the_linear_rate(gamma_deg):
+    """x_f = 0 (issue 9): the regular 4-sided pyramid and a ribbed body, whose geometry sits
+    on the branch points of sqrt and arccos, integrate (the compiled right-hand side and its
+    Jacobian are finite) and grow or decay at the dominant eigenvalue of A (5 % and 1 %, as
+    above)."""
+    body = FinnedBody(1.0, BETA, 4, 0.0, math.radians(gamma_deg))
+    mp = body.mass_properties(density=7850.0)
+    lin = worst_plane(body, CLAY, mp, V0)
+    tr = simulate(body, CLAY, mp, V0, ALPHA0)
+    assert np.all(np.isfinite(tr.states))
+    lam = identified_eigenvalues(tr, body.length, (0.5, 3.0))[0]
+    ref = lin.eigenvalues[0]
+    assert lam.real == pytest.approx(ref.real, rel=0.05)
+    assert lam.real == pytest.approx(ref.real, rel=0.01)
+    assert (tr.verdict == "stable") == lin.stable

@@ -161,10 +161,23 @@ def test_default_drag_is_the_least_drag(default_result):
     assert np.all(np.abs(M) < 1e-9 * res["drag"] * res["length"])
 
 
-def test_default_depth_is_the_closed_form(default_result):
+def test_default_depth_against_quadrature_of_the_drag_law(default_result):
+    """The reported depth (closed form) against scipy's quadrature of ``m V / (f S)``, with
+    the drag law written out here from PHYSICS.md section 3 (mixed friction):
+    ``f = sigma_n + min(k sigma_n, tau_s) cot(beta)``, ``sigma_n = A1 V^2 sin^2(beta) + C1``;
+    the quadrature splits at the switch speed (adaptive, 1e-12 relative)."""
     res = default_result
-    H = optimum.depth(res["beta"], res["velocity"], res["mass"], res["base_area"], preset("clay"))
-    assert res["depth"] == H
+    med, b, m, S = preset("clay"), res["beta"], res["mass"], res["base_area"]
+
+    def f(V):
+        sn = med.A1 * (V * math.sin(b)) ** 2 + med.C1
+        return sn + min(med.k * sn, med.tau_s) / math.tan(b)
+
+    v_sw = math.sqrt(max(med.tau_s / med.k - med.C1, 0.0) / med.A1) / math.sin(b)
+    H = quad(lambda V: m * V / (f(V) * S), 0.0, res["velocity"],
+             points=[v_sw] if 0 < v_sw < res["velocity"] else None, epsabs=0.0,
+             epsrel=1e-12, limit=200)[0]
+    assert res["depth"] == pytest.approx(H, rel=1e-9)
 
 
 def test_motion_state_sign_convention(tmp_path):
@@ -331,7 +344,8 @@ def test_subprocess_bad_input(tmp_path):
 # -- simulate -----------------------------------------------------------------------------------
 
 SIM_KEYS = {"dof", "depth", "final_speed", "max_alpha", "max_alpha_deg", "capsized", "verdict",
-            "growth", "decay", "lateral", "path", "time", "judged_path", "path_turn_deg", "reason", "rhs_evaluations",
+            "growth", "decay", "lateral", "path", "time", "judged_path", "v_min", "path_turn_deg",
+            "reason", "rhs_evaluations",
             "jacobian_evaluations", "wall_time", "alpha0_deg", "depth_H", "depth_ratio",
             "linear_stable", "margin", "dominant_eigenvalue", "agrees"}
 

@@ -116,8 +116,5 @@ def test_min_span_length_sensitivity_matches_re_solving():
 
 def test_many_fins_do_not_crash_the_template():
     spec = DesignSpec(mass=SPEC.mass, length=1.0, base_area=SPEC.base_area, fins=(12,))
-    try:
-        r = solve_fins(12, BETA, CLAY, V, spec)
-        assert r.body.fins == 12 and r.margin > 0
-    except DesignError as e:  # a clear reason is fine too
-        assert "12 fins" in str(e)
+    r = solve_fins(12, BETA, CLAY, V, spec)  # S is inside the 12-fin range: it must solve
+    assert r.body.fins == 12 and r.margin > 0 and r.status == "Solve_Succeeded"

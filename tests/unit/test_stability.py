@@ -174,15 +174,37 @@ def test_two_fins_analyse_both_planes_and_report_the_worse():
     assert worst_plane(body, CLAY, mp, 500.0).margin == min(a.margin, b.margin)
 
 
-def test_margin_vs_speed_map_equals_pointwise_and_high_speed_limit():
+def _finite_difference_margin(body, medium, mp, V, h=1e-5):
+    """Delta and tr A by a second route: the load derivatives by central differences of the
+    patch loads in alpha and q (PHYSICS.md section 7), A from its closed form."""
+    from models.loads import patch_loads
+
+    L = body.length
+
+    def lat(a, q):
+        F, M = patch_loads(body, medium, mp.x_c, *plane_state(V, a, q, L))
+        return np.array([F[1], M[2]]) / V**2
+
+    d0 = patch_loads(body, medium, mp.x_c, *plane_state(V, 0.0, 0.0, L))[0][0] / V**2
+    (Ya, Ma), (Yq, Mq) = ((lat(h, 0) - lat(-h, 0)) / (2 * h), (lat(0, h) - lat(0, -h)) / (2 * h))
+    m, J = mp.mass, mp.J
+    A = np.array([[L / m * (d0 - Ya), -(1 + L * Yq / m)],
+                  [L**2 * Ma / J, L**2 * Mq / J + L * d0 / m]])
+    return J * np.linalg.det(A) / (L**3 * abs(Ya)), np.trace(A)
+
+
+def test_margin_vs_speed_against_finite_differences_and_high_speed_limit():
+    """The mapped frozen Delta(V) and tr A(V) (CasADi Jacobian of the path equations) against
+    central differences of the patch loads with A from PHYSICS.md's closed form: truncation
+    O(h^2) ~ 1e-10 and round-off ~ 1e-16 / h ~ 1e-11 of the loads, so 1e-6 relative."""
     body = BODIES["finned4"]
     mp = body.mass_properties(density=7850.0)
     speeds = np.array([50.0, 200.0, 800.0])
     margins, traces = margin_vs_speed(body, CLAY, mp, speeds)
     for v, d, t in zip(speeds, margins, traces):
-        r = linear_stability(body, CLAY, mp, v)
-        assert d == pytest.approx(r.margin, rel=1e-10)
-        assert t == pytest.approx(r.trace, rel=1e-10)
+        d_fd, t_fd = _finite_difference_margin(body, CLAY, mp, v)
+        assert d == pytest.approx(d_fd, rel=1e-6)
+        assert t == pytest.approx(t_fd, rel=1e-6)
     # as V grows the clay coefficients tend to those of the high-velocity medium (C1/V^2 -> 0,
     # capped friction / V^2 -> 0): the differences fall like 1/V^2
     hi = linear_stability(body, high_speed_medium(CLAY), mp, 1.0)

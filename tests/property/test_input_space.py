@@ -1,0 +1,254 @@
+"""Property-based tests over the whole valid input space (issue 9).
+
+Each test draws cases from :mod:`tests.property.strategies` (every body family, N = 2..16 fins
+with ``x_f = 0`` and gamma up to the overlap limit, skirts, the four friction models, presets
+and raw coefficients, 20..2000 m/s, attitudes up to 60 deg with pitch rates) and checks either
+that the computation gives finite numbers or that the input is rejected with one message
+naming the parameter (``table.key``), and invariants that need no reference value:
+
+* optimum bodies (cones and finned bodies, pyramids included) have the drag ``f(beta, V) S``
+  at alpha = 0, ``f`` the closed form of :func:`models.optimum.resistance` (PHYSICS.md 3);
+* rectilinear motion of a body of revolution or an N >= 2 finned body has no lateral load;
+* ``Delta = h + c/m``: Delta from the CasADi Jacobian ``A`` of the path equations, ``h`` and
+  ``c`` from the load derivatives (PHYSICS.md 7): an algebraic identity between two routes;
+* the patch loads at the drawn attitude against the element-by-element mesh loads, and the
+  mass properties against the mesh's exact polyhedron moments, within the mesh route's own
+  error estimate (below);
+* bodies with ``x_f = 0`` (pyramids, ribbed bodies) and N >= 3 have the optimum cone's
+  ``x_cp`` (N = 2 does not: see the test);
+* for N >= 3 the linear system does not depend on the fin phase.
+
+Tolerances. The patch quadrature is exact (to round-off) for the rectilinear loads, whose
+integrands are constant on every loaded face: 1e-9 relative. The mesh route is second order
+in the element size h (``tests/integration/test_patch_vs_mesh.py`` measured 1.95-2.05); at
+two resolutions n and 2n its error obeys ``|e(2n)| <= |m(n) - m(2n)|`` for any order >= 1
+(with ``e(n) = 4 e(2n)`` the right side is 3 |e(2n)|), which is the bound held here, so the
+tolerance is the mesh's own convergence, not a chosen number. The same for the volume moments.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import re
+
+import numpy as np
+import pytest
+from hypothesis import event, given, note, settings
+from hypothesis import strategies as st
+
+from design.analysis import analyze
+from design.case import parse_case
+from design.simulation import VERDICTS, simulate
+from design.stability import linear_stability, worst_plane
+from models import optimum
+from models.bodies import Cone, FinnedBody
+from models.errors import InputError
+from models.loads import patch_loads, planar_state
+from models.medium import Medium
+from models.mesh_loads import mesh_loads
+
+from .strategies import budget, cases, finned_keys, media, overlap_limit
+
+NAMED = re.compile(r"\b(medium|body|mass|motion|simulation|design)\.[a-z_0-9]+")
+"""A message names the parameter as ``table.key``."""
+NULLABLE = {"depth", "critical_mass", "damping_ratio", "wavelength"}
+
+
+def _parse(case_dict):
+    """The case, or None if it is rejected with a message naming the parameter."""
+    try:
+        return parse_case(case_dict)
+    except InputError as e:
+        note(f"rejected: {e}")
+        event(f"rejected: {NAMED.search(str(e)).group(0) if NAMED.search(str(e)) else e}")
+        assert NAMED.search(str(e)), f"the message names no parameter: {e}"
+        assert "\n" not in str(e).strip()
+        return None
+
+
+def _walk(value, where="result"):
+    if isinstance(value, dict):
+        for k, v in value.items():
+            yield from _walk(v, f"{where}.{k}")
+    elif isinstance(value, (list, tuple)):
+        for i, v in enumerate(value):
+            yield from _walk(v, f"{where}[{i}]")
+    else:
+        yield where, value
+
+
+def _medium_of(case) -> Medium:
+    return case.medium
+
+
+def _is_optimum_body(body) -> bool:
+    return body.kind in ("cone", "finned")
+
+
+# -- the analysis, end to end ------------------------------------------------------------------
+
+@settings(max_examples=budget(24))
+@given(cases())
+def test_analyze_gives_finite_numbers_and_delta_is_h_plus_c_over_m(case_dict):
+    case = _parse(case_dict)
+    if case is None:
+        return
+    try:
+        r = analyze(case)
+    except InputError as e:  # a case that loads is complete: the analysis cannot reject it
+        pytest.fail(f"analyze rejected a loaded case: {e}")
+    for where, v in _walk(r):
+        if v is None:
+            assert where.split(".")[-1] in NULLABLE, where
+        elif isinstance(v, float):
+            assert math.isfinite(v), (where, v)
+    json.dumps(r, allow_nan=False)
+    h, c, m = r["static_margin"], r["margin_c"], r["mass"]
+    assert r["margin"] == pytest.approx(h + c / m, rel=1e-9, abs=1e-12 * (abs(h) + abs(c / m)))
+    if _is_optimum_body(case.body):
+        f = optimum.resistance(case.body.beta, case.motion.velocity, case.medium)
+        assert r["drag"] == pytest.approx(float(f) * r["base_area"], rel=1e-9)
+    if r["critical_mass"] is not None:
+        assert h < 0 < c and r["critical_mass"] == pytest.approx(c / -h, rel=1e-12)
+
+
+# -- loads -------------------------------------------------------------------------------------
+
+@settings(max_examples=budget(60))
+@given(cases(attitude=False))
+def test_rectilinear_loads_drag_f_S_and_no_lateral_load(case_dict):
+    case = _parse(case_dict)
+    if case is None:
+        return
+    body, V = case.body, case.motion.velocity
+    event(f"body {body.kind}")
+    mp = case.mass_properties()
+    F, M = patch_loads(body, case.medium, mp.x_c, *planar_state(V, 0.0, 0.0))
+    scale = abs(F[0])
+    assert np.all(np.isfinite(F)) and np.all(np.isfinite(M)) and scale > 0
+    assert np.abs(F[1:]).max() <= 1e-9 * scale, F
+    assert np.abs(M).max() <= 1e-9 * scale * body.length, M
+    if _is_optimum_body(body):
+        f = float(optimum.resistance(body.beta, V, case.medium))
+        assert F[0] == pytest.approx(f * body.base_area, rel=1e-9)
+
+
+def _mesh_resolution(body) -> int:
+    """Subdivisions of the base contour: enough for a few elements across each fin."""
+    return max(32, 8 * getattr(body, "fins", 0))
+
+
+@settings(max_examples=budget(30))
+@given(cases())
+def test_patch_loads_against_mesh_loads_at_the_drawn_attitude(case_dict):
+    case = _parse(case_dict)
+    if case is None:
+        return
+    body, mo = case.body, case.motion
+    mp = case.mass_properties()
+    state = planar_state(mo.velocity, mo.alpha, mo.omega)
+    Fp, Mp = patch_loads(body, case.medium, mp.x_c, *state)
+    ref = np.r_[Fp, Mp / body.length]
+    n = _mesh_resolution(body)
+    m1, m2 = (np.r_[F, M / body.length] for F, M in
+              (mesh_loads(body.mesh(k), case.medium, mp.x_c, *state) for k in (n, 2 * n)))
+    scale = np.abs(ref).max()
+    err, estimate = np.abs(m2 - ref).max(), np.abs(m1 - m2).max()
+    note(f"mesh error {err / scale:.3g}, estimate {estimate / scale:.3g} (n = {2 * n})")
+    assert err <= estimate + 1e-9 * scale
+
+
+@settings(max_examples=budget(30))
+@given(cases(attitude=False))
+def test_mass_properties_against_the_mesh(case_dict):
+    case = _parse(case_dict)
+    if case is None:
+        return
+    body = case.body
+    ex = np.array(body.volume_moments().astuple()[:5])
+    n = max(32, 4 * getattr(body, "fins", 0))  # the moments converge evenly: coarser is enough
+    m1, m2 = (np.array(body.mesh(k).volume_moments().astuple()[:5]) for k in (n, 2 * n))
+    err = np.abs(m2 - ex) / np.abs(ex)
+    estimate = np.abs(m1 - m2) / np.abs(ex)
+    assert np.all(err <= estimate + 1e-12), (err, estimate)
+    mp = case.mass_properties()
+    assert mp.volume == pytest.approx(ex[0], rel=1e-12)
+    assert 0 < mp.x_c < body.length and mp.J > 0 and mp.J_x > 0
+
+
+# -- linear criteria ---------------------------------------------------------------------------
+
+@settings(max_examples=budget(20))
+@given(st.data())
+def test_x_f_zero_bodies_have_the_cone_centre_of_pressure(data):
+    """Pyramids and ribbed bodies (x_f = 0) with N >= 3 have exactly the optimum cone's x_cp
+    (PHYSICS.md section 7), in every friction model, at any speed, in any plane.
+
+    Why N >= 3: on a body whose surface is made of generators through the vertex, every
+    contribution to ``Y_a`` scales with ``x dx`` and to ``M_a`` about the vertex with
+    ``x^2 dx``, so ``x_cp = (2L/3) K(contour)``; the N-fold symmetry makes the contour's
+    second-rank tensors isotropic for N >= 3 and ``K`` is the circle's ``1/cos^2 beta``. For
+    N = 2 it is not (found by this test: x_cp differs from the cone's by 1e-4 at gamma =
+    45 deg and by a factor 50 in the fin plane of gamma -> 90 deg), which PHYSICS.md does not
+    say; the derivation wins. Tolerance: 1e-9 relative (measured 1e-13 and better), 1e-5
+    with mixed friction, where the cone's ring rule straddles the friction switch of a
+    nearly uniform ring (measured 1.1e-6 at 20 m/s in clay at the default resolution,
+    1e-13 at Resolution(2, 16, 16, 4)).
+    """
+    N = data.draw(st.integers(3, 16), label="fins")
+    gamma = overlap_limit(N, 0.0) * data.draw(st.just(1.0) | st.floats(0.05, 1.0),
+                                              label="gamma/gamma_max")
+    beta = math.radians(data.draw(st.floats(0.5, 30.0), label="beta_deg"))
+    V = data.draw(st.floats(20.0, 2000.0), label="V")
+    medium = parse_case({"medium": data.draw(media(), label="medium"),
+                         "body": {"kind": "cone", "length": 1.0, "beta_deg": 10.0},
+                         "mass": {"density": 7850.0}, "motion": {"velocity": V}}).medium
+    ribbed = FinnedBody(1.0, beta, N, 0.0, gamma, data.draw(st.floats(-3.0, 3.0)))
+    cone = Cone(1.0, beta)
+    ref = linear_stability(cone, medium, cone.mass_properties(density=7850.0), V)
+    mp = ribbed.mass_properties(density=7850.0)
+    rel = 1e-5 if medium.friction == "mixed" else 1e-9
+    for chi in (0.0, ribbed.fin_phase + math.pi / (2 * N)):
+        r = linear_stability(ribbed, medium, mp, V, chi)
+        assert r.x_cp == pytest.approx(ref.x_cp, rel=rel), (chi, r.x_cp, ref.x_cp)
+
+
+@settings(max_examples=budget(20))
+@given(finned_keys(fins=st.integers(3, 16)), st.floats(-math.pi, math.pi), media(),
+       st.floats(20.0, 2000.0))
+def test_three_or_more_fins_do_not_depend_on_the_fin_phase(keys, phase, medium_t, V):
+    case = _parse({"medium": medium_t, "body": {"kind": "finned", "length": 1.0,
+                                                "beta_deg": 3.0, **keys},
+                   "mass": {"density": 7850.0}, "motion": {"velocity": V}})
+    if case is None:
+        return
+    b = case.body
+    turned = FinnedBody(b.length, b.beta, b.fins, b.fin_vertex, b.fin_gamma, phase)
+    mp, mq = b.mass_properties(density=7850.0), turned.mass_properties(density=7850.0)
+    a = linear_stability(b, case.medium, mp, V)
+    t = linear_stability(turned, case.medium, mq, V)
+    assert np.allclose(t.A, a.A, rtol=1e-9, atol=1e-12 * np.abs(a.A).max())
+    assert mq.J == pytest.approx(mp.J, rel=1e-12)
+
+
+# -- a sample of simulations -------------------------------------------------------------------
+
+@settings(max_examples=budget(4))
+@given(cases(fins=st.integers(2, 6)))
+def test_simulate_gives_a_verdict_and_finite_numbers(case_dict):
+    case = _parse(case_dict)
+    if case is None:
+        return
+    body, mo = case.body, case.motion
+    mp = case.mass_properties()
+    lin = worst_plane(body, case.medium, mp, mo.velocity)
+    tr = simulate(body, case.medium, mp, mo.velocity, mo.alpha, mo.omega, jit=False,
+                  max_path=20 * body.length, n_out=200)
+    assert tr.verdict in VERDICTS
+    s = tr.summary()
+    for where, v in _walk(s):
+        if isinstance(v, float):
+            assert math.isfinite(v), (where, v)
+    assert np.all(np.isfinite(tr.states))
+    assert math.isfinite(lin.margin)
