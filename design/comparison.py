@@ -41,6 +41,8 @@ from .nlp import (
     _area,
     _mass_terms,
     margin_expression,
+    recall,
+    remember,
 )
 
 __all__ = ["SkirtDesign", "MarginUnreachable", "solve_skirt", "ribbed_body", "pyramid_area", "X_S_MIN", "X_S_MAX"]
@@ -74,8 +76,9 @@ _SOLVERS: dict = {}
 
 def _skirt_solver(objective: str, beta: float, medium: Medium, V: float):
     key = (objective, beta, medium, V)
-    if key in _SOLVERS:
-        return _SOLVERS[key]
+    hit = recall(_SOLVERS, key)
+    if hit is not None:
+        return hit
     par = ca.MX.sym("par", 4)  # m [kg], L [m], S [m^2], target Delta
     m, L, S, target = par[0], par[1], par[2], par[3]
     xs = ca.MX.sym("x_s")
@@ -93,8 +96,7 @@ def _skirt_solver(objective: str, beta: float, medium: Medium, V: float):
         nlp = {"x": xs, "p": par, "f": -delta, "g": ca.MX.zeros(0, 1)}
     solver = ca.nlpsol(f"skirt_{objective}", "ipopt", nlp, IPOPT_OPTIONS)
     evals = ca.Function("skirt_eval", [xs, par], [delta, drag])
-    _SOLVERS[key] = (solver, evals)
-    return _SOLVERS[key]
+    return remember(_SOLVERS, key, (solver, evals))
 
 
 def solve_skirt(objective: str, beta: float, medium: Medium, V: float, mass: float,

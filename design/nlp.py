@@ -165,6 +165,32 @@ def _template(N: int, beta: float) -> FinnedBody:
     return FinnedBody(1.0, beta, N, 0.5, math.radians(min(80.0, 60.0 + 0.9 * 180.0 / N)))
 
 
+SOLVER_CACHE_SIZE = 8
+"""Built solvers and expanded Functions kept per process (each cache, least recently used
+out first): one design job needs at most one per fin count plus two skirts; an expanded
+NLP with its Hessian holds hundreds of MB, and unbounded caches grew a test process to
+10 GB."""
+
+
+def remember(cache: dict, key, value, size: int = SOLVER_CACHE_SIZE):
+    """Store ``value`` under ``key`` in ``cache`` (a dict in recency order), dropping the least
+    recently used entries beyond ``size``; returns ``value``."""
+    cache.pop(key, None)
+    cache[key] = value
+    while len(cache) > size:
+        cache.pop(next(iter(cache)))
+    return value
+
+
+def recall(cache: dict, key):
+    """``cache[key]`` marked as most recently used, or None."""
+    if key not in cache:
+        return None
+    value = cache.pop(key)
+    cache[key] = value
+    return value
+
+
 _MARGIN_FUNCTIONS: dict = {}
 
 
@@ -175,7 +201,8 @@ def margin_function(N: int, beta: float, medium: Medium, V: float) -> ca.Functio
     numerical sweeps: the (m, S) map (:mod:`design.studies`) maps it over the curve points.
     It is the same expression as the NLP's (:func:`margin_expression`)."""
     key = (N, beta, medium, V)
-    if key not in _MARGIN_FUNCTIONS:
+    fn = recall(_MARGIN_FUNCTIONS, key)
+    if fn is None:
         tmpl = _template(N, beta)
         z, m, L = ca.MX.sym("z", 2), ca.MX.sym("m"), ca.MX.sym("L")
         p = ca.vertcat(beta, L, z[0], z[1], 0.0)
@@ -184,8 +211,8 @@ def margin_function(N: int, beta: float, medium: Medium, V: float) -> ca.Functio
               for chi in chis]
         fn = ca.Function(f"margin_{N}", [z, m, L], [ca.vertcat(*ds)], ["z", "m", "L"],
                          ["Delta"])
-        _MARGIN_FUNCTIONS[key] = fn.expand()
-    return _MARGIN_FUNCTIONS[key]
+        fn = remember(_MARGIN_FUNCTIONS, key, fn.expand())
+    return fn
 
 
 _SOLVERS: dict = {}
@@ -198,8 +225,9 @@ def _build(N: int, beta: float, medium: Medium, V: float, spec: DesignSpec):
     # m, L and S are NLP parameters: one solver serves every (m, L, S), and the parametric
     # sensitivities of the optimum come from the same graph
     key = (N, beta, medium, V, replace(spec, mass=0.0, length=0.0, base_area=0.0))
-    if key in _SOLVERS:
-        return _SOLVERS[key]
+    hit = recall(_SOLVERS, key)
+    if hit is not None:
+        return hit
     par = ca.MX.sym("par", 3)
     m, L, S = par[0], par[1], par[2]
     tmpl = _template(N, beta)
@@ -274,9 +302,7 @@ def _build(N: int, beta: float, medium: Medium, V: float, spec: DesignSpec):
     lam = ca.MX.sym("lam_g", nlp["g"].numel())
     lag = f + ca.dot(lam, nlp["g"])
     dfun = ca.Function("df_dpar", [x, par, lam], [ca.gradient(lag, par)])
-    out = (solver, names, lbg, ubg, x.numel(), gfun, dfun)
-    _SOLVERS[key] = out
-    return out
+    return remember(_SOLVERS, key, (solver, names, lbg, ubg, x.numel(), gfun, dfun))
 
 
 def _area(N, beta, L, x_f, gamma) -> float:
