@@ -213,13 +213,15 @@ def _cmd_simulate(args) -> int:
     case = load_case(args.case)
     progress = not args.quiet and sys.stderr.isatty()
     result, traj, lin, H = simulate_case(case, dof=args.dof, progress=progress)
+    failure = None  # a file that cannot be written: the results are printed all the same
     if args.out:
         from reports.history import write_history
         try:
             write_history(traj, args.out, {k: v for k, v in result.items()
                                            if not isinstance(v, (list, dict))})
         except OSError as e:
-            raise InputError(f"cannot write {args.out!r}: {e.strerror or e}") from None
+            failure = InputError(f"cannot write {args.out!r}: {e.strerror or e}; the "
+                                 "results are on stdout")
     if args.plot:
         from reports.figures import save_figure, trajectory_figure
         fig = trajectory_figure(traj, title=f"{case.body.kind} body in {case.medium.name}, "
@@ -227,14 +229,21 @@ def _cmd_simulate(args) -> int:
         try:
             save_figure(fig, args.plot)
         except OSError as e:
-            raise InputError(f"cannot write {args.plot!r}: {e.strerror or e}") from None
+            failure = failure or InputError(f"cannot write {args.plot!r}: "
+                                            f"{e.strerror or e}; the results are on stdout")
+    _print_simulation(args, result)
+    if failure is not None:
+        raise failure
+    return 0
+
+
+def _print_simulation(args, result) -> None:
     if args.json:
         print(json.dumps(_json_ready(result), indent=2, allow_nan=False))
     else:
         w = max(len(k) for k in result)
         for k, v in result.items():
             print(f"{k:<{w}}  {_fmt(v)}")
-    return 0
 
 
 def _cmd_design(args) -> int:

@@ -408,3 +408,20 @@ def test_output_files_have_ordinary_permissions(capsys, tmp_path):
         assert (tmp_path / "b.stl").stat().st_mode & 0o777 == 0o644
     finally:
         os.umask(old)
+
+
+def test_unwritable_outputs_keep_the_results(capsys, tmp_path):
+    """The history, figure or STL cannot be written (the path is an existing directory: the
+    final rename of the finished temporary file fails, a real OSError): exit 2 with one line
+    naming the file, the simulated results still printed, no temporary file left."""
+    for name in ("h.csv", "a.png", "b.stl"):
+        (tmp_path / name).mkdir()
+    rc, out, err = run_main(capsys, "simulate", "--json", "--quiet", "--out",
+                            str(tmp_path / "h.csv"))
+    assert rc == 2 and err.startswith("limstab: error: cannot write") and "h.csv" in err
+    assert err.count("\n") == 1 and json.loads(out)["verdict"] in ("stable", "unstable")
+    rc, out, err = run_main(capsys, "simulate", "--quiet", "--plot", str(tmp_path / "a.png"))
+    assert rc == 2 and "a.png" in err and "verdict" in out
+    rc, out, err = run_main(capsys, "mesh", str(DEFAULT), str(tmp_path / "b.stl"))
+    assert rc == 2 and "b.stl" in err and err.count("\n") == 1
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a.png", "b.stl", "h.csv"]
