@@ -26,7 +26,7 @@ import json
 import math
 import sys
 
-from models.errors import InputError, NumericalError
+from models.errors import InputError, NumericalError, one_line
 
 from .analysis import RESULT_KEYS, analyze
 from .case import load_case
@@ -310,27 +310,23 @@ def _cmd_mesh(args) -> int:
     return 0
 
 
-def _one_line(message) -> str:
-    return " ".join(str(message).split())
-
-
 def main(argv=None) -> int:
     """Run the command line with ``argv`` (default ``sys.argv[1:]``); returns the exit code."""
     parser = build_parser()
     try:
         args = parser.parse_args(argv)
     except _UsageError as e:
-        print(f"{PROG}: error: {_one_line(e)} (see {PROG} --help)", file=sys.stderr)
+        print(f"{PROG}: error: {one_line(e)} (see {PROG} --help)", file=sys.stderr)
         return EXIT_INPUT
     except SystemExit as e:  # --help, --version
         return int(e.code or 0)
     try:
         return args.func(args)
     except InputError as e:
-        print(f"{PROG}: error: {_one_line(e)}", file=sys.stderr)
+        print(f"{PROG}: error: {one_line(e)}", file=sys.stderr)
         return EXIT_INPUT
     except NumericalError as e:
-        print(f"{PROG}: numerical failure: {_one_line(e)}", file=sys.stderr)
+        print(f"{PROG}: numerical failure: {one_line(e)}", file=sys.stderr)
         return EXIT_NUMERICAL
 
 

@@ -26,7 +26,7 @@ import numpy as np
 
 from models import optimum
 from models.bodies import Cone, FinnedBody, SkirtCone
-from models.errors import InputError, NumericalError
+from models.errors import InputError, NumericalError, one_line
 
 from .analysis import rectilinear_depth
 from .comparison import MarginUnreachable, pyramid_area, ribbed_body, solve_skirt
@@ -67,7 +67,7 @@ def failed_row(kind: str, reason: str, **known) -> dict:
     """A comparison row that could not be computed: every key None but ``kind``, the
     ``known`` ones (e.g. the fin geometry) and the ``error`` (the one-line reason)."""
     return {**dict.fromkeys(ROW_KEYS), "kind": kind, **known,
-            "error": " ".join(str(reason).split())}
+            "error": one_line(reason)}
 
 
 def _geometry_keys(body) -> dict:
@@ -282,7 +282,7 @@ def run_studies(case, bodies, say=lambda msg: None, map_result=None,
         try:
             return compute()
         except FAILURES as e:
-            failures[f"study: {name}"] = " ".join(str(e).split())
+            failures[f"study: {name}"] = one_line(e)
             say(f"  study {name}: not computed: {e}")
             return None
 

@@ -33,7 +33,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from models.bodies import Cone
-from models.errors import InputError, NumericalError
+from models.errors import InputError, NumericalError, one_line
 from models.loads import DEFAULT_RESOLUTION
 from models.medium import Medium
 
@@ -291,7 +291,7 @@ def perturbed_motion(bodies: dict, medium: Medium, V: float, mass: float, simula
         except NumericalError as e:
             if failures is None:
                 raise
-            failures[f"simulation: {name}"] = " ".join(str(e).split())
+            failures[f"simulation: {name}"] = one_line(e)
             if progress:
                 progress(f"  {name}: simulation failed: {e}")
             continue

@@ -11,7 +11,7 @@ Anything else is a bug: a traceback and exit code 1.
 
 from __future__ import annotations
 
-__all__ = ["InputError", "NumericalError"]
+__all__ = ["InputError", "NumericalError", "one_line"]
 
 
 class InputError(ValueError):
@@ -20,3 +20,8 @@ class InputError(ValueError):
 
 class NumericalError(RuntimeError):
     """A numerical method failed on valid input: what was solved, its status, what to change."""
+
+
+def one_line(message) -> str:
+    """``message`` (an exception or text) as one line: whitespace runs become one space."""
+    return " ".join(str(message).split())
