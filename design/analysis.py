@@ -7,14 +7,12 @@ plain floats, strings and lists (JSON-ready), SI units (:data:`RESULT_KEYS`).
   rectilinear motion at ``motion.velocity`` (``alpha = omega = 0``). For a cone or a finned body
   (all loaded surface at inclination beta) it equals ``f(beta, V) S`` (PHYSICS.md section 3).
 * ``depth``: rectilinear penetration depth from ``motion.velocity`` to rest,
-  ``H = int_0^V0 m V dV / D(V)``. Cone and finned body: the closed form
-  :func:`models.optimum.depth` (their drag law is ``f(beta, V) S``). Cone with a skirt: its drag
-  is not ``f(beta) S``, so ``H`` is the quadrature of ``m V / D(V)`` with ``D`` from the patch
-  loads (:func:`rectilinear_depth`). ``None`` with a note where the body never stops
-  (``C1 = 0`` and friction vanishing at zero speed).
+  ``H = int_0^V0 m V dV / D(V)`` (:func:`limstab.models.depth.penetration_depth`: the closed
+  form for an optimum body, quadrature of the patch loads for the skirt). ``None`` with a note
+  where the body never stops (``C1 = 0`` and friction vanishing at zero speed).
 * ``force``, ``moment``: patch loads at the planar state ``U_c = -V (cos a, sin a, 0)``,
   ``Omega = omega e_z`` (PHYSICS.md section 1), body axes, moment about C.
-* Stability of rectilinear motion (PHYSICS.md section 7, :mod:`design.stability`), in the
+* Stability of rectilinear motion (PHYSICS.md section 7, :mod:`models.stability`), in the
   worst plane of motion (the fin plane or the one normal to it for N = 2): ``x_cp`` [m],
   ``static_margin`` h, ``margin`` Delta at ``motion.velocity``, ``margin_high_speed`` (the
   high-velocity limit), ``critical_mass`` [kg] (null where none), ``damping`` (tr A per unit
@@ -28,22 +26,14 @@ plain floats, strings and lists (JSON-ready), SI units (:data:`RESULT_KEYS`).
 from __future__ import annotations
 
 import math
-from itertools import pairwise
 
-import numpy as np
+from limstab.models.depth import axial_drag, depth_method, penetration_depth
+from limstab.models.errors import InputError
+from limstab.models.loads import patch_loads, planar_state
+from limstab.models.simulation import simulate
+from limstab.models.stability import speed_range, worst_plane
 
-from models import optimum
-from models.bodies import SkirtCone
-from models.loads import patch_loads, planar_state
-from models.medium import InputError
-from models.quadrature import gauss01
-
-from .stability import speed_range, worst_plane
-
-__all__ = ["analyze", "rectilinear_depth", "RESULT_KEYS", "DEPTH_SPEEDS"]
-
-DEPTH_SPEEDS = 64
-"""Gauss speeds of the depth quadrature (:func:`rectilinear_depth`), over all pieces."""
+__all__ = ["analyze", "simulate_case", "case_depth", "RESULT_KEYS"]
 
 # key -> unit ("" dimensionless or text); the JSON object of `limstab analyze --json`
 RESULT_KEYS = {
@@ -67,69 +57,6 @@ SPEEDS = 128
 more, to resolve the mixed model's regime switches and the C1/V^2 term)."""
 
 
-def _axial_drag(body, medium, x_c, V) -> float:
-    """``F_x`` [N] of the patch loads at ``U_c = -V e_x``, ``Omega = 0``."""
-    F, _ = patch_loads(body, medium, x_c, *planar_state(V, 0.0, 0.0))
-    return float(F[0])
-
-
-def _loaded_inclinations(body) -> tuple:
-    """Inclinations [rad] of the surfaces loaded in rectilinear motion (where the mixed model
-    switches, the drag law has a kink: the depth quadrature splits there)."""
-    if isinstance(body, SkirtCone):
-        return (body.beta, body.skirt_beta)
-    return (body.beta,)
-
-
-def rectilinear_depth(body, medium, mass: float, V0: float, x_c: float,
-                      n: int = DEPTH_SPEEDS) -> float:
-    """Depth of rectilinear penetration ``H = int_0^V0 m V dV / D(V)`` [m] by quadrature.
-
-    ``D(V)`` [N] is the axial patch load at ``alpha = omega = 0``: any body shape. The interval
-    is cut at the mixed model's switch speeds of the loaded surfaces
-    (:func:`models.optimum.switch_speed`), where ``D`` has kinks. On each piece
-    ``[v0, v1]``, ``D`` is binomial for a body whose loaded surfaces are cones and planes
-    (``D = a V^2 + c``, PHYSICS.md section 3); the piece is integrated by Gauss-Legendre in
-    ``tau = ln(D_fit(V) / D_fit(v0))``, with ``D_fit = a V^2 + c`` through two patch-load values,
-    so that ``m V dV / D = (m / 2a) (D_fit / D) dtau``: exact when the law is binomial, and
-    smooth (so spectrally convergent) otherwise. ``n`` Gauss speeds in all (at least 16 a
-    piece).
-
-    Parameters
-    ----------
-    body : a body family instance.  medium : Medium.  mass : [kg].  V0 : impact speed [m/s].
-    x_c : centre of mass [m] (does not enter the force).
-
-    Raises
-    ------
-    InputError
-        The drag does not stay positive as V -> 0 (the body never stops).
-    """
-    cuts = sorted({v for b in _loaded_inclinations(body)
-                   for v in (optimum.switch_speed(b, medium),) if 0.0 < v < V0})
-    edges = [0.0, *cuts, V0]
-    n_piece = max(16, n // (len(edges) - 1))
-    nodes, weights = gauss01(n_piece)
-    H = 0.0
-    for v0, v1 in pairwise(edges):
-        va = v0 if v0 > 0 else 0.5 * v1  # D(0) is a limit (no contact at rest): fit above 0
-        Da, D1 = _axial_drag(body, medium, x_c, va), _axial_drag(body, medium, x_c, v1)
-        a = (D1 - Da) / (v1**2 - va**2)
-        c = D1 - a * v1**2
-        D0 = a * v0**2 + c
-        if not (a > 0 and D0 > 0):
-            raise InputError(
-                f"depth: the drag law D = a V^2 + c of this body has a = {a:g} N s^2/m^2, "
-                f"D({v0:g} m/s) = {D0:g} N; the quadrature needs both positive")
-        T = math.log1p(a * (v1**2 - v0**2) / D0)
-        taus = T * nodes
-        V = np.sqrt(v0**2 + D0 * np.expm1(taus) / a)
-        ratio = [D0 * math.exp(tau) / _axial_drag(body, medium, x_c, v)
-                 for tau, v in zip(taus, V, strict=True)]
-        H += mass / (2 * a) * T * float(np.dot(weights, ratio))
-    return H
-
-
 def analyze(case) -> dict:
     """Analyze a case (:class:`design.case.Case`): a dict of :data:`RESULT_KEYS` in SI.
 
@@ -141,24 +68,12 @@ def analyze(case) -> dict:
     V = motion.velocity
     S = body.base_area
     notes = []
-    drag = _axial_drag(body, medium, mp.x_c, V)
+    drag = axial_drag(body, medium, V, mp.x_c)
     F, M = patch_loads(body, medium, mp.x_c, *planar_state(V, motion.alpha, motion.omega))
-
-    depth = None
-    if isinstance(body, SkirtCone):
-        method = (f"quadrature of m V / D(V), D from the patch loads at {DEPTH_SPEEDS} Gauss "
-                  "speeds (the skirt's drag is not f(beta) S)")
-    else:
-        method = "closed form (m/S) int V dV / f(beta, V) (optimum body, drag f(beta, V) S)"
-    try:
-        # The closed form also decides whether any body stops in this medium (C1 > 0 or
-        # friction that does not vanish at zero speed), whatever its shape.
-        depth = optimum.depth(body.beta, V, mp.mass, S, medium)
-        if isinstance(body, SkirtCone):
-            depth = rectilinear_depth(body, medium, mp.mass, V, mp.x_c)
-    except InputError as e:
-        depth = None
-        notes.append(f"depth = null: {e}")
+    depth, why = case_depth(case)
+    if why:
+        notes.append(f"depth = null: {why}")
+    method = depth_method(body)
     lin = worst_plane(body, medium, mp, V)
     sr = speed_range(body, medium, mp, V, v_min=case.simulation.v_min, n=SPEEDS)
     if sr.margin_min < 0 < lin.margin:
@@ -213,3 +128,41 @@ def analyze(case) -> dict:
         "stable_speed_range": sr.stable,
         "notes": notes,
     }
+
+
+def case_depth(case) -> tuple[float | None, str]:
+    """``(H, "")``: the case's rectilinear depth [m] at ``motion.velocity`` and its mass, or
+    ``(None, reason)`` where the body never stops."""
+    mp = case.mass_properties()
+    try:
+        return penetration_depth(case.body, case.medium, mp.mass, case.motion.velocity), ""
+    except InputError as e:
+        return None, str(e)
+
+
+def simulate_case(case, dof: int | None = None, progress: bool = False):
+    """Simulate a :class:`design.case.Case` from its ``[simulation]`` initial state at
+    ``motion.velocity``; returns ``(summary dict, Trajectory, LinearStability, H)``.
+
+    The summary has the keys of :meth:`Trajectory.summary` plus ``alpha0_deg``, the
+    rectilinear depth ``depth_H`` [m] (null where the body never stops), ``depth_ratio``,
+    the linear verdict ``linear_stable`` with ``margin`` and ``dominant_eigenvalue``
+    ([re, im] per unit s/L), and ``agrees`` (the simulated verdict is the linear one).
+    """
+    sim = case.simulation
+    dof = sim.dof if dof is None else dof
+    body, medium, V0 = case.body, case.medium, case.motion.velocity
+    mp = case.mass_properties()
+    H, _ = case_depth(case)
+    lin = worst_plane(body, medium, mp, V0)  # a few calls: the virtual machine (~25 ms)
+    chi = sim.roll if dof == 6 else 0.0
+    traj = simulate(body, medium, mp, V0, sim.alpha0, sim.omega0, dof=dof, chi=chi,
+                    v_stop=sim.v_stop, v_min=sim.v_min, depth_H=H, progress=progress)
+    out = traj.summary()
+    lam = lin.eigenvalues[0]
+    out.update({"alpha0_deg": math.degrees(sim.alpha0), "depth_H": H,
+                "depth_ratio": None if H is None else traj.final_depth / H,
+                "linear_stable": bool(lin.stable), "margin": lin.margin,
+                "dominant_eigenvalue": [float(lam.real), float(lam.imag)],
+                "agrees": bool((traj.verdict == "stable") == lin.stable)})
+    return out, traj, lin, H

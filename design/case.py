@@ -54,9 +54,17 @@ import sys
 from dataclasses import dataclass, replace
 from pathlib import Path
 
-from models import optimum
-from models.bodies import Cone, FinnedBody, MassProperties, SkirtCone
-from models.medium import FRICTION_MODELS, PRESETS, InputError, Medium, check_finite, clay, preset
+from limstab.models import optimum
+from limstab.models.bodies import Cone, FinnedBody, MassProperties, SkirtCone
+from limstab.models.medium import (
+    FRICTION_MODELS,
+    PRESETS,
+    InputError,
+    Medium,
+    check_finite,
+    clay,
+    preset,
+)
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -128,7 +136,7 @@ class SimulationSpec:
     """The optional ``[simulation]`` table in SI: initial ``alpha0`` [rad] and ``omega0``
     [rad/s] of the Cauchy problem (speed ``motion.velocity``), ``dof`` 3 or 6, ``roll`` [rad]
     of the plane of a 6-DOF motion, ``v_stop`` and ``v_min`` [m/s] or None (defaults of
-    :func:`design.simulation.simulate`)."""
+    :func:`models.simulation.simulate`)."""
 
     alpha0: float = math.radians(0.5)
     omega0: float = 0.0
@@ -164,7 +172,7 @@ def default_case_text() -> str:
     """The text of the embedded default case ``design/cases/default.toml``."""
     from importlib.resources import files
 
-    return (files("design") / "cases" / DEFAULT_CASE).read_text(encoding="utf-8")
+    return (files("limstab.design.cases") / DEFAULT_CASE).read_text(encoding="utf-8")
 
 
 def load_case(path: str | Path | None = None) -> Case:
@@ -489,7 +497,7 @@ class DesignCase:
 
 def default_design_case_text() -> str:
     from importlib.resources import files
-    return (files("design") / "cases" / DESIGN_DEFAULT_CASE).read_text(encoding="utf-8")
+    return (files("limstab.design.cases") / DESIGN_DEFAULT_CASE).read_text(encoding="utf-8")
 
 
 def load_design_case(path: str | Path | None = None) -> DesignCase:

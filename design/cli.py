@@ -26,7 +26,7 @@ import json
 import math
 import sys
 
-from models.errors import InputError, NumericalError, one_line
+from limstab.models.errors import InputError, NumericalError, one_line
 
 from .analysis import RESULT_KEYS, analyze
 from .case import load_case
@@ -204,9 +204,9 @@ def _check_out(path, formats, what) -> None:
 
 
 def _cmd_simulate(args) -> int:
-    from reports.history import FORMATS as HIST_FORMATS
+    from limstab.reports.history import FORMATS as HIST_FORMATS
 
-    from .simulation import simulate_case
+    from .analysis import simulate_case
 
     _check_out(args.out, HIST_FORMATS, "out")
     _check_out(args.plot, FIGURE_FORMATS, "plot")  # matplotlib is imported only to plot
@@ -215,7 +215,7 @@ def _cmd_simulate(args) -> int:
     result, traj, lin, H = simulate_case(case, dof=args.dof, progress=progress)
     failure = None  # a file that cannot be written: the results are printed all the same
     if args.out:
-        from reports.history import write_history
+        from limstab.reports.history import write_history
         try:
             write_history(traj, args.out, {k: v for k, v in result.items()
                                            if not isinstance(v, (list, dict))})
@@ -223,7 +223,7 @@ def _cmd_simulate(args) -> int:
             failure = InputError(f"cannot write {args.out!r}: {e.strerror or e}; the "
                                  "results are on stdout")
     if args.plot:
-        from reports.figures import save_figure, trajectory_figure
+        from limstab.reports.figures import save_figure, trajectory_figure
         fig = trajectory_figure(traj, title=f"{case.body.kind} body in {case.medium.name}, "
                                 f"V0 = {case.motion.velocity:g} m/s", depth_H=H, linear=lin)
         try:
@@ -258,7 +258,7 @@ def _cmd_design(args) -> int:
             print(f"limstab design: {msg}", file=sys.stderr, flush=True)
 
     res = run_design(case, progress, parallel=True)
-    from reports.design_report import write_design_report
+    from limstab.reports.design_report import write_design_report
     progress(f"writing the report {args.report} ...")
     failure = None
     try:

@@ -28,10 +28,9 @@ from dataclasses import dataclass
 
 import casadi as ca
 import numpy as np
-
-from models.bodies import FinnedBody, SkirtCone
-from models.loads import loads_function
-from models.medium import Medium
+from limstab.models.bodies import FinnedBody, SkirtCone
+from limstab.models.loads import loads_function
+from limstab.models.medium import Medium
 
 from .nlp import (
     IPOPT_OPTIONS,

@@ -23,15 +23,13 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
+from limstab.models.bodies import Cone, FinnedBody, SkirtCone
+from limstab.models.depth import axial_drag, penetration_depth
+from limstab.models.errors import InputError, NumericalError, one_line
+from limstab.models.stability import worst_plane
 
-from models import optimum
-from models.bodies import Cone, FinnedBody, SkirtCone
-from models.errors import InputError, NumericalError, one_line
-
-from .analysis import rectilinear_depth
 from .comparison import MarginUnreachable, pyramid_area, ribbed_body, solve_skirt
 from .nlp import DesignError, FinDesign, SolverError, area_range, solve_fins
-from .stability import worst_plane
 from .studies import margin_map, margin_vs_centre, margin_vs_mass, perturbed_motion
 
 __all__ = ["DesignResult", "run_design", "body_summary", "failed_row", "ROW_KEYS"]
@@ -87,13 +85,9 @@ def body_summary(body, case) -> dict:
     medium, V, m = case.medium, case.velocity, case.spec.mass
     mp = body.mass_properties(mass=m)
     lin = worst_plane(body, medium, mp, V)
-    from models.loads import patch_loads, planar_state
-    drag = float(patch_loads(body, medium, mp.x_c, *planar_state(V, 0.0))[0][0])
+    drag = axial_drag(body, medium, V, mp.x_c)
     try:
-        if isinstance(body, SkirtCone):
-            depth = rectilinear_depth(body, medium, m, V, mp.x_c)
-        else:
-            depth = optimum.depth(body.beta, V, m, body.base_area, medium)
+        depth = penetration_depth(body, medium, m, V)
     except InputError:
         depth = None
     out = {"kind": body.kind, "beta_deg": math.degrees(body.beta), "drag": drag, "depth": depth,

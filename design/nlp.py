@@ -6,7 +6,7 @@ the prescribed mass ``m``, length ``L`` and base area ``S``, choose the fin para
 
 * ``margin``: maximize Delta at ``V``;
 * ``margin_high_speed``: maximize Delta in the high-velocity limit
-  (:func:`design.stability.high_speed_medium`);
+  (:func:`models.stability.high_speed_medium`);
 * ``margin_worst``: maximize ``t`` subject to ``Delta(V_k) >= t`` on speeds geometric in
   ``[speed_min, speed_max]`` (epigraph form);
 * ``min_span``: minimize the span ``(L - x_f) tan(beta) / cos(gamma)`` subject to
@@ -39,15 +39,13 @@ from dataclasses import dataclass, field
 
 import casadi as ca
 import numpy as np
-
-from models.bodies import FinnedBody
-from models.bodies.finned import fin_area
-from models.errors import InputError, NumericalError
-from models.loads import Resolution
-from models.medium import Medium
-from models.motion import linear_system
-
-from .stability import high_speed_medium
+from limstab.models.bodies import FinnedBody
+from limstab.models.bodies.finned import fin_area
+from limstab.models.errors import InputError, NumericalError
+from limstab.models.loads import Resolution
+from limstab.models.medium import Medium
+from limstab.models.motion import linear_system
+from limstab.models.stability import high_speed_medium
 
 __all__ = ["DesignSpec", "FinDesign", "DesignError", "OBJECTIVES", "solve_fins",
            "margin_expression", "NLP_RESOLUTION"]
@@ -441,7 +439,9 @@ def solve_fins(N: int, beta: float, medium: Medium, V: float, spec: DesignSpec) 
     sensitivities = {"d_objective_d_mass": float(sens[0]),
                      "d_objective_d_length": float(sens[1]),
                      "d_objective_d_base_area": float(sens[2])}
-    from .stability import worst_plane  # the reported margin: default resolution, worst plane
+    from limstab.models.stability import (
+        worst_plane,  # the reported margin: default resolution, worst plane
+    )
     mp = body.mass_properties(mass=spec.mass)
     margin = worst_plane(body, medium, mp, V).margin
     return FinDesign(fins=N, body=body, objective=spec.objective, objective_value=value,

@@ -31,15 +31,20 @@ import time
 from dataclasses import dataclass, field
 
 import numpy as np
-
-from models.bodies import Cone
-from models.errors import InputError, NumericalError, one_line
-from models.loads import DEFAULT_RESOLUTION
-from models.medium import Medium
+from limstab.models.bodies import Cone
+from limstab.models.errors import InputError, NumericalError, one_line
+from limstab.models.loads import DEFAULT_RESOLUTION
+from limstab.models.medium import Medium
+from limstab.models.simulation import simulate
+from limstab.models.stability import (
+    _inertia_about,
+    _system,
+    analysis_planes,
+    linear_stability,
+    worst_plane,
+)
 
 from .nlp import FIN_VERTEX_MIN, base_area_np, fin_vertex_on_curve, margin_function
-from .simulation import simulate
-from .stability import _inertia_about, _system, analysis_planes, linear_stability, worst_plane
 
 __all__ = ["MassSweep", "CentreSweep", "MarginMap", "margin_vs_mass", "margin_vs_centre",
            "margin_map", "perturbed_motion"]
@@ -82,7 +87,7 @@ class CentreSweep:
 def _mapped(body, medium, V, xc, mass, J1):
     """Delta and h of ``body`` for columns of (x_c [m], m [kg], J1 = J/m [m^2], the inertia
     per kg about the plane normal, a function of the plane): one mapped call per plane of
-    :func:`design.stability.analysis_planes`, the worse plane (least Delta) at each column."""
+    :func:`models.stability.analysis_planes`, the worse plane (least Delta) at each column."""
     n = len(xc)
     f = _system(body, medium.friction, DEFAULT_RESOLUTION, False).map(n)
     L = float(body.length)
@@ -111,7 +116,7 @@ def _inertia_per_kg(body, mp) -> dict:
 
 def margin_vs_mass(body, medium: Medium, V: float, masses, name: str = "") -> MassSweep:
     """Delta against mass [kg] for the homogeneous ``body`` at speed ``V`` [m/s] (the inertia
-    scales with the mass; x_c is the centroid); m_cr by :class:`design.stability.
+    scales with the mass; x_c is the centroid); m_cr by :class:`models.stability.
     LinearStability` (``-c/h``)."""
     masses = np.asarray(masses, float)
     if not (masses.size and np.all(np.isfinite(masses)) and np.all(masses > 0)):
@@ -275,7 +280,7 @@ def margin_map(beta: float, medium: Medium, V: float, length: float, masses, are
 def perturbed_motion(bodies: dict, medium: Medium, V: float, mass: float, simulation,
                      depths: dict | None = None, progress=None,
                      failures: dict | None = None) -> dict:
-    """Simulated motion (:func:`design.simulation.simulate`) of each homogeneous body of mass
+    """Simulated motion (:func:`models.simulation.simulate`) of each homogeneous body of mass
     [kg] from the same initial state (``simulation``: a :class:`design.case.SimulationSpec`:
     alpha0, omega0, dof, roll, v_stop, v_min); ``depths`` name -> rectilinear depth [m] for the
     verdict's depth test. Returns name -> Trajectory. With ``failures`` (a dict), a body

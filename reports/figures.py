@@ -1,6 +1,6 @@
 """Figures of results (matplotlib, no physics computed here).
 
-Each function takes result objects (e.g. :class:`design.simulation.Trajectory`) and returns a
+Each function takes result objects (e.g. :class:`models.simulation.Trajectory`) and returns a
 ``matplotlib.figure.Figure``; :func:`save_figure` writes it atomically (a temporary file in
 the target directory, then a rename), so a failed or interrupted run leaves no half-written
 file.
@@ -16,8 +16,7 @@ import matplotlib
 matplotlib.use("Agg")  # files only; no display needed
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-
-from models.files import atomic_output  # noqa: E402
+from limstab.models.files import atomic_output  # noqa: E402
 
 FORMATS = (".png", ".pdf", ".svg")
 
@@ -28,7 +27,7 @@ def trajectory_figure(traj, title: str = "", depth_H: float | None = None,
     of the initial velocity (depth down, lateral offset across; 1:1 axes).
 
     ``depth_H`` [m]: the rectilinear depth, drawn as a reference line; ``linear``: a
-    :class:`design.stability.LinearStability`, whose dominant eigenvalue is drawn as the
+    :class:`models.stability.LinearStability`, whose dominant eigenvalue is drawn as the
     predicted envelope ``|alpha0| exp(Re(lambda) s / L)`` over the first part of the path.
     """
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4.4), constrained_layout=True)

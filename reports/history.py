@@ -11,8 +11,7 @@ from __future__ import annotations
 import os
 
 import numpy as np
-
-from models.files import atomic_output
+from limstab.models.files import atomic_output
 
 COLUMNS = ("t", "path", "x", "y", "z", "depth", "lateral", "speed", "alpha", "alpha_deg", "q")
 FORMATS = (".csv", ".npz")

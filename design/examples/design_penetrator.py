@@ -1,18 +1,18 @@
 """Design the fins of a penetrator for stiff clay, compare, simulate and write the report.
 
-Run: ``python -m design.examples.design_penetrator [report.pdf]`` (about two minutes). The
+Run: ``python -m limstab.design.examples.design_penetrator [report.pdf]`` (about two minutes). The
 same as ``limstab design`` with the case built in Python instead of read from a file.
 """
 
 import math
 import sys
 
-from design.case import DesignCase, SimulationSpec
-from design.job import run_design
-from design.nlp import DesignSpec
-from models.medium import preset
-from models.optimum import drag_optimum_angle
-from reports.design_report import write_design_report
+from limstab.design.case import DesignCase, SimulationSpec
+from limstab.design.job import run_design
+from limstab.design.nlp import DesignSpec
+from limstab.models.medium import preset
+from limstab.models.optimum import drag_optimum_angle
+from limstab.reports.design_report import write_design_report
 
 clay = preset("clay")                                    # A1 = 2700 kg/m^3, C1 = 0.42 MPa
 V = 600.0                                                # design speed [m/s]

@@ -1,18 +1,17 @@
 """Seed claim 2 as a sweep: the margin of stability of motion of an optimum cone in clay
 against its mass (fixed shape and radius of gyration), with the critical mass.
 
-Run: ``python -m design.examples.margin_vs_mass [figure.png]``.
+Run: ``python -m limstab.design.examples.margin_vs_mass [figure.png]``.
 """
 
 import sys
 
 import numpy as np
-
-from design.stability import linear_stability
-from models.bodies import Cone
-from models.bodies.base import MassProperties
-from models.medium import preset
-from models.optimum import drag_optimum_angle
+from limstab.models.bodies import Cone
+from limstab.models.bodies.base import MassProperties
+from limstab.models.medium import preset
+from limstab.models.optimum import drag_optimum_angle
+from limstab.models.stability import linear_stability
 
 clay = preset("clay")
 V = 600.0

@@ -170,6 +170,12 @@ class BodyBase:
         return VolumeMoments(*np.array(m).ravel().tolist())
 
     @property
+    def loaded_inclinations(self) -> tuple:
+        """Inclinations [rad] of the surfaces loaded in rectilinear motion: ``(beta,)`` for an
+        optimum body (its drag law is ``f(beta, V) S``)."""
+        return (float(self.beta),)
+
+    @property
     def base_area(self) -> float:
         """Base (projected) area S [m^2]."""
         return float(self._geometry_function()(self.params())[0])

@@ -49,6 +49,11 @@ class SkirtCone(BodyBase):
         return math.atan((Rb - self.skirt_start * math.tan(self.beta)) / (self.length - self.skirt_start))
 
     @property
+    def loaded_inclinations(self) -> tuple:
+        """``(beta, beta_s)`` [rad]: the nose and the skirt."""
+        return (float(self.beta), self.skirt_beta)
+
+    @property
     def span(self) -> float:
         return math.sqrt(self.base_area_ / math.pi)
 

@@ -21,13 +21,12 @@ import tempfile
 import time
 
 import numpy as np
-
-from design import nlp
-from design.case import load_design_case
-from design.job import MAP_POINTS
-from design.stability import linear_stability
-from design.studies import margin_map
-from models.bodies import FinnedBody
+from limstab.design import nlp
+from limstab.design.case import load_design_case
+from limstab.design.job import MAP_POINTS
+from limstab.design.studies import margin_map
+from limstab.models.bodies import FinnedBody
+from limstab.models.stability import linear_stability
 
 
 def main():
@@ -95,7 +94,7 @@ def main():
     print("\n(c) the whole default `limstab design` (subprocess)")
     with tempfile.TemporaryDirectory() as d:
         t0 = time.perf_counter()
-        subprocess.run([sys.executable, "-m", "design.cli", "design", "--quiet", "--report",
+        subprocess.run([sys.executable, "-m", "limstab.design.cli", "design", "--quiet", "--report",
                         f"{d}/r.pdf"], check=True, capture_output=True)
         print(f"{time.perf_counter() - t0:.1f} s")
 

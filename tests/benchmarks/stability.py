@@ -24,16 +24,15 @@ import tempfile
 import time
 
 import numpy as np
+from limstab.design.case import load_case
+from limstab.models.bodies import Cone
+from limstab.models.medium import preset
+from limstab.models.mesh_loads import mesh_loads_numpy
+from limstab.models.motion import linear_system
+from limstab.models.optimum import drag_optimum_angle
+from limstab.models.simulation import simulate
+from limstab.models.stability import linear_stability
 from scipy.integrate import solve_ivp
-
-from design.case import load_case
-from design.simulation import simulate
-from design.stability import linear_stability
-from models.bodies import Cone
-from models.medium import preset
-from models.mesh_loads import mesh_loads_numpy
-from models.motion import linear_system
-from models.optimum import drag_optimum_angle
 
 WALL_MAX = 120.0
 """s: the numpy route is stopped here (the element-wise contact indicator makes its right-hand

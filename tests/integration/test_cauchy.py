@@ -1,4 +1,4 @@
-"""The Cauchy problem (design/simulation.py) against the closed-form depth and the linear
+"""The Cauchy problem (models/simulation.py) against the closed-form depth and the linear
 theory (issue 3, item 5).
 
 Tolerances: the integrator runs at rtol 1e-8 on the scaled state, so the rectilinear depth
@@ -14,12 +14,11 @@ import math
 
 import numpy as np
 import pytest
-
-from design.simulation import identified_eigenvalues, simulate
-from design.stability import worst_plane
-from models.bodies import Cone, FinnedBody, SkirtCone
-from models.medium import preset
-from models.optimum import depth, drag_optimum_angle
+from limstab.models.bodies import Cone, FinnedBody, SkirtCone
+from limstab.models.medium import preset
+from limstab.models.optimum import depth, drag_optimum_angle
+from limstab.models.simulation import identified_eigenvalues, simulate
+from limstab.models.stability import worst_plane
 
 CLAY = preset("clay")
 V0 = 600.0

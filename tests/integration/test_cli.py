@@ -18,15 +18,15 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from limstab.design.analysis import RESULT_KEYS, analyze
+from limstab.design.case import load_case, loads_case
+from limstab.design.cli import main
+from limstab.models import optimum
+from limstab.models.bodies import Cone
+from limstab.models.depth import rectilinear_depth
+from limstab.models.medium import preset
+from limstab.models.mesh import read_stl
 from scipy.integrate import quad
-
-from design.analysis import RESULT_KEYS, analyze, rectilinear_depth
-from design.case import load_case, loads_case
-from design.cli import main
-from models import optimum
-from models.bodies import Cone
-from models.medium import preset
-from models.mesh import read_stl
 
 DEFAULT = Path(__file__).resolve().parents[2] / "design" / "cases" / "default.toml"
 
@@ -216,7 +216,7 @@ def test_skirt_drag_and_depth_against_closed_form_law():
 def test_depth_quadrature_reproduces_the_closed_form_for_a_cone(medium):
     med = preset(medium)
     cone = Cone(1.0, math.radians(4.0))
-    H = rectilinear_depth(cone, med, 12.0, 500.0, 0.75)
+    H = rectilinear_depth(cone, med, 12.0, 500.0)
     assert H == pytest.approx(optimum.depth(cone.beta, 500.0, 12.0, cone.base_area, med),
                               rel=1e-10)
 
@@ -386,8 +386,8 @@ def test_simulate_bad_outputs_write_nothing(capsys, tmp_path):
 
 
 def test_figure_formats_match():
-    from design.cli import FIGURE_FORMATS
-    from reports.figures import FORMATS
+    from limstab.design.cli import FIGURE_FORMATS
+    from limstab.reports.figures import FORMATS
     assert FIGURE_FORMATS == FORMATS
 
 

@@ -13,9 +13,8 @@ import math
 
 import numpy as np
 import pytest
-
-from design.case import load_design_case
-from design.comparison import (
+from limstab.design.case import load_design_case
+from limstab.design.comparison import (
     X_S_MAX,
     X_S_MIN,
     MarginUnreachable,
@@ -23,9 +22,9 @@ from design.comparison import (
     ribbed_body,
     solve_skirt,
 )
-from design.nlp import _area
-from design.stability import worst_plane
-from models.bodies import SkirtCone
+from limstab.design.nlp import _area
+from limstab.models.bodies import SkirtCone
+from limstab.models.stability import worst_plane
 
 CASE = load_design_case(None)
 SP = CASE.spec

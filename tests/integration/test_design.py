@@ -8,8 +8,7 @@ import subprocess
 import sys
 
 import pytest
-
-from design.cli import main
+from limstab.design.cli import main
 
 pypdf = pytest.importorskip("pypdf")
 pytestmark = pytest.mark.slow  # three NLP solves and three simulations: about two minutes
@@ -88,14 +87,14 @@ def test_bad_report_path_writes_nothing(capsys, tmp_path):
 
 def test_examples_run(tmp_path):
     env = dict(os.environ)
-    r = subprocess.run([sys.executable, "-m", "design.examples.margin_vs_mass",
+    r = subprocess.run([sys.executable, "-m", "limstab.design.examples.margin_vs_mass",
                         str(tmp_path / "m.png")], capture_output=True, text=True, env=env,
                        check=False, timeout=600)
     assert r.returncode == 0, r.stderr
     assert "critical mass" in r.stdout and (tmp_path / "m.png").stat().st_size > 1000
     line = r.stdout.splitlines()[0]
     assert math.isclose(float(line.split()[2]), 4.949, rel_tol=1e-3)
-    r = subprocess.run([sys.executable, "-m", "design.examples.design_penetrator",
+    r = subprocess.run([sys.executable, "-m", "limstab.design.examples.design_penetrator",
                         str(tmp_path / "p.pdf")], capture_output=True, text=True, env=env,
                        check=False, timeout=900)
     assert r.returncode == 0, r.stderr
@@ -110,7 +109,7 @@ def test_examples_run(tmp_path):
     (("length = 1.0", "lenght = 1.0"), "design.lenght"),
 ])
 def test_bad_design_input_is_one_line_naming_the_parameter(capsys, tmp_path, change, name):
-    from design.case import default_design_case_text
+    from limstab.design.case import default_design_case_text
     p = tmp_path / "bad.toml"
     p.write_text(default_design_case_text().replace(*change))
     rc = main(["design", str(p), "--quiet", "--report", str(tmp_path / "r.pdf")])
@@ -151,8 +150,8 @@ def test_cli_min_span(tmp_path):
     # feasible for min_span: the least span is at most its span, and here strictly less
     from dataclasses import replace
 
-    from design.case import load_design_case
-    from design.nlp import solve_fins
+    from limstab.design.case import load_design_case
+    from limstab.design.nlp import solve_fins
     case = load_design_case(None)
     r = solve_fins(4, case.beta, case.medium, case.velocity, replace(case.spec, fins=(4,)))
     assert r.margin > 0.03 and res["best"]["span"] < r.body.span - 1e-6
@@ -164,11 +163,10 @@ def test_cli_margin_worst(tmp_path):
     frozen Delta(V) of the reported body on the NLP's 6 speeds by a mapped linear analysis
     at the default rule (agreement to the NLP quadrature's 2e-6 relative, 1e-6 absolute)."""
     import numpy as np
-
-    from design.case import load_design_case
-    from design.nlp import WORST_SPEEDS
-    from design.stability import margin_vs_speed
-    from models.bodies import FinnedBody
+    from limstab.design.case import load_design_case
+    from limstab.design.nlp import WORST_SPEEDS
+    from limstab.models.bodies import FinnedBody
+    from limstab.models.stability import margin_vs_speed
 
     res = _design_json(tmp_path, ['objective = "margin_worst"', "speed_min = 200.0",
                                   "speed_max = 600.0"])
@@ -185,9 +183,8 @@ def test_map_in_a_second_process_equals_the_serial_map():
     """The CLI computes the (m, S) map in a spawned process while the NLPs run: the same
     numbers, bit for bit, as computing it in this process."""
     import numpy as np
-
-    from design.case import load_design_case
-    from design.job import _start_map, design_map
+    from limstab.design.case import load_design_case
+    from limstab.design.job import _start_map, design_map
     case = load_design_case(None)
     msgs = []
     get, stop = _start_map(case, True, msgs.append)

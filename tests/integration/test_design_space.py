@@ -24,13 +24,12 @@ import copy
 import json
 import math
 
+import limstab.design.job as job
 import pytest
-
-import design.job as job
-from design.case import parse_design_case
-from design.comparison import pyramid_area
-from design.nlp import area_range
-from models import optimum
+from limstab.design.case import parse_design_case
+from limstab.design.comparison import pyramid_area
+from limstab.design.nlp import area_range
+from limstab.models import optimum
 
 pytestmark = pytest.mark.slow
 

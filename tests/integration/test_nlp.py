@@ -12,12 +12,11 @@ import math
 
 import numpy as np
 import pytest
-
-from design.nlp import DesignError, DesignSpec, _area, solve_fins
-from design.stability import worst_plane
-from models.bodies import FinnedBody
-from models.medium import preset
-from models.optimum import drag_optimum_angle
+from limstab.design.nlp import DesignError, DesignSpec, _area, solve_fins
+from limstab.models.bodies import FinnedBody
+from limstab.models.medium import preset
+from limstab.models.optimum import drag_optimum_angle
+from limstab.models.stability import worst_plane
 
 CLAY = preset("clay")
 V = 600.0

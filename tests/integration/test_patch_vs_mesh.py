@@ -14,11 +14,10 @@ import math
 
 import numpy as np
 import pytest
-
-from models.bodies import Cone, FinnedBody, SkirtCone
-from models.loads import patch_loads, planar_state
-from models.medium import Medium, preset
-from models.mesh_loads import mesh_loads
+from limstab.models.bodies import Cone, FinnedBody, SkirtCone
+from limstab.models.loads import patch_loads, planar_state
+from limstab.models.medium import Medium, preset
+from limstab.models.mesh_loads import mesh_loads
 
 BETA = math.radians(10.0)
 V = 400.0

@@ -33,20 +33,16 @@ from types import SimpleNamespace
 
 import numpy as np
 import pytest
-
-import design.comparison
-import design.job
-import design.nlp
-import design.simulation
-from design.analysis import analyze
-from design.case import load_case, loads_case
-from design.cli import main
-from design.job import ROW_KEYS
-from design.nlp import SolverError
-from design.stability import linear_stability, worst_plane
-from models import optimum
-from models.errors import NumericalError
-from models.medium import Medium, preset
+from limstab import design, models, reports
+from limstab.design.analysis import analyze
+from limstab.design.case import load_case, loads_case
+from limstab.design.cli import main
+from limstab.design.job import ROW_KEYS
+from limstab.design.nlp import SolverError
+from limstab.models import optimum
+from limstab.models.errors import NumericalError
+from limstab.models.medium import Medium, preset
+from limstab.models.stability import linear_stability, worst_plane
 
 ROOT = Path(__file__).resolve().parents[2]
 DEFAULT = ROOT / "design" / "cases" / "default.toml"
@@ -358,7 +354,6 @@ def test_report_failure_keeps_the_results_on_stdout(capsys, tmp_path, monkeypatc
         {k: v for k, v in design_004.json.items() if k != "report"}
     assert sorted(os.listdir(tmp_path)) == ["report.pdf"] and not os.listdir(target)
 
-    import reports.design_report
 
     def denied(*a, **kw):
         raise PermissionError(13, "Permission denied")
@@ -383,7 +378,7 @@ def test_analyze_light_cone_whose_frozen_delta_turns_negative(capsys, tmp_path):
     """A 3 kg optimum cone in clay (m_cr ~ 4.95 kg): Delta > 0 at 600 m/s, the frozen Delta
     < 0 at the low end of the speed range. Exit 0 with the note (before the fix:
     AttributeError). Second route: the single-speed worst-plane analysis
-    (design.stability.worst_plane) at the reported speed gives margin_min (the same linear
+    (models.stability.worst_plane) at the reported speed gives margin_min (the same linear
     system, a mapped call there and a single call here: 1e-9 relative, measured ~1e-15),
     and at 12 speeds across [v_min, V] none is below margin_min (1e-12: round-off)."""
     p = tmp_path / "cone.toml"
@@ -506,14 +501,14 @@ def test_analyze_and_simulate_report_one_v_min(capsys, tmp_path, which):
 
 
 def test_simulate_api_default_v_min_is_the_speed_range_bound():
-    """design.simulation.simulate without ``v_min`` (as the design job's simulations call it)
+    """models.simulation.simulate without ``v_min`` (as the design job's simulations call it)
     judges the path from the speed range's bound: before the fix it used
     ``sqrt(10 C1 / A1)`` (39.435 m/s instead of 39.452 m/s for the default case, a factor
     cos(beta)); 1e-12 relative as above."""
     case = load_case()
     mp = case.mass_properties()
     res = analyze(case)
-    traj = design.simulation.simulate(case.body, case.medium, mp, case.motion.velocity,
+    traj = models.simulation.simulate(case.body, case.medium, mp, case.motion.velocity,
                                       math.radians(0.5))
     assert traj.v_min == pytest.approx(res["v_min"], rel=1e-12)
     assert f"V >= {traj.v_min:g} m/s" in traj.reason
@@ -553,7 +548,7 @@ def test_simulate_integrator_failure_exits_3(capsys, tmp_path, monkeypatch, fake
     """The integrator fails (a step failure, status -1; or an exception from inside it):
     exit 3, one stderr line, no traceback, nothing on stdout, no history file. Before the fix
     both were InputErrors (exit 2)."""
-    monkeypatch.setattr(design.simulation, "solve_ivp", fake)
+    monkeypatch.setattr(models.simulation, "solve_ivp", fake)
     hist = tmp_path / "h.csv"
     rc, out, err = run_main(capsys, "simulate", "--json", "--out", hist)
     assert rc == 3

@@ -18,13 +18,12 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
-
-from design.case import load_design_case
-from design.nlp import DesignError, solve_fins
-from design.stability import linear_stability
-from design.studies import margin_map, margin_vs_centre, margin_vs_mass
-from models.bodies import Cone, FinnedBody
-from models.bodies.base import MassProperties
+from limstab.design.case import load_design_case
+from limstab.design.nlp import DesignError, solve_fins
+from limstab.design.studies import margin_map, margin_vs_centre, margin_vs_mass
+from limstab.models.bodies import Cone, FinnedBody
+from limstab.models.bodies.base import MassProperties
+from limstab.models.stability import linear_stability
 
 CASE = load_design_case(None)
 SP = CASE.spec

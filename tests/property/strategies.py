@@ -23,8 +23,7 @@ import math
 import os
 
 from hypothesis import strategies as st
-
-from models.medium import PRESETS
+from limstab.models.medium import PRESETS
 
 FRICTION_PARAMS = {"none": (), "constant": ("tau0",), "coulomb": ("k",),
                    "mixed": ("k", "tau_s")}

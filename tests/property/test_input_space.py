@@ -36,17 +36,16 @@ import numpy as np
 import pytest
 from hypothesis import event, given, note, settings
 from hypothesis import strategies as st
-
-from design.analysis import analyze
-from design.case import parse_case
-from design.simulation import VERDICTS, simulate
-from design.stability import linear_stability, worst_plane
-from models import optimum
-from models.bodies import Cone, FinnedBody
-from models.errors import InputError
-from models.loads import patch_loads, planar_state
-from models.medium import Medium
-from models.mesh_loads import mesh_loads
+from limstab.design.analysis import analyze
+from limstab.design.case import parse_case
+from limstab.models import optimum
+from limstab.models.bodies import Cone, FinnedBody
+from limstab.models.errors import InputError
+from limstab.models.loads import patch_loads, planar_state
+from limstab.models.medium import Medium
+from limstab.models.mesh_loads import mesh_loads
+from limstab.models.simulation import VERDICTS, simulate
+from limstab.models.stability import linear_stability, worst_plane
 
 from .strategies import budget, cases, finned_keys, media, overlap_limit
 

@@ -11,11 +11,10 @@ import dataclasses
 import math
 
 import pytest
-
-from design.case import Case, Motion, load_case, loads_case, parse_case
-from models import optimum
-from models.bodies import Cone, FinnedBody, SkirtCone
-from models.medium import InputError, Medium, preset
+from limstab.design.case import Case, Motion, load_case, loads_case, parse_case
+from limstab.models import optimum
+from limstab.models.bodies import Cone, FinnedBody, SkirtCone
+from limstab.models.medium import InputError, Medium, preset
 
 BASE = {
     "medium": {"preset": "clay"},

@@ -1,4 +1,4 @@
-"""The symbolic derivation of the optimum cone's linear coefficients (design/derivations.py)
+"""The symbolic derivation of the optimum cone's linear coefficients (models/derivations.py)
 against PHYSICS.md section 7 and against the CasADi Jacobian of the exact patch loads.
 
 Tolerances: the closed forms are exact, the patch loads are Gauss quadratures of smooth
@@ -12,10 +12,10 @@ import pytest
 
 pytest.importorskip("sympy")
 
-from design.derivations import coefficients  # noqa: E402
-from design.stability import linear_stability  # noqa: E402
-from models.bodies import Cone  # noqa: E402
-from models.medium import Medium  # noqa: E402
+from limstab.models.bodies import Cone  # noqa: E402
+from limstab.models.derivations import coefficients  # noqa: E402
+from limstab.models.medium import Medium  # noqa: E402
+from limstab.models.stability import linear_stability  # noqa: E402
 
 pytestmark = pytest.mark.slow  # sympy's integration takes ~30 s per friction model
 

@@ -13,10 +13,9 @@ import math
 import casadi as ca
 import numpy as np
 import pytest
-
-from models.bodies import Cone, FinnedBody, SkirtCone
-from models.loads import Resolution, loads_function, patch_loads, planar_state
-from models.medium import Medium, preset
+from limstab.models.bodies import Cone, FinnedBody, SkirtCone
+from limstab.models.loads import Resolution, loads_function, patch_loads, planar_state
+from limstab.models.medium import Medium, preset
 
 BETA = math.radians(10.0)
 L = 1.0

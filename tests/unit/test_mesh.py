@@ -9,12 +9,11 @@ import math
 
 import numpy as np
 import pytest
-
-from models.bodies import Cone, FinnedBody, SkirtCone
-from models.bodies.base import inertia_from_moments
-from models.bodies.finned import fin_area
-from models.medium import InputError
-from models.mesh import TriMesh, body_mesh, mesh_layout, read_stl
+from limstab.models.bodies import Cone, FinnedBody, SkirtCone
+from limstab.models.bodies.base import inertia_from_moments
+from limstab.models.bodies.finned import fin_area
+from limstab.models.medium import InputError
+from limstab.models.mesh import TriMesh, body_mesh, mesh_layout, read_stl
 
 L = 1.0
 BETA = math.radians(10.0)

@@ -10,11 +10,10 @@ import math
 
 import numpy as np
 import pytest
-
-from models.bodies import Cone, FinnedBody, SkirtCone
-from models.medium import FRICTION_MODELS, InputError, Medium
-from models.mesh import body_mesh
-from models.mesh_loads import (
+from limstab.models.bodies import Cone, FinnedBody, SkirtCone
+from limstab.models.medium import FRICTION_MODELS, InputError, Medium
+from limstab.models.mesh import body_mesh
+from limstab.models.mesh_loads import (
     element_kernel,
     mesh_loads,
     mesh_loads_function,
@@ -218,7 +217,7 @@ def test_mesh_loads_converge_to_patch_loads(name):
     """Where both apply, the mesh loads converge to the symbolic patch loads (models.loads,
     PHYSICS.md 5.1) at order 2: alpha = 5 deg with pitch rate, Coulomb friction (the whole
     lateral surface in contact, so no element is cut by the contact boundary)."""
-    from models.loads import patch_loads
+    from limstab.models.loads import patch_loads
 
     body = BODIES[name]
     med = _medium("coulomb")

@@ -13,10 +13,9 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from limstab.models import optimum as opt
+from limstab.models.medium import InputError, Medium
 from scipy.integrate import quad
-
-from models import optimum as opt
-from models.medium import InputError, Medium
 
 A1, C1, TAU0, TAU_S = 2700.0, 4.2e5, 5e4, 5e4
 KS = (0.05, 0.1, 0.3)

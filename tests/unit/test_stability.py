@@ -1,4 +1,4 @@
-"""Linear stability (design/stability.py, models/motion.py) against the explicit form of
+"""Linear stability (models/stability.py, models/motion.py) against the explicit form of
 PHYSICS.md section 7, the frictionless-cone closed forms, finite differences and exact
 identities.
 
@@ -13,8 +13,11 @@ import math
 
 import numpy as np
 import pytest
-
-from design.stability import (
+from limstab.models.bodies import Cone, FinnedBody, SkirtCone
+from limstab.models.loads import loads_function
+from limstab.models.medium import Medium, preset
+from limstab.models.motion import plane_state
+from limstab.models.stability import (
     analysis_planes,
     high_speed_medium,
     linear_stability,
@@ -22,10 +25,6 @@ from design.stability import (
     speed_range,
     worst_plane,
 )
-from models.bodies import Cone, FinnedBody, SkirtCone
-from models.loads import loads_function
-from models.medium import Medium, preset
-from models.motion import plane_state
 
 CLAY = preset("clay")
 FRICTIONLESS = Medium(A1=2700.0, C1=0.0, friction="none")
@@ -177,7 +176,7 @@ def test_two_fins_analyse_both_planes_and_report_the_worse():
 def _finite_difference_margin(body, medium, mp, V, h=1e-5):
     """Delta and tr A by a second route: the load derivatives by central differences of the
     patch loads in alpha and q (PHYSICS.md section 7), A from its closed form."""
-    from models.loads import patch_loads
+    from limstab.models.loads import patch_loads
 
     L = body.length
 
@@ -216,7 +215,7 @@ def test_margin_vs_speed_against_finite_differences_and_high_speed_limit():
 def test_frozen_criterion_fails_at_low_speed_through_the_strength_term():
     """d0 = D / V^2 contains C1 S / V^2 -> infinity as V -> 0, so tr A ~ 2 L d0 / m > 0:
     every body is frozen-unstable at low speed (Delta itself dips negative in a band above
-    that and turns positive again as V -> 0; see design/stability.py). Above V_min this
+    that and turns positive again as V -> 0; see models/stability.py). Above V_min this
     stable body stays stable."""
     body = BODIES["finned4"]
     mp = body.mass_properties(density=7850.0)
@@ -231,7 +230,7 @@ def test_frozen_criterion_fails_at_low_speed_through_the_strength_term():
 
 
 def test_bad_input_is_named():
-    from models.medium import InputError
+    from limstab.models.medium import InputError
     body = BODIES["cone"]
     mp = body.mass_properties(density=7850.0)
     with pytest.raises(InputError, match="motion.velocity"):

@@ -1,6 +1,6 @@
 """Closed-form linear coefficients of the optimum cone, derived symbolically step by step.
 
-Run ``python -m design.derivations [none|coulomb]`` to print the derivation; the tests compare
+Run ``python -m limstab.models.derivations [none|coulomb]`` to print the derivation; the tests compare
 its result with the CasADi Jacobian of the exact patch loads (tests/unit/test_derivations.py).
 This module needs ``sympy`` (the ``derive`` / ``test`` extras): the derivation is symbolic
 integration, which sympy does and CasADi (a numeric AD tool) does not.
@@ -35,7 +35,7 @@ def _sympy():
     try:
         import sympy as sp
     except ImportError as e:  # pragma: no cover - sympy is in the test and derive extras
-        raise ImportError("design.derivations needs sympy: pip install 'limstab[derive]'") from e
+        raise ImportError("models.derivations needs sympy: pip install 'limstab[derive]'") from e
     return sp
 
 

@@ -39,10 +39,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from models.jit import compiled_by_key
-from models.loads import DEFAULT_RESOLUTION, Resolution
-from models.medium import InputError, Medium, check_finite
-from models.motion import linear_system
+from .jit import compiled_by_key
+from .loads import DEFAULT_RESOLUTION, Resolution
+from .medium import InputError, Medium, check_finite
+from .motion import linear_system
 
 __all__ = ["LinearStability", "linear_stability", "analysis_planes", "worst_plane",
            "high_speed_medium", "margin_vs_speed", "default_v_min", "SpeedRange", "speed_range"]

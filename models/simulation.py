@@ -47,15 +47,14 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from models.errors import InputError, NumericalError
-from models.jit import compiled_by_key
-from models.loads import DEFAULT_RESOLUTION, Resolution
-from models.medium import check_finite
-from models.motion import planar_rhs, rhs_jacobian, spatial_rhs
-
+from .errors import InputError, NumericalError
+from .jit import compiled_by_key
+from .loads import DEFAULT_RESOLUTION, Resolution
+from .medium import check_finite
+from .motion import planar_rhs, rhs_jacobian, spatial_rhs
 from .stability import compile_key, default_v_min
 
-__all__ = ["Trajectory", "simulate", "simulate_case", "VERDICTS", "identified_eigenvalues",
+__all__ = ["Trajectory", "simulate", "VERDICTS", "identified_eigenvalues",
            "IntegrationError"]
 
 
@@ -159,7 +158,7 @@ def simulate(body, medium, mass_props, V0: float, alpha0: float = 0.0, omega0: f
     roll ``chi`` [rad]) until rest, capsizing or ``max_path`` [m].
 
     ``v_stop`` [m/s] (default ``max(0.2, 1e-3 V0)``) ends the motion; ``v_min`` [m/s] bounds
-    the judged path (default :func:`design.stability.default_v_min`, the lower bound of the
+    the judged path (default :func:`models.stability.default_v_min`, the lower bound of the
     speed-range criterion: ``sqrt(C1 S / (0.1 Y_a))``, at most ``V0/2``); ``depth_H`` [m] is
     the rectilinear depth for the
     depth-loss test (skipped if None). ``rtol``/``atol`` are the integrator's tolerances on the
@@ -356,41 +355,3 @@ def identified_eigenvalues(traj: Trajectory, length: float, s_range: tuple) -> n
     mu = np.linalg.eigvals(Phi).astype(complex)
     lam = np.log(mu) / (grid[1] - grid[0])
     return lam[np.argsort(-lam.real)]
-
-
-def simulate_case(case, dof: int | None = None, progress: bool = False):
-    """Simulate a :class:`design.case.Case` from its ``[simulation]`` initial state at
-    ``motion.velocity``; returns ``(summary dict, Trajectory, LinearStability, H)``.
-
-    The summary has the keys of :meth:`Trajectory.summary` plus ``alpha0_deg``, the
-    rectilinear depth ``depth_H`` [m] (null where the body never stops), ``depth_ratio``,
-    the linear verdict ``linear_stable`` with ``margin`` and ``dominant_eigenvalue``
-    ([re, im] per unit s/L), and ``agrees`` (the simulated verdict is the linear one).
-    """
-    from models.optimum import depth as closed_depth
-
-    from .analysis import rectilinear_depth
-    from .stability import worst_plane
-
-    sim = case.simulation
-    dof = sim.dof if dof is None else dof
-    body, medium, V0 = case.body, case.medium, case.motion.velocity
-    mp = case.mass_properties()
-    try:
-        H = closed_depth(body.beta, V0, mp.mass, body.base_area, medium)
-        if body.kind == "skirt":
-            H = rectilinear_depth(body, medium, mp.mass, V0, mp.x_c)
-    except InputError:
-        H = None
-    lin = worst_plane(body, medium, mp, V0)  # a few calls: the virtual machine (~25 ms)
-    chi = sim.roll if dof == 6 else 0.0
-    traj = simulate(body, medium, mp, V0, sim.alpha0, sim.omega0, dof=dof, chi=chi,
-                    v_stop=sim.v_stop, v_min=sim.v_min, depth_H=H, progress=progress)
-    out = traj.summary()
-    lam = lin.eigenvalues[0]
-    out.update({"alpha0_deg": math.degrees(sim.alpha0), "depth_H": H,
-                "depth_ratio": None if H is None else traj.final_depth / H,
-                "linear_stable": bool(lin.stable), "margin": lin.margin,
-                "dominant_eigenvalue": [float(lam.real), float(lam.imag)],
-                "agrees": bool((traj.verdict == "stable") == lin.stable)})
-    return out, traj, lin, H
