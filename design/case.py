@@ -56,6 +56,7 @@ from pathlib import Path
 
 from limstab.models import optimum
 from limstab.models.bodies import Cone, FinnedBody, MassProperties, SkirtCone
+from limstab.models.bodies.cone import cone_base_area
 from limstab.models.medium import (
     FRICTION_MODELS,
     PRESETS,
@@ -425,7 +426,7 @@ def _body(t: dict, medium: Medium, motion: Motion):
     if xs is None:
         raise InputError("body.skirt_start is missing: give x_s [m] in (0, length)")
     S = _number("body", t, "base_area", 0.0, None, lo_open=True, unit=" [m^2]")
-    S_oc = math.pi * (L * math.tan(beta)) ** 2
+    S_oc = float(cone_base_area(beta, L))
     if S is None:
         raise InputError(f"body.base_area is missing: give S [m^2] > pi (L tan beta)^2 = {S_oc:.6g}")
     if S <= S_oc:

@@ -29,6 +29,9 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 from limstab.models.bodies import FinnedBody, SkirtCone
+from limstab.models.bodies.cone import cone_base_area
+from limstab.models.bodies.finned import finned_base_area
+from limstab.models.bodies.finned import pyramid_base_area as pyramid_area
 from limstab.models.loads import loads_function
 from limstab.models.medium import Medium
 
@@ -37,8 +40,6 @@ from .nlp import (
     NLP_RESOLUTION,
     DesignError,
     SolverError,
-    _area,
-    _mass_terms,
     margin_expression,
     recall,
     remember,
@@ -83,7 +84,7 @@ def _skirt_solver(objective: str, beta: float, medium: Medium, V: float):
     xs = ca.MX.sym("x_s")
     tmpl = SkirtCone(1.0, beta, 0.5, 2.0 * math.pi * math.tan(beta) ** 2)
     p = ca.vertcat(beta, L, xs, S)
-    _, _, xc, *_ = _mass_terms(tmpl, p, m)
+    _, _, xc, *_ = tmpl.homogeneous_mass_expressions(p, m)
     delta = margin_expression(tmpl, medium.friction, p, medium.params(), m, V)
     F, _ = loads_function(tmpl, medium.friction, NLP_RESOLUTION)(
         ca.DM([-V, 0.0, 0.0]), ca.DM.zeros(3), p, xc, medium.params())
@@ -144,21 +145,15 @@ def solve_skirt(objective: str, beta: float, medium: Medium, V: float, mass: flo
                        iterations=int(st["iter_count"]), active=active)
 
 
-def pyramid_area(N: int, beta: float, length: float) -> float:
-    """Base area [m^2] of the regular N-sided pyramid circumscribed about the optimum cone:
-    ``N (L tan beta)^2 tan(pi/N)``."""
-    return N * (length * math.tan(beta)) ** 2 * math.tan(math.pi / N)
-
-
 def ribbed_body(N: int, beta: float, length: float, base_area: float) -> FinnedBody | None:
     """The ribbed optimum body (``x_f = 0``) with N ribs of base area [m^2]; None if none
     exists (``S`` outside ``(pi (L tan beta)^2, pyramid_area]``)."""
     s_pyr = pyramid_area(N, beta, length)
-    s_oc = math.pi * (length * math.tan(beta)) ** 2
+    s_oc = float(cone_base_area(beta, length))
     if not s_oc < base_area <= s_pyr * (1 + 1e-12):
         return None
     a, b = 1e-9, math.pi / N
     for _ in range(80):  # the area grows with gamma at x_f = 0
         mid = 0.5 * (a + b)
-        a, b = (mid, b) if _area(N, beta, length, 0.0, mid) < base_area else (a, mid)
+        a, b = (mid, b) if finned_base_area(N, beta, length, 0.0, mid) < base_area else (a, mid)
     return FinnedBody(length, beta, N, 0.0, float(np.clip(0.5 * (a + b), 1e-9, math.pi / N)))

@@ -24,6 +24,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from limstab.models.bodies import Cone, FinnedBody, SkirtCone
+from limstab.models.bodies.cone import cone_base_area
 from limstab.models.depth import axial_drag, penetration_depth
 from limstab.models.errors import InputError, NumericalError, one_line
 from limstab.models.stability import worst_plane
@@ -110,7 +111,7 @@ def run_design(case, progress=None, parallel: bool = False) -> DesignResult:
     the default is serial."""
     say = progress or (lambda msg: None)
     spec = case.spec
-    S_oc = math.pi * (spec.length * math.tan(case.beta)) ** 2
+    S_oc = float(cone_base_area(case.beta, spec.length))
     if not spec.base_area > S_oc:
         raise DesignError(
             f"design.base_area = {spec.base_area:.6g} m^2 is below the least base area of an "
@@ -221,7 +222,7 @@ def design_map(case, progress=None):
     [m/4, 4 m] and S from 0.8 S_cone to min(2 S, the largest area of the fin counts),
     MAP_POINTS each, at the case's fin counts and gamma_max."""
     sp = case.spec
-    S_cone = math.pi * (sp.length * math.tan(case.beta)) ** 2
+    S_cone = float(cone_base_area(case.beta, sp.length))
     s_top = max(area_range(N, case.beta, sp)[1] for N in sp.fins)
     areas = np.linspace(0.8 * S_cone, min(2 * sp.base_area, s_top), MAP_POINTS)
     masses = np.geomspace(sp.mass / 4, 4 * sp.mass, MAP_POINTS)

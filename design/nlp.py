@@ -40,12 +40,19 @@ from dataclasses import dataclass, field
 import casadi as ca
 import numpy as np
 from limstab.models.bodies import FinnedBody
-from limstab.models.bodies.finned import fin_area
+from limstab.models.bodies.base import plane_inertia
+from limstab.models.bodies.cone import cone_base_area
+from limstab.models.bodies.finned import (
+    finned_base_area,
+    overlap_fin_vertex,
+    ridge_fin_vertex,
+    ridge_start,
+)
 from limstab.models.errors import InputError, NumericalError
 from limstab.models.loads import Resolution
 from limstab.models.medium import Medium
 from limstab.models.motion import linear_system
-from limstab.models.stability import high_speed_medium
+from limstab.models.stability import high_speed_medium, stability_margin, worst_plane
 
 __all__ = ["DesignSpec", "FinDesign", "DesignError", "OBJECTIVES", "solve_fins",
            "margin_expression", "NLP_RESOLUTION"]
@@ -134,27 +141,16 @@ class FinDesign:
     IPOPT's multipliers, CasADi AD); for ``margin`` objectives these are dDelta*/dm etc."""
 
 
-def _mass_terms(body, p, mass):
-    """Homogeneous mass properties as expressions: ``(volume, x_c, I_yy, I_zz, I_yz)``."""
-    S_b, mom = body._geometry_function()(p)
-    vol, Sx, Sxx, Syy, Szz, Syz = (mom[i] for i in range(6))
-    rho = mass / vol
-    xc = Sx / vol
-    Sxxc = Sxx - 2 * xc * Sx + xc**2 * vol
-    return S_b, vol, xc, rho * (Sxxc + Szz), rho * (Sxxc + Syy), -rho * Syz
-
-
 def margin_expression(body, friction: str, p, mp, mass, V, chi=0.0,
                       res: Resolution = NLP_RESOLUTION):
     """Delta of the homogeneous body with parameters ``p`` (expression), medium parameters
-    ``mp``, mass [kg], speed [m/s], plane roll ``chi`` [rad]: ``J det(A) / (L^3 |Y_a|)``."""
-    _, _, xc, Iyy, Izz, Iyz = _mass_terms(body, p, mass)
-    s, c = math.sin(chi), math.cos(chi)
-    J = Iyy * s * s + Izz * c * c - 2 * Iyz * s * c
+    ``mp``, mass [kg], speed [m/s], plane roll ``chi`` [rad]: ``J det(A) / (L^3 |Y_a|)``
+    (:func:`limstab.models.stability.stability_margin`)."""
+    _, _, xc, Iyy, Izz, Iyz = body.homogeneous_mass_expressions(p, mass)
+    J = plane_inertia(Iyy, Izz, Iyz, chi)
     A, coef = linear_system(body, friction, res)(V, chi, p, xc, mp, mass, J)
     det = A[0, 0] * A[1, 1] - A[0, 1] * A[1, 0]
-    L = p[1]
-    return J * det / (L**3 * ca.fabs(coef[1]))
+    return stability_margin(J, det, p[1], coef[1])
 
 
 def _template(N: int, beta: float) -> FinnedBody:
@@ -213,15 +209,84 @@ def margin_function(N: int, beta: float, medium: Medium, V: float) -> ca.Functio
     return fn
 
 
+@dataclass(frozen=True)
+class Constraint:
+    """One row of the NLP's constraint table: ``lower <= expr <= upper`` (``expr`` scaled to
+    order one), its ``name`` (reported in ``FinDesign.active`` and in the JSON) and what it
+    says in words (used by the infeasibility message)."""
+
+    name: str
+    expr: object = field(repr=False)
+    lower: float
+    upper: float
+    meaning: str
+
+
+def geometry_constraints(N: int, L, S, z, m, vol, S_b, span, spec: DesignSpec) -> list:
+    """The constraint table of the fin geometry (module docstring), expressions of
+    ``z = (x_f, gamma)`` and the parameters ``m, L, S``: one place, read by the solver, the
+    active-constraint report and the infeasibility message."""
+    x_f, gamma = z[0], z[1]
+    rows = [
+        Constraint("base_area", (S_b - S) / S, 0.0, 0.0, "base area = S"),
+        Constraint("ridge_before_base", ridge_start(x_f, gamma) / L, -ca.inf, 1 - RIDGE_MARGIN,
+                   f"the fin ridge starts before the base, x* <= {1 - RIDGE_MARGIN:g} L"),
+        Constraint("fin_vertex_min", x_f / L, FIN_VERTEX_MIN, ca.inf,
+                   f"x_f >= {FIN_VERTEX_MIN:g} L"),
+        # no overlap, gamma - arccos(1 - x_f/L) <= pi/N, written as x_f >= L (1 - cos(max(
+        # gamma - pi/N, 0))): the same set, C1 (the second derivative jumps at gamma = pi/N)
+        # and finite at the ribbed end x_f = 0 (arccos has an infinite slope there: IPOPT
+        # got NaN derivatives)
+        Constraint("fins_do_not_overlap", (overlap_fin_vertex(N, gamma, L) - x_f) / L,
+                   -ca.inf, 0.0, f"the {N} fins do not overlap at the base"),
+    ]
+    if spec.span_max is not None:
+        rows.append(Constraint("span_max", span / spec.span_max, -ca.inf, 1.0,
+                               f"span <= {spec.span_max:g} m"))
+    if spec.density_min is not None:
+        rows.append(Constraint("density_min", m / vol / spec.density_min, 1.0, ca.inf,
+                               f"density >= {spec.density_min:g} kg/m^3"))
+    if spec.density_max is not None:
+        rows.append(Constraint("density_max", m / vol / spec.density_max, -ca.inf, 1.0,
+                               f"density <= {spec.density_max:g} kg/m^3"))
+    return rows
+
+
+@dataclass(frozen=True)
+class FinProblem:
+    """The built NLP of one fin count: the IPOPT ``solver``, its constraint table ``rows``,
+    the number of variables ``nx`` (2, or 3 with the epigraph variable), the constraint
+    values ``g(x, par)`` and the parameter gradient of the Lagrangian ``dL/dpar(x, par,
+    lam_g)`` (the envelope theorem's sensitivities)."""
+
+    solver: object
+    rows: tuple
+    nx: int
+    g: object
+    dlag_dpar: object
+
+    @property
+    def names(self) -> list:
+        return [r.name for r in self.rows]
+
+    @property
+    def lbg(self) -> list:
+        return [r.lower for r in self.rows]
+
+    @property
+    def ubg(self) -> list:
+        return [r.upper for r in self.rows]
+
+
 _SOLVERS: dict = {}
 
 
-def _build(N: int, beta: float, medium: Medium, V: float, spec: DesignSpec):
-    """The IPOPT solver of one fin count (cached per problem structure)."""
+def build_problem(N: int, beta: float, medium: Medium, V: float, spec: DesignSpec) -> FinProblem:
+    """The NLP of one fin count (cached per problem structure: ``m``, ``L`` and ``S`` are NLP
+    parameters, so one solver serves every (m, L, S), and the parametric sensitivities of the
+    optimum come from the same graph)."""
     from dataclasses import replace
 
-    # m, L and S are NLP parameters: one solver serves every (m, L, S), and the parametric
-    # sensitivities of the optimum come from the same graph
     key = (N, beta, medium, V, replace(spec, mass=0.0, length=0.0, base_area=0.0))
     hit = recall(_SOLVERS, key)
     if hit is not None:
@@ -232,9 +297,9 @@ def _build(N: int, beta: float, medium: Medium, V: float, spec: DesignSpec):
     z = ca.MX.sym("z", 2)
     x_f, gamma = z[0], z[1]
     p = ca.vertcat(beta, L, x_f, gamma, 0.0)
-    S_b, vol, *_ = _mass_terms(tmpl, p, m)
+    S_b, vol, *_ = tmpl.homogeneous_mass_expressions(p, m)
     span = (L - x_f) * math.tan(beta) / ca.cos(gamma)
-
+    rows = geometry_constraints(N, L, S, z, m, vol, S_b, span, spec)
     chis = (0.0, math.pi / 2) if N == 2 else (0.0,)
 
     def margins(med, speeds):
@@ -244,74 +309,38 @@ def _build(N: int, beta: float, medium: Medium, V: float, spec: DesignSpec):
                 for v in speeds for chi in chis]
 
     t = ca.MX.sym("t")
-    g, lbg, ubg, names = [], [], [], []
-
-    def add(expr, lo, hi, name):
-        g.append(expr)
-        lbg.append(lo)
-        ubg.append(hi)
-        names.append(name)
-
-    add((S_b - S) / S, 0.0, 0.0, "base_area")
-    add(x_f / (1 - ca.cos(gamma)) / L, -ca.inf, 1 - RIDGE_MARGIN, "ridge_before_base")
-    add(x_f / L, FIN_VERTEX_MIN, ca.inf, "fin_vertex_min")
-    # no overlap, gamma - arccos(1 - x_f/L) <= pi/N, written as 1 - cos(max(gamma - pi/N, 0))
-    # <= x_f/L: the same set, C1 (the second derivative jumps at gamma = pi/N) and finite at
-    # the ribbed end x_f = 0 (arccos has an infinite slope there: IPOPT got NaN derivatives)
-    add(1 - ca.cos(ca.fmax(gamma - math.pi / N, 0.0)) - x_f / L, -ca.inf, 0.0,
-        "fins_do_not_overlap")
-    if spec.span_max is not None:
-        add(span / spec.span_max, -ca.inf, 1.0, "span_max")
-    if spec.density_min is not None:
-        add(m / vol / spec.density_min, 1.0, ca.inf, "density_min")
-    if spec.density_max is not None:
-        add(m / vol / spec.density_max, -ca.inf, 1.0, "density_max")
     obj = spec.objective
     if obj in ("margin", "margin_high_speed"):
         med = medium if obj == "margin" else high_speed_medium(medium)
         ms = margins(med, [V])
-        x = z
-        if len(ms) == 1:
-            f = -ms[0]
-        else:  # N = 2: the worse plane, epigraph
-            x = ca.vertcat(z, t)
-            f = -t
-            for k, mk in enumerate(ms):
-                add(mk - t, 0.0, ca.inf, f"margin_plane_{k}")
+        x, f = (z, -ms[0]) if len(ms) == 1 else (ca.vertcat(z, t), -t)
+        if len(ms) > 1:  # N = 2: the worse plane, epigraph
+            rows += [Constraint(f"margin_plane_{k}", mk - t, 0.0, ca.inf,
+                                f"Delta in plane {k} >= the objective")
+                     for k, mk in enumerate(ms)]
     elif obj == "margin_worst":
         speeds = np.geomspace(spec.speed_min, spec.speed_max, WORST_SPEEDS)
-        x = ca.vertcat(z, t)
-        f = -t
-        for k, mk in enumerate(margins(medium, speeds)):
-            add(mk - t, 0.0, ca.inf, f"margin_at_speed_{k}")
+        x, f = ca.vertcat(z, t), -t
+        rows += [Constraint(f"margin_at_speed_{k}", mk - t, 0.0, ca.inf,
+                            f"Delta at speed {k} >= the objective")
+                 for k, mk in enumerate(margins(medium, speeds))]
     else:  # min_span
-        x = z
-        f = span / L
-        for k, mk in enumerate(margins(medium, [V])):
-            add(mk, spec.margin_target, ca.inf, f"margin_target_{k}")
-    nlp = {"x": x, "p": par, "f": f, "g": ca.vertcat(*g)}
+        x, f = z, span / L
+        rows += [Constraint(f"margin_target_{k}", mk, spec.margin_target, ca.inf,
+                            f"Delta >= {spec.margin_target:g}")
+                 for k, mk in enumerate(margins(medium, [V]))]
+    g = ca.vertcat(*[r.expr for r in rows])
+    nlp = {"x": x, "p": par, "f": f, "g": g}
     opts = {**IPOPT_OPTIONS, "ipopt.bound_relax_factor": 1e-12,
             # a small initial barrier keeps a start near a bound there: Delta along the
             # feasible curve can have its maximum at the ribbed end (see _starts)
             "ipopt.mu_init": 1e-6, "ipopt.bound_push": 1e-9, "ipopt.bound_frac": 1e-9}
     solver = ca.nlpsol(f"fins_{N}_{obj}", "ipopt", nlp, opts)
-    gfun = ca.Function("g", [x, par], [nlp["g"]])
+    gfun = ca.Function("g", [x, par], [g])
     # envelope theorem: d f*/d par = d/d par [f + lam_g' g] at the solution (CasADi AD)
-    lam = ca.MX.sym("lam_g", nlp["g"].numel())
-    lag = f + ca.dot(lam, nlp["g"])
-    dfun = ca.Function("df_dpar", [x, par, lam], [ca.gradient(lag, par)])
-    return remember(_SOLVERS, key, (solver, names, lbg, ubg, x.numel(), gfun, dfun))
-
-
-def _area(N, beta, L, x_f, gamma) -> float:
-    """Base area [m^2] of the finned body, closed form (no validity checks: for scans)."""
-    return float(math.pi * (L * math.tan(beta)) ** 2 + N * fin_area(L, beta, x_f, gamma))
-
-
-def base_area_np(N, beta, L, x_f, gamma):
-    """Closed-form base area [m^2] for arrays (CasADi expression evaluated on a DM)."""
-    a = fin_area(L, beta, ca.DM(np.ravel(x_f)), ca.DM(np.ravel(gamma)))
-    return math.pi * (L * math.tan(beta)) ** 2 + N * np.array(a).ravel()
+    lam = ca.MX.sym("lam_g", g.numel())
+    dfun = ca.Function("df_dpar", [x, par, lam], [ca.gradient(f + ca.dot(lam, g), par)])
+    return remember(_SOLVERS, key, FinProblem(solver, tuple(rows), x.numel(), gfun, dfun))
 
 
 def fin_vertex_on_curve(N, beta, L, S, gamma):
@@ -319,14 +348,14 @@ def fin_vertex_on_curve(N, beta, L, S, gamma):
     vectorized bisection, 55 halvings to 3e-17 L, the area falls as x_f grows); NaN where no
     x_f in the allowed range (``FIN_VERTEX_MIN L`` and the overlap limit .. the ridge limit)
     gives S."""
-    lo = np.maximum(L * (1 - np.cos(np.maximum(gamma - math.pi / N, 0.0))), FIN_VERTEX_MIN * L)
-    hi = (1 - RIDGE_MARGIN) * L * (1 - np.cos(gamma))
-    ok = ((lo < hi) & (base_area_np(N, beta, L, lo, gamma) >= S)
-          & (base_area_np(N, beta, L, hi, gamma) <= S))
+    lo = np.maximum(overlap_fin_vertex(N, gamma, L), FIN_VERTEX_MIN * L)
+    hi = (1 - RIDGE_MARGIN) * ridge_fin_vertex(gamma, L)
+    ok = ((lo < hi) & (finned_base_area(N, beta, L, lo, gamma) >= S)
+          & (finned_base_area(N, beta, L, hi, gamma) <= S))
     a, b = lo.copy(), hi.copy()
     for _ in range(55):
         mid = 0.5 * (a + b)
-        big = base_area_np(N, beta, L, mid, gamma) > S
+        big = finned_base_area(N, beta, L, mid, gamma) > S
         a, b = np.where(big, mid, a), np.where(big, b, mid)
     return np.where(ok, 0.5 * (a + b), np.nan)
 
@@ -352,13 +381,11 @@ def area_range(N: int, beta: float, spec: DesignSpec) -> tuple[float, float]:
     the gamma, overlap and ``FIN_VERTEX_MIN`` limits (scan of the closed-form area; for the
     error message)."""
     L = spec.length
-    S_oc = math.pi * (L * math.tan(beta)) ** 2
-    smax = S_oc
-    for gdeg in np.linspace(1.0, math.degrees(spec.gamma_max), 90):
-        g = math.radians(gdeg)
-        xmin = max(L * (1 - math.cos(max(g - math.pi / N, 0.0))), FIN_VERTEX_MIN * L)
-        if xmin < (1 - RIDGE_MARGIN) * L * (1 - math.cos(g)):
-            smax = max(smax, _area(N, beta, L, xmin, g))
+    S_oc = float(cone_base_area(beta, L))
+    gs = np.radians(np.linspace(1.0, math.degrees(spec.gamma_max), 90))
+    xmin = np.maximum(overlap_fin_vertex(N, gs, L), FIN_VERTEX_MIN * L)
+    ok = xmin < (1 - RIDGE_MARGIN) * ridge_fin_vertex(gs, L)
+    smax = max([S_oc, *finned_base_area(N, beta, L, xmin[ok], gs[ok]).tolist()])
     return S_oc, smax
 
 
@@ -386,7 +413,8 @@ def solve_fins(N: int, beta: float, medium: Medium, V: float, spec: DesignSpec) 
     if not starts:  # pragma: no cover - area_range said it is reachable
         raise DesignError(f"design: no feasible start found for {N} fins")
     t_starts = time.perf_counter() - t0
-    solver, names, lbg, ubg, nx, gfun, dfun = _build(N, beta, medium, V, spec)
+    prob = build_problem(N, beta, medium, V, spec)
+    solver, names, lbg, ubg, nx = prob.solver, prob.names, prob.lbg, prob.ubg, prob.nx
     t0 = time.perf_counter()  # the solve time: the starts and the solves, not the build
     par = [spec.mass, spec.length, spec.base_area]
     L = spec.length
@@ -411,14 +439,14 @@ def solve_fins(N: int, beta: float, medium: Medium, V: float, spec: DesignSpec) 
                else (infeasible or runs)[0])
     status = st["return_status"]
     x = np.array(sol["x"]).ravel()
-    gv = np.array(gfun(x, par)).ravel()
+    gv = np.array(prob.g(x, par)).ravel()
     viol = max([0.0] + [max(lo - v, v - hi, 0.0) for v, lo, hi in zip(gv, lbg, ubg)]
                + [max(lo - v, v - hi, 0.0) for v, lo, hi in zip(x, lbx, ubx)])
     if not good:
         if infeasible:
             worst = max(range(len(gv)), key=lambda i: max(lbg[i] - gv[i], gv[i] - ubg[i]))
-            raise DesignError(f"design: the constraint {names[worst]!r} cannot be met with "
-                              f"{N} fins (IPOPT: {status}, from {len(runs)} starts)")
+            raise DesignError(f"design: the constraint {names[worst]!r} ("
+                              f"{prob.rows[worst].meaning}) cannot be met with {N} fins (IPOPT: {status}, from {len(runs)} starts)")
         raise SolverError(f"design: IPOPT failed for {N} fins from all {len(runs)} starts ("
                           + ", ".join(r[1]["return_status"] for r in runs) + "); try another "
                           "fin count, a base area or fin_gamma_max_deg further from its limits")
@@ -430,7 +458,7 @@ def solve_fins(N: int, beta: float, medium: Medium, V: float, spec: DesignSpec) 
     body = FinnedBody(L, beta, N, float(x[0]), float(x[1]))
     f = float(sol["f"])
     value = -f if spec.objective != "min_span" else f * L
-    dfdp = np.array(dfun(x, par, sol["lam_g"])).ravel()
+    dfdp = np.array(prob.dlag_dpar(x, par, sol["lam_g"])).ravel()
     if spec.objective != "min_span":
         sens = -dfdp
     else:  # value = L f*(m, L, S): d/dL = L df*/dL + f*
@@ -439,10 +467,7 @@ def solve_fins(N: int, beta: float, medium: Medium, V: float, spec: DesignSpec) 
     sensitivities = {"d_objective_d_mass": float(sens[0]),
                      "d_objective_d_length": float(sens[1]),
                      "d_objective_d_base_area": float(sens[2])}
-    from limstab.models.stability import (
-        worst_plane,  # the reported margin: default resolution, worst plane
-    )
-    mp = body.mass_properties(mass=spec.mass)
+    mp = body.mass_properties(mass=spec.mass)  # the reported margin: default resolution
     margin = worst_plane(body, medium, mp, V).margin
     return FinDesign(fins=N, body=body, objective=spec.objective, objective_value=value,
                      margin=margin, status=status,

@@ -32,19 +32,19 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from limstab.models.bodies import Cone
+from limstab.models.bodies.cone import cone_base_area
+from limstab.models.bodies.finned import finned_base_area, overlap_fin_vertex
 from limstab.models.errors import InputError, NumericalError, one_line
-from limstab.models.loads import DEFAULT_RESOLUTION
 from limstab.models.medium import Medium
 from limstab.models.simulation import simulate
 from limstab.models.stability import (
-    _inertia_about,
-    _system,
     analysis_planes,
     linear_stability,
+    mapped_margins,
     worst_plane,
 )
 
-from .nlp import FIN_VERTEX_MIN, base_area_np, fin_vertex_on_curve, margin_function
+from .nlp import FIN_VERTEX_MIN, fin_vertex_on_curve, margin_function
 
 __all__ = ["MassSweep", "CentreSweep", "MarginMap", "margin_vs_mass", "margin_vs_centre",
            "margin_map", "perturbed_motion"]
@@ -88,19 +88,9 @@ def _mapped(body, medium, V, xc, mass, J1):
     """Delta and h of ``body`` for columns of (x_c [m], m [kg], J1 = J/m [m^2], the inertia
     per kg about the plane normal, a function of the plane): one mapped call per plane of
     :func:`models.stability.analysis_planes`, the worse plane (least Delta) at each column."""
-    n = len(xc)
-    f = _system(body, medium.friction, DEFAULT_RESOLUTION, False).map(n)
-    L = float(body.length)
     out = None
     for chi, j1 in J1.items():
-        J = j1 * np.asarray(mass, float)
-        A, coef = f(V, chi, body.params(), np.asarray(xc)[None, :], medium.params(),
-                    np.asarray(mass)[None, :], J[None, :])
-        A = np.array(A).reshape(2, n, 2)
-        coef = np.array(coef)
-        det = A[0, :, 0] * A[1, :, 1] - A[0, :, 1] * A[1, :, 0]
-        Ya, Ma = coef[1], coef[3]
-        d, h = J * det / (L**3 * np.abs(Ya)), Ma / (L * Ya)
+        d, h, _ = mapped_margins(body, medium, V, chi, xc, mass, j1 * np.asarray(mass, float))
         if out is None:
             out = (d, h)
         else:
@@ -111,7 +101,7 @@ def _mapped(body, medium, V, xc, mass, J1):
 
 def _inertia_per_kg(body, mp) -> dict:
     """Plane roll chi [rad] -> J/m [m^2] about the plane's normal, for each analysed plane."""
-    return {chi: _inertia_about(mp, chi) / mp.mass for chi in analysis_planes(body)}
+    return {chi: mp.plane_inertia(chi) / mp.mass for chi in analysis_planes(body)}
 
 
 def margin_vs_mass(body, medium: Medium, V: float, masses, name: str = "") -> MassSweep:
@@ -183,15 +173,15 @@ def _map_one(N, beta, medium, V, L, areas, masses, gamma_max, K):
     # limit; bisection, the area grows with gamma there) to gamma_max; the points cluster
     # (u^2) towards the low end, where Delta can have a cusp (design.nlp.FIN_VERTEX_MIN)
     def x_low(g):
-        return np.maximum(L * (1 - np.cos(np.maximum(g - math.pi / N, 0.0))), FIN_VERTEX_MIN * L)
+        return np.maximum(overlap_fin_vertex(N, g, L), FIN_VERTEX_MIN * L)
 
     S_arr = np.asarray(areas, float)
     g_a = np.full(nS, math.radians(1.0))  # the NLP's bound on gamma
     g_b = np.full(nS, gamma_max)
-    reach = base_area_np(N, beta, L, x_low(g_b), g_b) >= S_arr
+    reach = finned_base_area(N, beta, L, x_low(g_b), g_b) >= S_arr
     for _ in range(50):
         mid = 0.5 * (g_a + g_b)
-        big = base_area_np(N, beta, L, x_low(mid), mid) >= S_arr
+        big = finned_base_area(N, beta, L, x_low(mid), mid) >= S_arr
         g_a, g_b = np.where(big, g_a, mid), np.where(big, mid, g_b)
     u = np.linspace(0.0, 1.0, K) ** 2
     G = np.where(reach[:, None], g_b[:, None] + (gamma_max - g_b[:, None]) * u[None, :], np.nan)
@@ -270,7 +260,7 @@ def margin_map(beta: float, medium: Medium, V: float, length: float, masses, are
     cone_m = margin_vs_mass(cone, medium, V, masses).margins
     return MarginMap(masses=masses, areas=areas, length=float(length), beta=float(beta),
                      margin=np.where(np.isfinite(best), best, np.nan), fins=fins_arr,
-                     cone_margin=cone_m, S_cone=math.pi * (length * math.tan(beta)) ** 2,
+                     cone_margin=cone_m, S_cone=float(cone_base_area(beta, length)),
                      design_point=design_point, per_fin_count=per, gamma_max=gamma_max,
                      elapsed=time.perf_counter() - t0, evaluations=evals)
 

@@ -73,6 +73,7 @@ from functools import cached_property
 import numpy as np
 
 from .bodies.base import VolumeMoments
+from .bodies.finned import ridge_start
 from .files import atomic_output
 from .medium import InputError
 
@@ -436,7 +437,7 @@ class _FinGeometry:
         self.xf = float(body.fin_vertex)
         self.g = float(body.fin_gamma)
         self.phase = float(body.fin_phase)
-        self.xstar = self.xf / (1 - math.cos(self.g))
+        self.xstar = float(ridge_start(self.xf, self.g))
         self.phik = self.phase + 2 * math.pi * np.arange(self.N) / self.N
 
     def d(self, x):

@@ -22,6 +22,7 @@ from __future__ import annotations
 import math
 
 import casadi as ca
+import numpy as np
 
 __all__ = ["clip", "safe_sqrt", "safe_acos"]
 
@@ -42,3 +43,14 @@ def safe_acos(c):
     inside = ca.logic_and(c > -1.0, c < 1.0)
     inner = ca.acos(ca.if_else(inside, c, 0.0))
     return ca.if_else(inside, inner, ca.if_else(c >= 1.0, 0.0, math.pi))
+
+
+def is_symbolic(*xs) -> bool:
+    """True if any argument is a CasADi symbol or expression (SX or MX)."""
+    return any(isinstance(x, (ca.SX, ca.MX)) for x in xs)
+
+
+def backend(*xs):
+    """The module of elementary functions for the arguments: ``casadi`` for a symbolic one,
+    else ``numpy`` (floats and arrays), so a closed form is written once for both."""
+    return ca if is_symbolic(*xs) else np

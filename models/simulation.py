@@ -51,8 +51,8 @@ from .errors import InputError, NumericalError
 from .jit import compiled_by_key
 from .loads import DEFAULT_RESOLUTION, Resolution
 from .medium import check_finite
-from .motion import planar_rhs, rhs_jacobian, spatial_rhs
-from .stability import compile_key, default_v_min
+from .motion import compile_key, planar_rhs, rhs_jacobian, spatial_rhs
+from .stability import default_v_min
 
 __all__ = ["Trajectory", "simulate", "VERDICTS", "identified_eigenvalues",
            "IntegrationError"]

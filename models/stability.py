@@ -42,9 +42,10 @@ import numpy as np
 from .jit import compiled_by_key
 from .loads import DEFAULT_RESOLUTION, Resolution
 from .medium import InputError, Medium, check_finite
-from .motion import linear_system
+from .motion import compile_key, linear_system
 
-__all__ = ["LinearStability", "linear_stability", "analysis_planes", "worst_plane",
+__all__ = ["LinearStability", "linear_stability", "stability_margin", "linear_system_function",
+           "mapped_margins", "analysis_planes", "worst_plane",
            "high_speed_medium", "margin_vs_speed", "default_v_min", "SpeedRange", "speed_range"]
 
 
@@ -96,8 +97,8 @@ class LinearStability:
 
     @property
     def margin(self) -> float:
-        """``Delta = J det(A) / (L^3 |Y_a|)``."""
-        return self.J * self.det / (self.length**3 * abs(self.Y_a))
+        """``Delta = J det(A) / (L^3 |Y_a|)`` (:func:`stability_margin`)."""
+        return float(stability_margin(self.J, self.det, self.length, self.Y_a))
 
     @property
     def c(self) -> float:
@@ -140,24 +141,42 @@ class LinearStability:
                 f"{'stable' if self.stable else 'unstable'}")
 
 
-def _inertia_about(mass_props, chi: float) -> float:
-    ez = np.array([0.0, -math.sin(chi), math.cos(chi)])
-    return float(ez @ mass_props.inertia @ ez)
+def stability_margin(J, det_A, length, Y_a):
+    """The margin of stability of motion ``Delta = J det(A) / (L^3 |Y_a|)`` [-] (theory
+    section 7): ``J`` [kg m^2] about the plane's normal, ``det A`` per unit ``sbar^2``, ``L``
+    [m], ``Y_a`` [kg/m] per ``V^2``. Floats, arrays or CasADi expressions (the NLP's)."""
+    return J * det_A / (length**3 * abs(Y_a))
 
 
-def compile_key(name: str, body, friction: str, res: Resolution) -> tuple:
-    """The key of a compiled Function of :mod:`models.motion` in the on-disk cache
-    (:func:`models.jit.compiled_by_key`): name, body family, structure, friction model,
-    quadrature resolution."""
-    return (name, f"{type(body).__module__}.{type(body).__qualname__}", body.structure(),
-            friction, res.astuple())
-
-
-def _system(body, friction, res, compile_: bool):
-    if not compile_:
+def linear_system_function(body, friction: str, res: Resolution = DEFAULT_RESOLUTION,
+                           compiled: bool = False):
+    """The Function ``(V, chi, p, x_c, mp, m, J) -> (A, [d0, Y_a, Y_q, M_a, M_q])`` of
+    :func:`limstab.models.motion.linear_system`: in CasADi's virtual machine, or compiled
+    (``compiled``; cached on disk by :func:`limstab.models.motion.compile_key`)."""
+    if not compiled:
         return linear_system(body, friction, res)
     return compiled_by_key(compile_key("linear_system", body, friction, res),
                            lambda: linear_system(body, friction, res), opt="-O1")
+
+
+def mapped_margins(body, medium: Medium, V, chi: float, x_c, mass, J,
+                   res: Resolution = DEFAULT_RESOLUTION, compiled: bool = False):
+    """Frozen ``(Delta, h, tr A)`` as arrays over columns of speed ``V`` [m/s], centre of mass
+    ``x_c`` [m], mass [kg] and inertia ``J`` [kg m^2] (each a number or an array; numbers are
+    shared by every column) in the plane at roll ``chi`` [rad]: one mapped call of the linear
+    system (``Function.map``)."""
+    cols = [np.atleast_1d(np.asarray(v, float)) for v in (V, x_c, mass, J)]
+    n = max(c.size for c in cols)
+    Vs, xs, ms, Js = (np.broadcast_to(c, (n,)) for c in cols)
+    f = linear_system_function(body, medium.friction, res, compiled).map(n)
+    A, coef = f(Vs[None, :], chi, body.params(), xs[None, :], medium.params(), ms[None, :],
+                Js[None, :])
+    A = np.array(A).reshape(2, n, 2)  # A[:, k, :] is the k-th matrix
+    det = A[0, :, 0] * A[1, :, 1] - A[0, :, 1] * A[1, :, 0]
+    coef = np.array(coef)
+    Ya, Ma = coef[1], coef[3]
+    L = float(body.length)
+    return stability_margin(Js, det, L, Ya), Ma / (L * Ya), A[0, :, 0] + A[1, :, 1]
 
 
 def linear_stability(body, medium: Medium, mass_props, V: float, chi: float = 0.0,
@@ -172,8 +191,8 @@ def linear_stability(body, medium: Medium, mass_props, V: float, chi: float = 0.
     in CasADi's virtual machine, finned N = 4, mixed friction, 2-core Xeon).
     """
     V = check_finite("motion.velocity", V, 0.0, None, lo_open=True)
-    J = _inertia_about(mass_props, chi)
-    f = _system(body, medium.friction, res, compile_)
+    J = mass_props.plane_inertia(chi)
+    f = linear_system_function(body, medium.friction, res, compile_)
     A, coef = f(V, chi, body.params(), mass_props.x_c, medium.params(), mass_props.mass, J)
     d0, Ya, Yq, Ma, Mq = np.array(coef).ravel().tolist()
     if not Ya > 0:
@@ -218,15 +237,9 @@ def margin_vs_speed(body, medium, mass_props, speeds, chi: float = 0.0,
     speeds = np.asarray(speeds, dtype=float).ravel()
     if not (speeds.size and np.all(np.isfinite(speeds)) and np.all(speeds > 0)):
         raise InputError("stability: speeds must be finite and > 0 m/s")
-    J = _inertia_about(mass_props, chi)
-    f = _system(body, medium.friction, res, compile_).map(speeds.size)
-    A, coef = f(speeds[None, :], chi, body.params(), mass_props.x_c, medium.params(),
-                mass_props.mass, J)
-    A = np.array(A).reshape(2, speeds.size, 2)  # A[:, k, :] is the k-th matrix
-    det = A[0, :, 0] * A[1, :, 1] - A[0, :, 1] * A[1, :, 0]
-    Ya = np.array(coef)[1]
-    L = float(body.length)
-    return J * det / (L**3 * np.abs(Ya)), A[0, :, 0] + A[1, :, 1]
+    delta, _, trace = mapped_margins(body, medium, speeds, chi, mass_props.x_c, mass_props.mass,
+                                     mass_props.plane_inertia(chi), res, compile_)
+    return delta, trace
 
 
 V_MIN_STRENGTH_SHARE = 0.1

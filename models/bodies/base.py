@@ -7,6 +7,7 @@ azimuth ``phi`` measured from ``e_y`` toward ``e_z``, so a point of radius ``r``
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
@@ -122,6 +123,12 @@ class MassProperties:
     def J_x(self) -> float:
         return float(self.inertia[0, 0])
 
+    def plane_inertia(self, chi: float) -> float:
+        """Moment of inertia [kg m^2] about the normal of the plane of motion at roll ``chi``
+        [rad] (:func:`plane_inertia`); ``chi = 0`` gives ``J``."""
+        return float(plane_inertia(self.inertia[1, 1], self.inertia[2, 2], self.inertia[1, 2],
+                                   chi))
+
     @property
     def radius_of_gyration(self) -> float:
         """Transverse radius of gyration ``k = sqrt(J/m)`` [m]."""
@@ -136,6 +143,14 @@ def inertia_from_moments(vm: VolumeMoments, density, x_c):
     Izz = density * (Sxx_c + vm.Syy)
     Iyz = -density * vm.Syz
     return Ixx, Iyy, Izz, Iyz
+
+
+def plane_inertia(Iyy, Izz, Iyz, chi):
+    """``J(chi) = e' I e`` [kg m^2] about the normal ``e = (0, -sin chi, cos chi)`` of the plane
+    of motion at roll ``chi`` [rad]: ``I_yy sin^2 + I_zz cos^2 - 2 I_yz sin cos`` (floats or
+    CasADi expressions; ``chi`` a number)."""
+    s, c = math.sin(chi), math.cos(chi)
+    return Iyy * s * s + Izz * c * c - 2 * Iyz * s * c
 
 
 _GEOMETRY_CACHE: dict = {}
@@ -164,6 +179,17 @@ class BodyBase:
                 [self.family_base_area(p), ca.vertcat(*vm.astuple())],
                 ["p"], ["base_area", "moments"])
         return _GEOMETRY_CACHE[key]
+
+    def homogeneous_mass_expressions(self, p, mass):
+        """``(S, volume, x_c, I_yy, I_zz, I_yz)`` of the homogeneous body of ``mass`` [kg] with
+        family parameters ``p`` (CasADi expressions, for the design NLP): the base area [m^2],
+        the volume [m^3], the centre of mass [m] and the inertia about C [kg m^2]
+        (:func:`inertia_from_moments`)."""
+        S_b, mom = self._geometry_function()(p)
+        vm = VolumeMoments(*(mom[i] for i in range(6)))
+        x_c = vm.Sx / vm.V
+        _, Iyy, Izz, Iyz = inertia_from_moments(vm, mass / vm.V, x_c)
+        return S_b, vm.V, x_c, Iyy, Izz, Iyz
 
     def volume_moments(self) -> VolumeMoments:
         _, m = self._geometry_function()(self.params())

@@ -12,7 +12,18 @@ from dataclasses import dataclass
 import casadi as ca
 
 from ..medium import InputError, check_finite
+from ..safe_math import backend
 from .base import BodyBase, RevolutionPatch, solid_of_revolution_moments
+
+
+def cone_base_area(beta, length):
+    """Base area ``S = pi (L tan beta)^2`` [m^2] of the cone of half-angle ``beta`` [rad] and
+    length ``L`` [m] (theory section 4); floats, arrays or CasADi expressions.
+
+    >>> round(float(cone_base_area(0.1, 1.0)), 6)
+    0.031627
+    """
+    return math.pi * (length * backend(beta, length).tan(beta)) ** 2
 
 
 @dataclass(frozen=True)
@@ -42,8 +53,7 @@ class Cone(BodyBase):
         return self.length * math.tan(self.beta)
 
     def family_base_area(self, p):
-        beta, L = p[0], p[1]
-        return math.pi * (L * ca.tan(beta)) ** 2
+        return cone_base_area(p[0], p[1])
 
     def family_moments(self, p):
         beta, L = p[0], p[1]

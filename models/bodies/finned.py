@@ -28,11 +28,13 @@ import math
 from dataclasses import dataclass
 
 import casadi as ca
+import numpy as np
 
 from ..medium import InputError, check_finite
 from ..quadrature import gauss01
-from ..safe_math import safe_acos, safe_sqrt
+from ..safe_math import backend, is_symbolic, safe_acos, safe_sqrt
 from .base import BodyBase, PlanePatch, RevolutionPatch, VolumeMoments, solid_of_revolution_moments
+from .cone import cone_base_area
 
 MOMENT_ORDER = 40  # Gauss points over [x*, L] for the fin volume moments
 
@@ -74,6 +76,40 @@ def fin_area(x, beta, x_f, gamma):
     """Fin section area [m^2] at station x, zero where the fin does not exist (x <= x*)."""
     A = fin_section(x, beta, x_f, gamma)[0]
     return ca.if_else(x > ridge_start(x_f, gamma), A, 0.0)
+
+
+def overlap_fin_vertex(N: int, gamma, length):
+    """The least fin vertex ``x_f`` [m] at which ``N`` fins of angle ``gamma`` [rad] do not
+    overlap at the base: ``L (1 - cos(max(gamma - pi/N, 0)))`` (at the base a fin spans the
+    azimuths ``|phi| <= gamma - eta(L)``, ``cos eta(L) = 1 - x_f/L``, and N of them fit in
+    ``2 pi``: ``gamma - eta(L) <= pi/N``). Floats, arrays or CasADi expressions."""
+    m = backend(gamma, length)
+    return length * (1 - m.cos(m.fmax(gamma - math.pi / N, 0.0)))
+
+
+def ridge_fin_vertex(gamma, length):
+    """The fin vertex ``x_f`` [m] whose ridge starts at the base, ``x* = L``:
+    ``L (1 - cos gamma)``; fins exist for ``x_f`` below it."""
+    return length * (1 - backend(gamma, length).cos(gamma))
+
+
+def finned_base_area(N: int, beta, length, x_f, gamma):
+    """Base area [m^2] of the finned optimum body, ``pi (L tan beta)^2 + N A_fin(L)`` (theory
+    section 4), without validity checks (for scans and constraints): CasADi expressions, or
+    floats and arrays (then a float or a NumPy array of the broadcast shape)."""
+    S_oc = cone_base_area(beta, length)
+    if is_symbolic(beta, length, x_f, gamma):
+        return S_oc + N * fin_area(length, beta, x_f, gamma)
+    xf, g = np.broadcast_arrays(np.asarray(x_f, float), np.asarray(gamma, float))
+    a = np.array(fin_area(float(length), float(beta), ca.DM(xf.ravel()), ca.DM(g.ravel())))
+    S = float(S_oc) + N * a.reshape(xf.shape)
+    return float(S) if S.ndim == 0 else S
+
+
+def pyramid_base_area(N: int, beta, length):
+    """Base area [m^2] of the regular N-sided pyramid circumscribed about the optimum cone
+    (the ribbed body ``x_f = 0`` at ``gamma = pi/N``): ``N (L tan beta)^2 tan(pi/N)``."""
+    return N * (length * backend(beta, length).tan(beta)) ** 2 * math.tan(math.pi / N)
 
 
 def fin_azimuths(N: int, phase):
@@ -130,7 +166,7 @@ class FinnedBody(BodyBase):
         check_finite("body.fin_phase_deg", math.degrees(self.fin_phase))
         if self.fins == 0:
             return
-        xs = xf / (1 - math.cos(self.fin_gamma))
+        xs = float(ridge_start(xf, self.fin_gamma))
         if xs >= L:
             # smallest gamma for which the ridge starts before the base: cos gamma = 1 - x_f/L
             gmin = math.degrees(math.acos(1 - xf / L)) if xf < L else 90.0
@@ -138,9 +174,10 @@ class FinnedBody(BodyBase):
                 f"body.fin_gamma_deg = {g:g}: the fin's ridge starts at x* = {xs:.4g} m, not "
                 f"before the base (L = {L:g} m); fins exist only for fin_gamma_deg in "
                 f"({gmin:.4g}, 90) at fin_vertex = {xf:g} m, or for fin_vertex < "
-                f"{L * (1 - math.cos(self.fin_gamma)):.4g} m")
-        eta_L = math.acos((L - xf) / L)
-        if self.fin_gamma - eta_L > math.pi / self.fins + 1e-12:
+                f"{float(ridge_fin_vertex(self.fin_gamma, L)):.4g} m")
+        # the overlap limit, with 1e-12 rad of slack in gamma (solutions on the limit)
+        if xf < float(overlap_fin_vertex(self.fins, self.fin_gamma - 1e-12, L)):
+            eta_L = math.acos((L - xf) / L)
             gmax = math.degrees(math.pi / self.fins + eta_L)
             raise InputError(
                 f"body.fin_gamma_deg = {g:g}: the {self.fins} fins overlap at the base; allowed "
@@ -162,11 +199,9 @@ class FinnedBody(BodyBase):
 
     # -- symbolic geometry -------------------------------------------------------------------
     def family_base_area(self, p):
-        beta, L, xf, gamma = p[0], p[1], p[2], p[3]
-        S = math.pi * (L * ca.tan(beta)) ** 2
-        if self.fins:
-            S = S + self.fins * fin_area(L, beta, xf, gamma)
-        return S
+        if not self.fins:
+            return cone_base_area(p[0], p[1])
+        return finned_base_area(self.fins, p[0], p[1], p[2], p[3])
 
     def family_moments(self, p):
         beta, L, xf, gamma, phase = p[0], p[1], p[2], p[3], p[4]

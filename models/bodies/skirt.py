@@ -14,6 +14,7 @@ import casadi as ca
 
 from ..medium import check_finite
 from .base import BodyBase, RevolutionPatch, solid_of_revolution_moments
+from .cone import cone_base_area
 
 
 @dataclass(frozen=True)
@@ -39,7 +40,7 @@ class SkirtCone(BodyBase):
         L = check_finite("body.length", self.length, 0.0, None, lo_open=True)
         check_finite("body.beta_deg", math.degrees(self.beta), 0.0, 90.0, True, True)
         check_finite("body.skirt_start", self.skirt_start, 0.0, L, True, True)
-        S_oc = math.pi * (L * math.tan(self.beta)) ** 2
+        S_oc = float(cone_base_area(self.beta, L))
         check_finite("body.base_area", self.base_area_, S_oc, None, lo_open=True)
 
     @property

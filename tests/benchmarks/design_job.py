@@ -37,7 +37,7 @@ def main():
     for N in sp.fins:
         nlp._SOLVERS.clear()
         t0 = time.perf_counter()
-        nlp._build(N, beta, med, V, sp)
+        nlp.build_problem(N, beta, med, V, sp)
         tb = time.perf_counter() - t0
         r = nlp.solve_fins(N, beta, med, V, sp)
         print(f"{N:3d} {tb:8.2f} {r.solve_time:8.3f} {r.starts:6d} {r.iterations:5d} "

@@ -22,8 +22,8 @@ from limstab.design.comparison import (
     ribbed_body,
     solve_skirt,
 )
-from limstab.design.nlp import _area
 from limstab.models.bodies import SkirtCone
+from limstab.models.bodies.finned import finned_base_area as _area
 from limstab.models.stability import worst_plane
 
 CASE = load_design_case(None)

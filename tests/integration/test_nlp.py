@@ -12,8 +12,9 @@ import math
 
 import numpy as np
 import pytest
-from limstab.design.nlp import DesignError, DesignSpec, _area, solve_fins
+from limstab.design.nlp import DesignError, DesignSpec, solve_fins
 from limstab.models.bodies import FinnedBody
+from limstab.models.bodies.finned import finned_base_area as _area
 from limstab.models.medium import preset
 from limstab.models.optimum import drag_optimum_angle
 from limstab.models.stability import worst_plane
