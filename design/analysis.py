@@ -5,14 +5,14 @@ plain floats, strings and lists (JSON-ready), SI units (:data:`RESULT_KEYS`).
 
 * ``drag``: the axial force ``F_x`` of the patch loads (:func:`models.loads.patch_loads`) in
   rectilinear motion at ``motion.velocity`` (``alpha = omega = 0``). For a cone or a finned body
-  (all loaded surface at inclination beta) it equals ``f(beta, V) S`` (PHYSICS.md section 3).
+  (all loaded surface at inclination beta) it equals ``f(beta, V) S`` (theory section 3).
 * ``depth``: rectilinear penetration depth from ``motion.velocity`` to rest,
   ``H = int_0^V0 m V dV / D(V)`` (:func:`limstab.models.depth.penetration_depth`: the closed
   form for an optimum body, quadrature of the patch loads for the skirt). ``None`` with a note
   where the body never stops (``C1 = 0`` and friction vanishing at zero speed).
 * ``force``, ``moment``: patch loads at the planar state ``U_c = -V (cos a, sin a, 0)``,
-  ``Omega = omega e_z`` (PHYSICS.md section 1), body axes, moment about C.
-* Stability of rectilinear motion (PHYSICS.md section 7, :mod:`models.stability`), in the
+  ``Omega = omega e_z`` (theory section 1), body axes, moment about C.
+* Stability of rectilinear motion (theory section 7, :mod:`models.stability`), in the
   worst plane of motion (the fin plane or the one normal to it for N = 2): ``x_cp`` [m],
   ``static_margin`` h, ``margin`` Delta at ``motion.velocity``, ``margin_high_speed`` (the
   high-velocity limit), ``critical_mass`` [kg] (null where none), ``damping`` (tr A per unit
@@ -53,7 +53,7 @@ RESULT_KEYS = {
     "notes": "",
 }
 SPEEDS = 128
-"""Speeds of the frozen-coefficient Delta(V) over [v_min, V] (PHYSICS.md section 7: ~100 or
+"""Speeds of the frozen-coefficient Delta(V) over [v_min, V] (theory section 7: ~100 or
 more, to resolve the mixed model's regime switches and the C1/V^2 term)."""
 
 

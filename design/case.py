@@ -28,7 +28,7 @@ Format (SI units, angles in degrees at this interface, radians inside the code):
 Unknown tables and keys, keys that have no effect (``fins`` on a cone, ``tau0`` with Coulomb
 friction, ``criterion`` next to ``beta_deg``), wrong types, NaN/inf and out-of-range values are
 errors. Without ``beta_deg`` the half-angle is
-``models.optimum.optimum_angle(criterion, velocity, medium)`` (PHYSICS.md section 3).
+``models.optimum.optimum_angle(criterion, velocity, medium)`` (theory section 3).
 
 >>> case = loads_case('''
 ... [medium]
@@ -99,7 +99,7 @@ TABLES = {
     "simulation": _SIMULATION_KEYS,
 }
 
-# Friction stress parameters each friction model uses (PHYSICS.md section 2).
+# Friction stress parameters each friction model uses (theory section 2).
 _FRICTION_PARAMS = {"none": (), "constant": ("tau0",), "coulomb": ("k",), "mixed": ("k", "tau_s")}
 
 
@@ -125,7 +125,7 @@ class MassSpec:
 @dataclass(frozen=True)
 class Motion:
     """The ``[motion]`` table in SI: speed ``velocity`` [m/s] > 0, angle of attack ``alpha``
-    [rad], pitch rate ``omega`` [rad/s]; planar state of PHYSICS.md section 1."""
+    [rad], pitch rate ``omega`` [rad/s]; planar state of theory section 1."""
 
     velocity: float
     alpha: float = 0.0

@@ -14,7 +14,7 @@ Comparison bodies (same m, L and S, nose at the same optimum angle; :mod:`design
 
 Drag comparisons use the drag-optimum nose (the case's ``criterion = "drag"``); with
 ``criterion = "depth"`` the noses are depth-optimum and the depth column is the fair one
-(PHYSICS.md section 9, item 4): the result says which.
+(theory section 9, item 4): the result says which.
 """
 
 from __future__ import annotations
@@ -197,7 +197,7 @@ def _run(case, say, map_result) -> DesignResult:
         notes.append("noses at the depth-optimum angle: compare the depth column")
     else:
         notes.append("noses at the drag-optimum angle: compare the drag column (a skirt with "
-                     "a drag-optimum nose can go slightly deeper, PHYSICS.md section 9)")
+                     "a drag-optimum nose can go slightly deeper, theory section 9)")
     failures = {}
     say("studies: Delta against mass and centre of mass, the (m, S) map ...")
     studies = run_studies(case, bodies, say, map_result, failures)

@@ -1,4 +1,4 @@
-"""The fin-design NLP (PHYSICS.md section 8), solved by IPOPT through CasADi.
+"""The fin-design NLP (theory section 8), solved by IPOPT through CasADi.
 
 Given the medium, the design speed ``V``, the nose half-angle ``beta`` (the optimum angle), and
 the prescribed mass ``m``, length ``L`` and base area ``S``, choose the fin parameters

@@ -1,4 +1,4 @@
-"""Studies that reproduce the seed's claims (PHYSICS.md section 9); each returns a frozen
+"""Studies that reproduce the seed's claims (theory section 9); each returns a frozen
 dataclass of data, drawn by :mod:`reports.study_figures`.
 
 * :func:`margin_vs_mass`: Delta of a homogeneous body against its mass at fixed shape (the
@@ -15,7 +15,7 @@ The sweeps are one mapped call (``Function.map``) of the CasADi linear system ea
 ``base_area(x_f, gamma) = S`` leaves one free parameter: the feasible set is a curve, which is
 parameterized by gamma (x_f solved from the closed-form area by vectorized bisection; the
 area falls as x_f grows). For a homogeneous body of fixed shape Delta is affine in 1/m,
-``Delta = h + c/m`` (PHYSICS.md section 7; tested): Delta at m = 1 and 2 kg by the NLP's own
+``Delta = h + c/m`` (theory section 7; tested): Delta at m = 1 and 2 kg by the NLP's own
 SX Function (:func:`design.nlp.margin_function`, mapped over the ``K`` points of every curve)
 gives ``h`` and ``c``, hence Delta at every mass at once; the maximum over the curve is
 taken on the grid and, where it is interior, polished by one parabola step whose vertex is

@@ -5,7 +5,7 @@ its result with the CasADi Jacobian of the exact patch loads (tests/unit/test_de
 This module needs ``sympy`` (the ``derive`` / ``test`` extras): the derivation is symbolic
 integration, which sympy does and CasADi (a numeric AD tool) does not.
 
-The steps (PHYSICS.md sections 1, 2, 5, 7), for a cone of half-angle ``beta`` and length ``L``
+The steps (theory sections 1, 2, 5, 7), for a cone of half-angle ``beta`` and length ``L``
 in a medium with ``sigma_n = A1 un^2 + C1`` and no or Coulomb friction (``k sigma_n``):
 
 1. Surface: ``P(x, phi) = (x, x tan(b) cos(phi), x tan(b) sin(phi))``, outward normal

@@ -1,4 +1,4 @@
-"""Exact LIM loads by symbolic patch integrals, PHYSICS.md section 5.1.
+"""Exact LIM loads by symbolic patch integrals, theory section 5.1.
 
 ``F = int_contact t dS``, ``M = int_contact (P - C) x t dS`` over the body's surface patches
 (:mod:`models.bodies.base`), with the traction ``t`` of :mod:`models.stress`, at an arbitrary

@@ -1,4 +1,4 @@
-"""The medium: stresses of the local interaction model (LIM), PHYSICS.md section 2.
+"""The medium: stresses of the local interaction model (LIM), theory section 2.
 
 On a surface element in contact (``U.nu > 0``, ``nu`` the outward normal)::
 
@@ -53,7 +53,7 @@ def check_finite(name: str, value, lo=None, hi=None, lo_open=False, hi_open=Fals
 
 @dataclass(frozen=True)
 class Medium:
-    """A dense medium under the binomial LIM (PHYSICS.md section 2). SI units.
+    """A dense medium under the binomial LIM (theory section 2). SI units.
 
     Parameters
     ----------
@@ -146,7 +146,7 @@ def normal_stress(un, A1, C1):
 
 
 def tangential_stress(sigma_n, friction: str, k, tau0, tau_s, smooth: float = 0.0):
-    """``sigma_tau`` [Pa] of the friction model (PHYSICS.md section 2 table).
+    """``sigma_tau`` [Pa] of the friction model (theory section 2 table).
 
     ``smooth > 0`` replaces the mixed model's min by a log-sum-exp soft minimum of width
     ``smooth`` [Pa] (module docstring).

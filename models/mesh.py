@@ -1,4 +1,4 @@
-"""Triangulated body surfaces (PHYSICS.md sections 1, 4 and 5.2).
+"""Triangulated body surfaces (theory sections 1, 4 and 5.2).
 
 :class:`TriMesh` is a closed, outward-oriented triangle mesh in body axes (origin at the vertex,
 ``x`` toward the base, SI metres). It provides the element data the mesh loads need (areas,
@@ -53,7 +53,7 @@ counts are exactly proportional to ``n`` and doubling ``n`` halves every element
   (zero-width arcs) drops more. ``len(mesh.faces)`` is the count.
   ``FinnedBody`` with ``N = 0`` meshes as the cone.
 
-Finned geometry at station x (PHYSICS.md section 4): ``t = tan beta``, ``rho = x t``,
+Finned geometry at station x (theory section 4): ``t = tan beta``, ``rho = x t``,
 ``r_f = (x - x_f) t``, ``eta = arccos(r_f/rho)``, ``d = gamma - eta``. For ``x > x*`` fin k's
 contour block is: the junction on the circle at ``phi_k - d``, ``n_f - 1`` nodes on the face
 segment, the tip (radius ``r_f / cos gamma`` at ``phi_k``), the other face, the junction at

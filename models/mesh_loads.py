@@ -1,4 +1,4 @@
-"""LIM loads on a triangulated surface, element by element (PHYSICS.md sections 2 and 5.2).
+"""LIM loads on a triangulated surface, element by element (theory sections 2 and 5.2).
 
 For every triangle (centroid ``c``, outward unit normal ``nu``, area ``A``) the traction of
 :func:`models.stress.traction` is evaluated at the centroid (midpoint rule): with

@@ -1,9 +1,9 @@
-"""Rigid-body equations of motion with the exact LIM loads (PHYSICS.md sections 6 and 7).
+"""Rigid-body equations of motion with the exact LIM loads (theory sections 6 and 7).
 
 All Functions are CasADi expressions of the state and of the design parameters, built on the
 cached patch-load Function (:func:`models.loads.loads_function`) and cached themselves.
 
-Planar motion (3 DOF, the x-y plane of PHYSICS.md section 1), :func:`planar_rhs`:
+Planar motion (3 DOF, the x-y plane of theory section 1), :func:`planar_rhs`:
 state ``X = (x, y, theta, u, v, omega)``: position of C in an inertial frame [m], pitch angle
 of the body axis ``e_x`` from the inertial ``X`` axis [rad], body-axis velocity of C
 ``U_c = (u, v, 0)`` [m/s] and pitch rate [rad/s]. Equations (body components)::
@@ -18,7 +18,7 @@ Spatial motion (6 DOF), :func:`spatial_rhs`: state ``X = (r[3], quat[4], U_c[3],
     m (dU_c/dt + Omega x U_c) = F,   I dOmega/dt + Omega x (I Omega) = M,
     dr/dt = R(quat) U_c,   dquat/dt = quat * (0, Omega) / 2   (+ a drift correction).
 
-Path coordinate (PHYSICS.md section 7), :func:`path_equations`: with ``sbar = s/L``, the
+Path coordinate (theory section 7), :func:`path_equations`: with ``sbar = s/L``, the
 angle of attack ``alpha`` and ``q = omega L / V`` in a plane of motion at roll angle ``chi``
 (the plane spanned by ``e_x`` and ``e_y' = (0, cos chi, sin chi)``; ``chi = 0`` is the x-y
 plane): ``U_c = -V (cos a, sin a e_y')``, ``Omega = omega e_z'``, ``e_z' = e_x x e_y'``; the
@@ -144,7 +144,7 @@ def plane_axes(chi):
 
 def plane_state(V, alpha, q, L, chi=0.0):
     """``(U_c, Omega)`` [m/s, rad/s] of the planar state ``(V, alpha, q = omega L/V)`` in the
-    plane at roll ``chi`` (expressions or numbers; ``chi = 0`` is PHYSICS.md section 1)."""
+    plane at roll ``chi`` (expressions or numbers; ``chi = 0`` is theory section 1)."""
     ey, ez = plane_axes(chi)
     U = -V * (ca.vertcat(ca.cos(alpha), 0, 0) + ca.sin(alpha) * ey)
     return U, (q * V / L) * ez
@@ -189,7 +189,7 @@ def linear_system(body, friction: str, res: Resolution = DEFAULT_RESOLUTION) -> 
     """``(V, chi, p, x_c, mp, m, J) -> (A[2x2], coef[5])`` at rectilinear motion.
 
     ``A = d(dz/dsbar)/dz`` at ``z = 0`` by CasADi's algorithmic differentiation of
-    :func:`path_equations`; ``coef = (d0, Y_a, Y_q, M_a, M_q)`` of PHYSICS.md section 7, from
+    :func:`path_equations`; ``coef = (d0, Y_a, Y_q, M_a, M_q)`` of theory section 7, from
     the Jacobian of the loads in the same plane: ``d0 = F_x / V^2`` [kg/m],
     ``Y_a = dF_y/dalpha / V^2`` [kg/m], ``Y_q = dF_y/dq / V^2`` [kg/m],
     ``M_a = dM_z/dalpha / V^2`` [kg], ``M_q = dM_z/dq / V^2`` [kg], ``q = omega L / V``.

@@ -1,4 +1,4 @@
-"""Optimum angle, least drag and depth of optimum bodies, PHYSICS.md section 3.
+"""Optimum angle, least drag and depth of optimum bodies, theory section 3.
 
 An element of inclination ``beta`` [rad] to the axis has ``U.nu = V sin(beta)`` in rectilinear
 motion, so its axial resistance per unit of base (projected) area is ::
@@ -86,7 +86,7 @@ def resistance_expr(beta, V, mp, friction: str, smooth: float = 0.0):
     """Axial resistance per unit base area ``f(beta, V)`` [Pa] as a CasADi expression.
 
     ``f = sigma_n + sigma_tau cot(beta)``, ``sigma_n = A1 V^2 sin^2(beta) + C1``
-    (PHYSICS.md section 3). Works with SX/MX symbols and with numbers.
+    (theory section 3). Works with SX/MX symbols and with numbers.
 
     Parameters
     ----------
@@ -113,7 +113,7 @@ def _log_segment(a, c, w1, w2):
 def depth_expr(beta, V0, mass, base_area, mp, friction: str):
     """Depth of rectilinear penetration ``H`` [m] as a CasADi expression (closed form).
 
-    ``H = (m/S) int_0^V0 V dV / f(beta, V)`` (PHYSICS.md section 3). For a binomial
+    ``H = (m/S) int_0^V0 V dV / f(beta, V)`` (theory section 3). For a binomial
     ``f = a V^2 + c``: ``H = m / (2 a S) ln(1 + a V0^2 / c)``, with ``a = A1 s^2``,
     ``c = C1`` (none), ``c = C1 + tau0 cot`` (constant), ``a, c`` times ``1 + k cot`` (Coulomb).
     Mixed: Coulomb below the switch speed ``V_sw^2 = (tau_s - k C1) / (k A1 s^2)`` (where
@@ -213,7 +213,7 @@ def _check_positive(name: str, value):
 # -- numeric API ----------------------------------------------------------------------------
 
 def resistance(beta, V, medium: Medium):
-    """Axial resistance per unit base area ``f(beta, V)`` [Pa], PHYSICS.md section 3.
+    """Axial resistance per unit base area ``f(beta, V)`` [Pa], theory section 3.
 
     ``f = sigma_n + sigma_tau cot(beta)``, ``sigma_n = A1 V^2 sin^2(beta) + C1``;
     mixed friction ``sigma_tau = min(k sigma_n, tau_s)``.
@@ -238,7 +238,7 @@ def zero_speed_friction(medium: Medium) -> float:
     """``tau_floor = sigma_tau(sigma_n = C1)`` [Pa]: the friction stress as ``U.nu -> 0``.
 
     ``tau0`` (constant), ``k C1`` (Coulomb), ``min(k C1, tau_s)`` (mixed), 0 (none). It decides
-    the degenerate cases of PHYSICS.md section 3 (module docstring).
+    the degenerate cases of theory section 3 (module docstring).
     """
     medium = _check_medium(medium)
     return float(medium.tangential_stress(medium.C1))
@@ -257,7 +257,7 @@ def _check_finite_depth(medium: Medium) -> None:
 def depth(beta, V0, mass, base_area, medium: Medium):
     """Depth of rectilinear penetration ``H`` [m] from impact speed ``V0`` to rest.
 
-    ``H = (m/S) int_0^V0 V dV / f(beta, V)`` in closed form (:func:`depth_expr`), PHYSICS.md
+    ``H = (m/S) int_0^V0 V dV / f(beta, V)`` in closed form (:func:`depth_expr`), theory
     section 3. Piecewise for mixed friction (switch speed :func:`switch_speed`).
 
     Parameters
@@ -386,7 +386,7 @@ def _drag_branches(medium: Medium):
 
 
 def drag_optimum_angle(V, medium: Medium) -> float:
-    """Drag-optimum angle ``beta_D(V) = argmin_beta f(beta, V)`` [rad], PHYSICS.md section 3.
+    """Drag-optimum angle ``beta_D(V) = argmin_beta f(beta, V)`` [rad], theory section 3.
 
     Mixed friction: the better of the Coulomb and the capped (constant ``tau_s``) branch
     minima (``f`` is their pointwise minimum). Each branch: geometric scan of
@@ -423,7 +423,7 @@ def drag_optimum_angle(V, medium: Medium) -> float:
 
 
 def depth_optimum_angle(V0, medium: Medium) -> float:
-    """Depth-optimum angle ``beta_H(V0) = argmax_beta H`` [rad], PHYSICS.md section 3.
+    """Depth-optimum angle ``beta_H(V0) = argmax_beta H`` [rad], theory section 3.
 
     Independent of mass and base area (``H`` is proportional to ``m/S``). Geometric scan of
     ``[lo, BETA_MAX]`` with the analytic lower bound ``lo`` from
@@ -458,7 +458,7 @@ def depth_optimum_angle(V0, medium: Medium) -> float:
 def least_drag(V, base_area, medium: Medium) -> float:
     """Least drag ``D* = f(beta_D, V) S`` [N] of a body of base area S [m^2] at speed V [m/s].
 
-    Reached by every optimum body (all loaded surface at inclination ``beta_D``), PHYSICS.md
+    Reached by every optimum body (all loaded surface at inclination ``beta_D``), theory
     section 3.
     """
     S = check_finite("body.base_area", base_area, 0.0, None, lo_open=True)

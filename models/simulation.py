@@ -1,4 +1,4 @@
-"""The Cauchy problem: the full nonlinear motion with the exact loads (PHYSICS.md section 6).
+"""The Cauchy problem: the full nonlinear motion with the exact loads (theory section 6).
 
 :func:`simulate` integrates the planar (3 DOF) or spatial (6 DOF) rigid-body equations of
 :mod:`models.motion` from an initial state until the body stops (speed below ``v_stop``),
@@ -22,7 +22,7 @@ velocity is uniform enters contact over ``U_SWEEP``): an unstable pyramid, which
 a lee face is at the contact boundary, used to stall the integrator.
 
 Verdict (judged on the part of the path where ``V >= v_min``; below it the frozen-coefficient
-theory does not apply and little path is left, PHYSICS.md section 7):
+theory does not apply and little path is left, theory section 7):
 
 * ``capsized``: ``|alpha|`` exceeded 90 deg;
 * ``unstable``: ``|alpha|`` beyond the first body length of path grows above twice its
@@ -42,7 +42,7 @@ from __future__ import annotations
 import math
 import sys
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 from scipy.integrate import solve_ivp
@@ -54,7 +54,8 @@ from .medium import check_finite
 from .motion import compile_key, planar_rhs, rhs_jacobian, spatial_rhs
 from .stability import default_v_min
 
-__all__ = ["Trajectory", "simulate", "VERDICTS", "identified_eigenvalues",
+__all__ = ["Trajectory", "simulate", "VERDICTS", "VerdictRules", "RULES", "Verdict",
+           "initial_state", "integrate", "kinematics", "classify", "identified_eigenvalues",
            "IntegrationError"]
 
 
@@ -66,21 +67,58 @@ _WHAT_TO_CHANGE = ("a smaller initial angle of attack, a higher simulation.v_sto
                    "another dof may avoid the failing state")
 
 VERDICTS = ("stable", "unstable", "capsized")
-TURN_MIN = math.radians(5.0)
-TURN_FACTOR = 3.0
-"""The path of a stable body turns by 1.3-1.9 times its initial angle of attack while the
-axis and the velocity align (measured on the default finned body, alpha0 = 0.5, 10, 30 deg);
-a turn over the judged path beyond ``max(5 deg, 3 |alpha0|)`` is a turned path (an unstable
-body saturating near beta turns by tens of degrees)."""
-DECAY = 0.5
-"""A stable motion's ``|alpha|`` over the last fifth of the judged path is below ``DECAY``
-times the smaller of its initial value and beta: an unstable slender body settles near
-``alpha = beta`` (the lee side unloads), which may well be below a large initial angle."""
-ALPHA_FLOOR = 1e-8
-"""rad: the least reference amplitude of the growth test. Rectilinear motion carries a lateral
-perturbation of round-off size (~1e-14 rad from the quadrature's lateral residual); growth
-is counted from this floor, so an unstable body (e-folding over a few body lengths) is still
-caught within a penetration, while round-off on a stable one is not called growth."""
+
+
+@dataclass(frozen=True)
+class VerdictRules:
+    """The thresholds of the verdict (module docstring), in one place.
+
+    ``growth_max``: ``|alpha|`` beyond the first ``head_lengths`` body lengths may grow to this
+    multiple of its largest value over them. ``decay``: over the last ``tail_share`` of the
+    judged path ``|alpha|`` must fall below ``decay`` times the smaller of its initial value and
+    beta (an unstable slender body settles near ``alpha = beta``, where the lee side unloads,
+    which may be below a large initial angle). ``turn_min`` [rad], ``turn_factor``: the path of
+    a stable body turns by 1.3-1.9 times its initial angle of attack while the axis and the
+    velocity align (measured on the default finned body, alpha0 = 0.5, 10, 30 deg); a turn
+    beyond ``max(turn_min, turn_factor |alpha0|)`` is a turned path (an unstable body
+    saturating near beta turns by tens of degrees). ``depth_loss``: the depth may fall below
+    that of rectilinear motion by this share (times the cosine of the turn limit).
+    ``alpha_floor`` [rad]: the least reference amplitude of the growth test; rectilinear
+    motion carries a lateral perturbation of round-off size (~1e-14 rad from the quadrature's
+    lateral residual), and growth is counted from this floor, so an unstable body (e-folding
+    over a few body lengths) is caught within a penetration while round-off on a stable one
+    is not called growth."""
+
+    growth_max: float = 2.0
+    decay: float = 0.5
+    turn_min: float = math.radians(5.0)
+    turn_factor: float = 3.0
+    depth_loss: float = 0.05
+    alpha_floor: float = 1e-8
+    head_lengths: float = 1.0
+    tail_share: float = 0.2
+
+    def turn_limit(self, alpha0: float) -> float:
+        """The largest turn [rad] of a stable path from an initial angle ``alpha0`` [rad]."""
+        return max(self.turn_min, self.turn_factor * abs(alpha0))
+
+
+RULES = VerdictRules()
+"""The verdict's default thresholds."""
+
+
+@dataclass(frozen=True)
+class Verdict:
+    """The classified motion: ``verdict`` (one of :data:`VERDICTS`), ``growth``, ``decay``
+    (ratios of ``|alpha|``, module docstring), ``judged_path`` [m], ``turn`` [rad] and the
+    ``reason`` in words."""
+
+    verdict: str
+    growth: float
+    decay: float
+    judged_path: float
+    turn: float
+    reason: str
 
 
 @dataclass(frozen=True)
@@ -150,28 +188,33 @@ def simulate(body, medium, mass_props, V0: float, alpha0: float = 0.0, omega0: f
              dof: int = 3, chi: float = 0.0, v_stop: float | None = None,
              v_min: float | None = None, max_path: float | None = None,
              rtol: float = 1e-8, atol: float = 1e-9, depth_H: float | None = None,
-             depth_loss: float = 0.05, res: Resolution = DEFAULT_RESOLUTION,
+             depth_loss: float | None = None, res: Resolution = DEFAULT_RESOLUTION,
              jit: bool = True, progress: bool = False, n_out: int = 4000,
-             mesh=None) -> Trajectory:
+             mesh=None, rules: VerdictRules = RULES) -> Trajectory:
     """Integrate the motion from speed ``V0`` [m/s], angle of attack ``alpha0`` [rad] and pitch
-    rate ``omega0`` [rad/s] (planar state of PHYSICS.md section 1; for ``dof=6`` in the plane at
-    roll ``chi`` [rad]) until rest, capsizing or ``max_path`` [m].
+    rate ``omega0`` [rad/s] (planar state of theory section 1; for ``dof=6`` in the plane at
+    roll ``chi`` [rad]) until rest, capsizing or ``max_path`` [m], and classify it.
 
     ``v_stop`` [m/s] (default ``max(0.2, 1e-3 V0)``) ends the motion; ``v_min`` [m/s] bounds
-    the judged path (default :func:`models.stability.default_v_min`, the lower bound of the
-    speed-range criterion: ``sqrt(C1 S / (0.1 Y_a))``, at most ``V0/2``); ``depth_H`` [m] is
-    the rectilinear depth for the
-    depth-loss test (skipped if None). ``rtol``/``atol`` are the integrator's tolerances on the
-    scaled state (lengths / L, velocities / V0, angles). ``progress`` prints the speed and the
-    path to stderr as the integration goes. ``mesh`` (a :class:`models.mesh.TriMesh` of the
-    body) replaces the patch loads by the element-by-element mesh loads: the second route,
-    second-order accurate in the element size and much slower (tests only).
+    the judged path (default :func:`limstab.models.stability.default_v_min`, the lower bound
+    of the speed-range criterion: ``sqrt(C1 S / (0.1 Y_a))``, at most ``V0/2``); ``depth_H``
+    [m] is the rectilinear depth for the depth-loss test (skipped if None). ``rtol``/``atol``
+    are the integrator's tolerances on the scaled state (lengths / L, velocities / V0,
+    angles). ``progress`` prints the speed and the path to stderr as the integration goes.
+    ``mesh`` (a :class:`limstab.models.mesh.TriMesh` of the body) replaces the patch loads by
+    the element-by-element mesh loads: the second route, second-order accurate in the element
+    size and much slower (tests only). ``rules``: the verdict's thresholds (``depth_loss``, if
+    given, replaces ``rules.depth_loss``).
+
+    Three steps: :func:`initial_state`, :func:`integrate`, :func:`classify`.
     """
     V0 = check_finite("motion.velocity", V0, 0.0, None, lo_open=True)
     alpha0 = check_finite("motion.alpha", alpha0, -math.pi / 2, math.pi / 2, True, True)
     omega0 = check_finite("motion.omega", omega0)
     if dof not in (3, 6):
         raise InputError(f"simulate.dof = {dof!r} must be 3 or 6")
+    if depth_loss is not None:
+        rules = replace(rules, depth_loss=depth_loss)
     L = float(body.length)
     v_stop = max(0.2, 1e-3 * V0) if v_stop is None else check_finite(
         "simulate.v_stop", v_stop, 0.0, V0, lo_open=True, hi_open=True)
@@ -180,41 +223,105 @@ def simulate(body, medium, mass_props, V0: float, alpha0: float = 0.0, omega0: f
     v_min = check_finite("simulate.v_min", v_min, 0.0, V0, hi_open=True)
     max_path = 1e4 * L if max_path is None else check_finite("simulate.max_path", max_path,
                                                              0.0, None, lo_open=True)
-    p, xc, mpar, m = body.params(), mass_props.x_c, medium.params(), mass_props.mass
-    # scaled state: lengths / L, velocities / V0, time unit L / V0
-    T = L / V0
+    X0, scale = initial_state(dof, L, V0, alpha0, omega0, chi)
+    run = integrate(body, medium, mass_props, X0, scale, v_stop, max_path, rtol, atol, res,
+                    jit, progress, mesh)
+    kin = kinematics(run, X0, L, n_out)
+    verdict = classify(kin, L, float(body.beta), alpha0, v_min, depth_H, run.capsize_event,
+                       rules)
+    reason = verdict.reason
+    if not run.reached_event and verdict.verdict != "capsized":
+        reason += f"; stopped at the time limit (path limit {max_path:g} m at v_stop)"
+    return Trajectory(dof=dof, t=kin.t, path=kin.path, position=kin.position, alpha=kin.alpha,
+                      q=kin.q, speed=kin.speed, depth=kin.depth, lateral=kin.lateral,
+                      states=kin.states, verdict=verdict.verdict,
+                      capsized=verdict.verdict == "capsized",
+                      final_speed=float(kin.speed[-1]),
+                      max_alpha=float(np.max(np.abs(kin.alpha))), growth=verdict.growth,
+                      decay=verdict.decay, judged_path=verdict.judged_path, turn=verdict.turn,
+                      reason=reason, v_min=float(v_min), n_rhs=run.n_rhs, n_jac=run.n_jac,
+                      wall_time=run.wall_time)
+
+
+def initial_state(dof: int, L: float, V0: float, alpha0: float, omega0: float,
+                  chi: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+    """``(X0, scale)``: the state at the start (SI) and the scale of each component (lengths
+    ``L``, velocities ``V0``, rates ``V0/L``; the integrator works on ``X / scale``).
+
+    Planar (theory section 1): ``X = (x, y, theta, u, v, omega)``, body-axis velocity of C
+    ``U_c = -V0 (cos alpha0, sin alpha0)``. Spatial: ``X = (r, quaternion, U_c, Omega)`` with
+    the angle of attack in the plane at roll ``chi`` [rad] and the pitch rate about that
+    plane's normal.
+    """
     if dof == 3:
-        build = planar_rhs
-        J = mass_props.J
         X0 = np.array([0, 0, 0, -V0 * math.cos(alpha0), -V0 * math.sin(alpha0), omega0])
-        scale = np.array([L, L, 1.0, V0, V0, V0 / L])
+        return X0, np.array([L, L, 1.0, V0, V0, V0 / L])
+    ey = np.array([0, math.cos(chi), math.sin(chi)])
+    ez = np.cross([1.0, 0, 0], ey)
+    U0 = -V0 * (np.array([math.cos(alpha0), 0, 0]) + math.sin(alpha0) * ey)
+    X0 = np.r_[np.zeros(3), 1.0, 0, 0, 0, U0, omega0 * ez]
+    return X0, np.r_[np.full(3, L), np.ones(4), np.full(3, V0), np.full(3, V0 / L)]
 
-        args = (p, xc, mpar, m, J)
-    else:
-        build = spatial_rhs
-        I = np.asarray(mass_props.inertia, float)
-        ey = np.array([0, math.cos(chi), math.sin(chi)])
-        ez = np.cross([1.0, 0, 0], ey)
-        U0 = -V0 * (np.array([math.cos(alpha0), 0, 0]) + math.sin(alpha0) * ey)
-        X0 = np.r_[np.zeros(3), 1.0, 0, 0, 0, U0, omega0 * ez]
-        scale = np.r_[np.full(3, L), np.ones(4), np.full(3, V0), np.full(3, V0 / L)]
 
-        args = (p, xc, mpar, m, I)
-    if jit and mesh is None:
-        # compiled once, cached on disk and looked up by key (no graph is built on a hit)
-        name = build.__name__
-        f = compiled_by_key(compile_key(name, body, medium.friction, res),
-                            lambda: build(body, medium.friction, res))
-        # the Jacobian is needed a few dozen times a run: -O0 compiles it 4x faster than
-        # -O1 (spatial, 4 fins: 42 s instead of 186 s) for a cost the run does not notice
-        fjac = compiled_by_key(compile_key(f"{name}_jac", body, medium.friction, res),
-                               lambda: rhs_jacobian(build(body, medium.friction, res)),
-                               opt="-O0")
-    else:
+@dataclass(frozen=True)
+class Integration:
+    """What :func:`integrate` returns: the dense solution ``sol`` of ``solve_ivp`` (scaled
+    state, time in units of ``L/V0``), the ``scale``, the time unit ``T`` [s], whether it ended
+    on the stop or capsize event, the counts of right-hand-side and Jacobian evaluations and
+    the wall time [s]."""
+
+    sol: object = field(repr=False)
+    scale: np.ndarray = field(repr=False)
+    T: float
+    reached_event: bool
+    capsize_event: bool
+    n_rhs: int
+    n_jac: int
+    wall_time: float
+
+
+def _rhs_functions(body, medium, dof: int, res: Resolution, jit: bool, mesh):
+    """The right-hand side and its Jacobian: compiled and cached on disk (looked up by key,
+    no graph built on a hit), or in the virtual machine for the mesh route."""
+    build = planar_rhs if dof == 3 else spatial_rhs
+    if not (jit and mesh is None):
         f = build(body, medium.friction, res, mesh=mesh)
-        fjac = rhs_jacobian(f)
+        return f, rhs_jacobian(f)
+    name = build.__name__
+    f = compiled_by_key(compile_key(name, body, medium.friction, res),
+                        lambda: build(body, medium.friction, res))
+    # the Jacobian is needed a few dozen times a run: -O0 compiles it 4x faster than -O1
+    # (spatial, 4 fins: 42 s instead of 186 s) for a cost the run does not notice
+    fjac = compiled_by_key(compile_key(f"{name}_jac", body, medium.friction, res),
+                           lambda: rhs_jacobian(build(body, medium.friction, res)), opt="-O0")
+    return f, fjac
+
+
+def integrate(body, medium, mass_props, X0, scale, v_stop: float, max_path: float,
+              rtol: float = 1e-8, atol: float = 1e-9, res: Resolution = DEFAULT_RESOLUTION,
+              jit: bool = True, progress: bool = False, mesh=None) -> Integration:
+    """Integrate from ``X0`` (LSODA with the CasADi Jacobian, module docstring) until the
+    speed falls to ``v_stop`` [m/s], ``|alpha|`` reaches 90 deg, or the time of ``max_path``
+    [m] at ``v_stop``. Raises :class:`IntegrationError` if LSODA fails."""
+    dof = 3 if len(X0) == 6 else 6
+    L, V0 = float(scale[0]), float(scale[-1] * scale[0])
+    T = L / V0
+    f, fjac = _rhs_functions(body, medium, dof, res, jit, mesh)
+    inertia = mass_props.J if dof == 3 else np.asarray(mass_props.inertia, float)
+    args = (body.params(), mass_props.x_c, medium.params(), mass_props.mass, inertia)
     count = [0, 0]
     last = [time.perf_counter()]
+    vel = slice(3, 5) if dof == 3 else slice(7, 10)
+
+    def speed_of(Y):
+        return float(np.linalg.norm(Y[vel])) * V0
+
+    def show(tau, Y):
+        now = time.perf_counter()
+        if now - last[0] > 0.5:
+            last[0] = now
+            print(f"\r  simulate: V = {speed_of(Y):8.2f} m/s, t = {tau * T:.4g} s, "
+                  f"{count[0]} load evaluations", end="", file=sys.stderr, flush=True)
 
     def rhs(tau, Y):
         count[0] += 1
@@ -226,53 +333,67 @@ def simulate(body, medium, mass_props, V0: float, alpha0: float = 0.0, omega0: f
         count[1] += 1
         return np.array(fjac(Y * scale, *args)) * (T / scale)[:, None] * scale[None, :]
 
-    vel = slice(3, 5) if dof == 3 else slice(7, 10)
-
-    def speed_of(Y):
-        return float(np.linalg.norm(Y[vel])) * V0
-
-    def alpha_of(Y):
-        Uv = Y[vel]
-        return math.atan2(float(np.linalg.norm(Uv[1:])), -float(Uv[0]))
-
     def ev_stop(tau, Y):
         return speed_of(Y) - v_stop
     ev_stop.terminal, ev_stop.direction = True, -1
 
     def ev_capsize(tau, Y):
-        return alpha_of(Y) - math.pi / 2
+        Uv = Y[vel]
+        return math.atan2(float(np.linalg.norm(Uv[1:])), -float(Uv[0])) - math.pi / 2
     ev_capsize.terminal, ev_capsize.direction = True, 1
 
-    def show(tau, Y):
-        now = time.perf_counter()
-        if now - last[0] > 0.5:
-            last[0] = now
-            print(f"\r  simulate: V = {speed_of(Y):8.2f} m/s, t = {tau * T:.4g} s, "
-                  f"{count[0]} load evaluations", end="", file=sys.stderr, flush=True)
-
+    Uv0 = X0[vel]
+    lat = -float(Uv0[1]) if dof == 3 else float(np.linalg.norm(Uv0[1:]))  # signed if planar
+    a0 = math.degrees(math.atan2(lat, -float(Uv0[0])))
     t0 = time.perf_counter()
     try:
         # the time to rest is below V0 m / (C1 S) + (path limit) / v_stop; the events end it
         tau_max = max_path / L * V0 / v_stop
         sol = solve_ivp(rhs, (0.0, tau_max), X0 / scale, method="LSODA", rtol=rtol,
-                        atol=atol, jac=jac, events=(ev_stop, ev_capsize),
-                        dense_output=True)
+                        atol=atol, jac=jac, events=(ev_stop, ev_capsize), dense_output=True)
     except (ArithmeticError, RuntimeError, ValueError) as e:
         raise IntegrationError(f"simulate: LSODA failed ({e}) from V0 = {V0:g} m/s, alpha0 = "
-                               f"{math.degrees(alpha0):g} deg; {_WHAT_TO_CHANGE}") from e
+                               f"{a0:g} deg; {_WHAT_TO_CHANGE}") from e
     if sol.status < 0:
         raise IntegrationError(f"simulate: LSODA stopped at t = {sol.t[-1] * T:.4g} s: "
                                f"{sol.message}; {_WHAT_TO_CHANGE}")
     wall = time.perf_counter() - t0
     if progress:
         print(file=sys.stderr)
-    tend = sol.t[-1]
-    # output on a grid uniform in time and refined at the start (where the perturbation is)
-    tau = np.unique(np.r_[np.linspace(0, tend, n_out), sol.t])
-    Y = sol.sol(tau).T
-    X = Y * scale
+    return Integration(sol=sol, scale=scale, T=T, reached_event=sol.status == 1,
+                       capsize_event=len(sol.t_events[1]) > 0, n_rhs=count[0],
+                       n_jac=count[1], wall_time=wall)
+
+
+@dataclass(frozen=True)
+class Kinematics:
+    """The motion on the output grid: ``t`` [s], ``states`` (SI), ``position`` (n x 3) [m]
+    of C, ``speed`` [m/s], ``alpha`` [rad], ``q = omega L / V``, ``velocity`` (n x 3, inertial)
+    [m/s], ``depth`` and ``lateral`` [m] along and across the initial velocity ``e_d``, and
+    the arc length ``path`` [m]."""
+
+    t: np.ndarray
+    states: np.ndarray
+    position: np.ndarray
+    speed: np.ndarray
+    alpha: np.ndarray
+    q: np.ndarray
+    velocity: np.ndarray
+    e_d: np.ndarray
+    depth: np.ndarray
+    lateral: np.ndarray
+    path: np.ndarray
+
+
+def kinematics(run: Integration, X0, L: float, n_out: int = 4000) -> Kinematics:
+    """Sample the dense solution on a grid uniform in time (``n_out`` points, plus the
+    integrator's own steps, which are dense where the perturbation is) and derive the
+    kinematics in the inertial frame (origin at the start)."""
+    scale, T, sol = run.scale, run.T, run.sol
+    tau = np.unique(np.r_[np.linspace(0, sol.t[-1], n_out), sol.t])
+    X = sol.sol(tau).T * scale
     t = tau * T
-    if dof == 3:
+    if len(X0) == 6:
         pos = np.c_[X[:, 0], X[:, 1], np.zeros(len(t))]
         u, v, w = X[:, 3], X[:, 4], X[:, 5]
         speed = np.hypot(u, v)
@@ -293,54 +414,46 @@ def simulate(body, medium, mass_props, V0: float, alpha0: float = 0.0, omega0: f
     depth = pos @ e_d
     lateral = np.linalg.norm(pos - np.outer(depth, e_d), axis=1)
     ds = np.hypot(np.diff(pos[:, 0]), np.hypot(np.diff(pos[:, 1]), np.diff(pos[:, 2])))
-    path = np.r_[0.0, np.cumsum(ds)]
+    return Kinematics(t=t, states=X, position=pos, speed=speed, alpha=alpha, q=qq,
+                      velocity=vel_i, e_d=e_d, depth=depth, lateral=lateral,
+                      path=np.r_[0.0, np.cumsum(ds)])
 
-    capsized = bool(len(sol.t_events[1]) > 0 or np.max(np.abs(alpha)) > math.pi / 2)
-    judged = speed >= v_min
-    n_j = max(int(np.count_nonzero(judged)), 2)
-    s_j = path[n_j - 1]
-    a = np.abs(alpha[:n_j])
-    s = path[:n_j]
-    head = s <= L
-    a0 = max(float(np.max(a[head])), abs(alpha0), ALPHA_FLOOR)
+
+def classify(kin: Kinematics, L: float, beta: float, alpha0: float, v_min: float,
+             depth_H: float | None = None, capsize_event: bool = False,
+             rules: VerdictRules = RULES) -> Verdict:
+    """The verdict of a motion (module docstring), judged where the speed is at least
+    ``v_min`` [m/s]; ``L`` [m], ``beta`` [rad] (the settling angle of an unstable slender
+    body), ``alpha0`` [rad]; ``depth_H`` [m] the rectilinear depth (None: no depth test)."""
+    alpha, path, depth = kin.alpha, kin.path, kin.depth
+    capsized = bool(capsize_event or np.max(np.abs(alpha)) > math.pi / 2)
+    n_j = max(int(np.count_nonzero(kin.speed >= v_min)), 2)
+    s_j = float(path[n_j - 1])
+    a, s = np.abs(alpha[:n_j]), path[:n_j]
+    head = s <= rules.head_lengths * L
+    a0 = max(float(np.max(a[head])), abs(alpha0), rules.alpha_floor)
     growth = float(np.max(a[~head])) / a0 if np.any(~head) else 1.0
-    tail = s >= 0.8 * s_j
+    tail = s >= (1 - rules.tail_share) * s_j
     decay = float(np.max(a[tail])) / a0 if np.any(tail) else 1.0
-    decay_max = DECAY * min(a0, float(body.beta)) / a0
-    vj = vel_i[:n_j] / np.linalg.norm(vel_i[:n_j], axis=1)[:, None]
-    turn = float(np.max(np.arccos(np.clip(vj @ e_d, -1.0, 1.0))))
-    turn_max = max(TURN_MIN, TURN_FACTOR * abs(alpha0))
-    reasons = []
+    decay_max = rules.decay * min(a0, beta) / a0
+    vj = kin.velocity[:n_j] / np.linalg.norm(kin.velocity[:n_j], axis=1)[:, None]
+    turn = float(np.max(np.arccos(np.clip(vj @ kin.e_d, -1.0, 1.0))))
+    turn_max = rules.turn_limit(alpha0)
     if capsized:
-        verdict = "capsized"
-        reasons.append("|alpha| exceeded 90 deg")
-    else:
-        # a stable body's path turns by up to turn_max while it aligns: allow for it
-        lost = depth_H is not None and \
-            depth[-1] < (1 - depth_loss) * math.cos(min(turn_max, math.pi / 2)) * depth_H
-        if growth > 2.0 or lost or turn > turn_max or decay > decay_max:
-            verdict = "unstable"
-        else:
-            verdict = "stable"
-        reasons.append(f"max |alpha| x{growth:.3g} of its first-body-length value over the "
-                       "judged path "
-                       f"({s_j:.4g} m, V >= {v_min:g} m/s)")
-        reasons.append(f"x{decay:.3g} over its last fifth (limit {decay_max:.3g})")
-        reasons.append(f"the path turned by {math.degrees(turn):.3g} deg "
-                       f"(limit {math.degrees(turn_max):.3g} deg)")
-        if depth_H is not None:
-            reasons.append(f"depth {depth[-1]:.4g} m = {depth[-1] / depth_H:.4f} H")
-    if not sol.status == 1 and not capsized:
-        reasons.append(f"stopped at the time limit (path limit {max_path:g} m at v_stop)")
-    return Trajectory(dof=dof, t=t, path=path, position=pos, alpha=alpha, q=qq, speed=speed,
-                      depth=depth, lateral=lateral, states=X, verdict=verdict,
-                      capsized=capsized, final_speed=float(speed[-1]),
-                      max_alpha=float(np.max(np.abs(alpha))), growth=growth, decay=decay,
-                      judged_path=float(s_j), turn=turn, reason="; ".join(reasons),
-                      v_min=float(v_min),
-                      n_rhs=count[0],
-                      n_jac=count[1],
-                      wall_time=wall)
+        return Verdict("capsized", growth, decay, s_j, turn, "|alpha| exceeded 90 deg")
+    # a stable body's path turns by up to turn_max while it aligns: allow for it
+    lost = depth_H is not None and \
+        depth[-1] < (1 - rules.depth_loss) * math.cos(min(turn_max, math.pi / 2)) * depth_H
+    unstable = growth > rules.growth_max or lost or turn > turn_max or decay > decay_max
+    reasons = [f"max |alpha| x{growth:.3g} of its first-body-length value over the judged "
+               f"path ({s_j:.4g} m, V >= {v_min:g} m/s)",
+               f"x{decay:.3g} over its last fifth (limit {decay_max:.3g})",
+               f"the path turned by {math.degrees(turn):.3g} deg "
+               f"(limit {math.degrees(turn_max):.3g} deg)"]
+    if depth_H is not None:
+        reasons.append(f"depth {depth[-1]:.4g} m = {depth[-1] / depth_H:.4f} H")
+    return Verdict("unstable" if unstable else "stable", growth, decay, s_j, turn,
+                   "; ".join(reasons))
 
 
 def identified_eigenvalues(traj: Trajectory, length: float, s_range: tuple) -> np.ndarray:

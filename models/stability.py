@@ -1,4 +1,4 @@
-"""Linearized stability of rectilinear motion (PHYSICS.md section 7).
+"""Linearized stability of rectilinear motion (theory section 7).
 
 The matrix ``A`` of ``dz/dsbar = A z``, ``z = (alpha, q = omega L / V)``, ``sbar = s / L``, is
 the CasADi Jacobian of the exact path equations (:func:`models.motion.linear_system`); the load
@@ -22,8 +22,8 @@ on V: :func:`margin_vs_speed` gives the frozen-coefficient ``Delta(V)``, and
 :func:`high_speed_medium` the medium of the high-velocity limit (``C1 / V^2 -> 0``, constant
 or capped friction ``-> 0``, Coulomb friction unchanged).
 
-Low speeds (a correction to PHYSICS.md section 7, which says the frozen Delta always turns
-negative there): ``d0`` contains ``C1 S / V^2``, so as ``V -> 0`` both ``A11 = (L/m)(d0 - Y_a)``
+Low speeds (theory section 7; a first version of the notes said the frozen Delta always turns
+negative there, which is not so): ``d0`` contains ``C1 S / V^2``, so as ``V -> 0`` both ``A11 = (L/m)(d0 - Y_a)``
 and ``A22 = L^2 M_q / J + L d0 / m`` grow positive: ``tr A -> +inf`` and the frozen criterion
 fails through the damping condition, for every body. ``Delta`` itself dips negative in a band
 of speeds above that (measured: 14-30 m/s for the default finned body in clay) and then
@@ -289,7 +289,7 @@ class SpeedRange:
 def speed_range(body, medium, mass_props, v_max: float, v_min: float | None = None,
                 n: int = 128, res: Resolution = DEFAULT_RESOLUTION,
                 compile_: bool = False) -> SpeedRange:
-    """Frozen-coefficient Delta(V) on ``n`` speeds, geometric in ``[v_min, v_max]`` (PHYSICS.md
+    """Frozen-coefficient Delta(V) on ``n`` speeds, geometric in ``[v_min, v_max]`` (the theory
     asks for ~100 or more, to see regime switches and the ``C1/V^2`` term), in the worst plane
     of the high-velocity limit. ``v_min`` defaults to :func:`default_v_min`, at most
     ``v_max / 2``."""

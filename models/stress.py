@@ -1,6 +1,6 @@
 """The LIM traction on one surface point, shared by the patch and the mesh load routes.
 
-PHYSICS.md sections 1-2: ``R = P - C``, ``U = U_c + Omega x R``, ``un = U.nu``; in contact
+theory sections 1-2: ``R = P - C``, ``U = U_c + Omega x R``, ``un = U.nu``; in contact
 (``un > 0``) the traction is ``t = -sigma_n nu - sigma_tau U_t/|U_t|`` [Pa] and its moment
 density about C is ``R x t``. ``|U_t|`` is regularized as ``sqrt(|U_t|^2 + EPS_UT^2)`` with
 ``EPS_UT = 1e-6`` m/s (a relative change below 1e-16 at the speeds of interest), so the
@@ -61,7 +61,7 @@ def switch_velocity(mp):
 
 
 def planar_state(V, alpha, omega=0.0):
-    """Planar state of PHYSICS.md section 1: ``U_c = -V (cos alpha, sin alpha, 0)`` [m/s],
+    """Planar state of theory section 1: ``U_c = -V (cos alpha, sin alpha, 0)`` [m/s],
     ``Omega = (0, 0, omega)`` [rad/s]; ``alpha`` [rad], positive about ``+e_z``."""
     return (np.array([-V * math.cos(alpha), -V * math.sin(alpha), 0.0]),
             np.array([0.0, 0.0, float(omega)]))

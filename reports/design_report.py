@@ -302,7 +302,7 @@ def _simulation_page(pdf, res):
 
 
 FORMULAS = [
-    "Local interaction model (PHYSICS.md section 2), element with outward normal nu,",
+    "Local interaction model (theory section 2), element with outward normal nu,",
     "velocity U = U_c + Omega x r, loaded iff U.nu > 0:",
     "  sigma_n = A1 (U.nu)^2 + C1,  sigma_t = 0 | tau0 | k sigma_n | min(k sigma_n, tau_s)",
     "  t = -sigma_n nu - sigma_t U_t/|U_t|,  F = int t dS,  M = int r x t dS",

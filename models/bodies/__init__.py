@@ -1,4 +1,4 @@
-"""Body families (PHYSICS.md section 4): optimum cone, finned optimum body, cone with a skirt.
+"""Body families (theory section 4): optimum cone, finned optimum body, cone with a skirt.
 
 Each family is a frozen dataclass holding its numeric parameters (SI, angles in radians) with
 ``validate()``, ``base_area``, ``volume``, ``mass_properties(...)``, ``patches()`` (symbolic

@@ -1,6 +1,6 @@
 """Shared pieces of the body families: surface patches, volume moments, mass properties.
 
-Conventions (PHYSICS.md section 1): body axes, origin at the vertex, ``x`` toward the base;
+Conventions (theory section 1): body axes, origin at the vertex, ``x`` toward the base;
 azimuth ``phi`` measured from ``e_y`` toward ``e_z``, so a point of radius ``r`` is
 ``(x, r cos phi, r sin phi)``. Outward normals ``nu``.
 """

@@ -1,4 +1,4 @@
-"""The optimum cone (OC), PHYSICS.md section 4.
+"""The optimum cone (OC), theory section 4.
 
 Half-angle ``beta`` [rad], length ``L`` [m], base radius ``R = L tan(beta)``. Homogeneous:
 ``x_c = 3L/4``, ``J = (3/80) m (4R^2 + L^2)``, ``J_x = (3/10) m R^2``.

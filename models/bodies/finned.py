@@ -1,4 +1,4 @@
-"""The finned optimum body (the seed's construction), PHYSICS.md section 4.
+"""The finned optimum body (the seed's construction), theory section 4.
 
 The bow is the optimum cone (half-angle ``beta``, length ``L``). N fins sit at azimuths
 ``phi_k = phase + 2 pi k / N``; fin k is bounded by the two planes tangent to the shorter
@@ -13,7 +13,7 @@ Substituting ``T = tan(gamma - phi)`` turns every moment into a polynomial integ
 section area and its first and second moments are closed forms (below); e.g.
 
     A_fin = r_f^2 (tan gamma - tan eta) - rho^2 (gamma - eta)
-          = r_f^2 tan gamma - r_f sqrt(rho^2 - r_f^2) - rho^2 (gamma - eta)      (PHYSICS.md)
+          = r_f^2 tan gamma - r_f sqrt(rho^2 - r_f^2) - rho^2 (gamma - eta)      (theory section 4)
 
 The fin exists for ``x > x* = x_f / (1 - cos gamma)``. Volume moments integrate the section
 moments over ``[x*, L]`` by Gauss-Legendre (the integrand is analytic there: its nearest

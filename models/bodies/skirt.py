@@ -1,4 +1,4 @@
-"""The cone with a skirt (the comparison body), PHYSICS.md section 4.
+"""The cone with a skirt (the comparison body), theory section 4.
 
 An optimum-cone nose of half-angle ``beta`` from the vertex to ``x_s``, then a frustum of the
 larger half-angle ``beta_s`` to ``L`` with base radius ``R_b = sqrt(S/pi)``:

@@ -163,7 +163,7 @@ def test_default_drag_is_the_least_drag(default_result):
 
 def test_default_depth_against_quadrature_of_the_drag_law(default_result):
     """The reported depth (closed form) against scipy's quadrature of ``m V / (f S)``, with
-    the drag law written out here from PHYSICS.md section 3 (mixed friction):
+    the drag law written out here from theory section 3 (mixed friction):
     ``f = sigma_n + min(k sigma_n, tau_s) cot(beta)``, ``sigma_n = A1 V^2 sin^2(beta) + C1``;
     the quadrature splits at the switch speed (adaptive, 1e-12 relative)."""
     res = default_result
@@ -181,7 +181,7 @@ def test_default_depth_against_quadrature_of_the_drag_law(default_result):
 
 
 def test_motion_state_sign_convention(tmp_path):
-    """alpha > 0 gives F_y > 0 (PHYSICS.md section 1)."""
+    """alpha > 0 gives F_y > 0 (theory section 1)."""
     text = DEFAULT.read_text().replace("alpha_deg = 0.0", "alpha_deg = 1.0")
     res = analyze(loads_case(text))
     assert res["force"][1] > 0

@@ -5,12 +5,12 @@ just above the optimum cone's to the largest the fin counts allow, across the py
 (where the ribbed comparison body appears and disappears), for N = 2 and for many fins, for
 every objective and each medium preset. Checks that need no reference value: every row is
 computed (no ``error``), the optimum bodies' drag is the closed form ``f(beta, V) S``
-(:func:`models.optimum.resistance`, PHYSICS.md section 3: every loaded face has the same
+(:func:`models.optimum.resistance`, theory section 3: every loaded face has the same
 normal velocity, so the patch integral is the face's projected area times ``f``; 1e-8 relative:
 the Gauss rule of a fin face's curved inner edge ``s = tan(beta) sqrt(x_f (2u - x_f))`` was
 measured at 1.8e-9 for the NLP's long thin fins), a ribbed row exists exactly where ``S`` is at most
 the pyramid's ``N (L tan beta)^2 tan(pi/N)``, and the ribbed body, a homogeneous body with
-homothetic sections (x_c = 3L/4) and N >= 3, has the cone's static margin (PHYSICS.md
+homothetic sections (x_c = 3L/4) and N >= 3, has the cone's static margin (theory
 section 7). The objective ``min_span`` runs end to end in ``test_design.py``. The report's
 (m, S) map is cut to a 4 x 4 grid to keep the run short. Many fins:
 the NLP for 12 fins is tested in ``test_nlp.py``; the whole job with fins = [2, 12] passes too

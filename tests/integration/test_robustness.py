@@ -13,12 +13,12 @@ group) each, through ``design.cli.main([...])`` in-process.
 
 Every physical number is checked against a second route, a closed form where there is one:
 the pyramid's base area ``N (L tan beta)^2 tan(pi/N)`` and the ribbed body's
-``rho^2 (pi + N (tan gamma - gamma))`` (PHYSICS.md section 4, ``A_fin`` at ``x_f = 0``); the
+``rho^2 (pi + N (tan gamma - gamma))`` (theory section 4, ``A_fin`` at ``x_f = 0``); the
 optimum-body drag law ``f(beta, V) S`` (models.optimum, a closed form, against the patch-load
 integral); ``x_c = 3L/4`` of any homogeneous body whose sections are homothetic about the
-vertex (area ~ x^2); the frictionless optimum cone's linear coefficients (PHYSICS.md
+vertex (area ~ x^2); the frictionless optimum cone's linear coefficients (theory
 section 7) for Delta(V); and ``Y_a = A1 cos^2(beta) S`` of a frictionless optimum body with
-N >= 3 fins (PHYSICS.md section 7) for ``V_min = sqrt(C1 S / (0.1 Y_a))``.
+N >= 3 fins (theory section 7) for ``V_min = sqrt(C1 S / (0.1 Y_a))``.
 """
 
 from __future__ import annotations
@@ -132,7 +132,7 @@ def test_x_f_zero_bodies_are_analysable(capsys, tmp_path, name, medium):
       which is exact here (face widths linear in x at x_f = 0): measured within 1.3e-15
       relative, so 1e-9 (room for a change of the quadrature rule, far below any physics);
     * ``x_c = 3L/4`` (sections homothetic about the vertex) and ``x_cp`` = the optimum
-      cone's: PHYSICS.md section 7, "bodies with x_f = 0 have exactly the OC's x_cp" (each
+      cone's: theory section 7, "bodies with x_f = 0 have exactly the OC's x_cp" (each
       element's normal is constant along its ray from the vertex, so every strip's load grows
       like x and its moment like x^2, as on the cone, and the azimuthal harmonics of the
       linear response, of degree <= 2, sum over N >= 3 ribs to the cone's averages). Measured
@@ -405,7 +405,7 @@ def test_analyze_light_cone_whose_frozen_delta_turns_negative(capsys, tmp_path):
 
 def test_analyze_frictionless_cone_margin_min_against_closed_forms(capsys, tmp_path):
     """A 6.5 kg frictionless cone (beta = 2 deg, A1 = 2700 kg/m^3, C1 = 0.42 MPa): Delta(V)
-    by the closed forms of PHYSICS.md section 7, ``Delta = h + c(V)/m``,
+    by the closed forms of theory section 7, ``Delta = h + c(V)/m``,
     ``c = [(d0 - Y_a)(M_q + d0 k^2/L) + Y_q M_a] / Y_a``, ``d0 = P sin^2 b + C1 S / V^2``,
     homogeneous cone ``k^2 = (3/80)(4 R^2 + L^2)``, and ``V_min = sqrt(C1 S / (0.1 Y_a))``
     with ``Y_a = P cos^2 b``. Its least value over [V_min, V] (dense grid, 20001 speeds)

@@ -7,10 +7,10 @@ that the computation gives finite numbers or that the input is rejected with one
 naming the parameter (``table.key``), and invariants that need no reference value:
 
 * optimum bodies (cones and finned bodies, pyramids included) have the drag ``f(beta, V) S``
-  at alpha = 0, ``f`` the closed form of :func:`models.optimum.resistance` (PHYSICS.md 3);
+  at alpha = 0, ``f`` the closed form of :func:`models.optimum.resistance` (the theory 3);
 * rectilinear motion of a body of revolution or an N >= 2 finned body has no lateral load;
 * ``Delta = h + c/m``: Delta from the CasADi Jacobian ``A`` of the path equations, ``h`` and
-  ``c`` from the load derivatives (PHYSICS.md 7): an algebraic identity between two routes;
+  ``c`` from the load derivatives (the theory 7): an algebraic identity between two routes;
 * the patch loads at the drawn attitude against the element-by-element mesh loads, and the
   mass properties against the mesh's exact polyhedron moments, within the mesh route's own
   error estimate (below);
@@ -182,14 +182,14 @@ def test_mass_properties_against_the_mesh(case_dict):
 @given(st.data())
 def test_x_f_zero_bodies_have_the_cone_centre_of_pressure(data):
     """Pyramids and ribbed bodies (x_f = 0) with N >= 3 have exactly the optimum cone's x_cp
-    (PHYSICS.md section 7), in every friction model, at any speed, in any plane.
+    (theory section 7), in every friction model, at any speed, in any plane.
 
     Why N >= 3: on a body whose surface is made of generators through the vertex, every
     contribution to ``Y_a`` scales with ``x dx`` and to ``M_a`` about the vertex with
     ``x^2 dx``, so ``x_cp = (2L/3) K(contour)``; the N-fold symmetry makes the contour's
     second-rank tensors isotropic for N >= 3 and ``K`` is the circle's ``1/cos^2 beta``. For
     N = 2 it is not (found by this test: x_cp differs from the cone's by 1e-4 at gamma =
-    45 deg and by a factor 50 in the fin plane of gamma -> 90 deg), which PHYSICS.md does not
+    45 deg and by a factor 50 in the fin plane of gamma -> 90 deg), which the theory does not
     say; the derivation wins. Tolerance: 1e-9 relative (measured 1e-13 and better), 1e-5
     with mixed friction, where the cone's ring rule straddles the friction switch of a
     nearly uniform ring (measured 1.1e-6 at 20 m/s in clay at the default resolution,

@@ -73,7 +73,7 @@ def test_default_case_loads_and_uses_the_drag_optimum_angle():
     assert case.mass.density == 7850.0 and case.mass.mass is None
     mp = case.mass_properties()
     assert mp.mass == pytest.approx(7850.0 * case.body.volume, rel=1e-12)
-    # the construction's conditions (PHYSICS.md section 4) hold
+    # the construction's conditions (theory section 4) hold
     assert case.body.ridge_start < case.body.length
 
 

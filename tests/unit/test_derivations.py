@@ -1,9 +1,9 @@
 """The symbolic derivation of the optimum cone's linear coefficients (models/derivations.py)
-against PHYSICS.md section 7 and against the CasADi Jacobian of the exact patch loads.
+against theory section 7 and against the CasADi Jacobian of the exact patch loads.
 
 Tolerances: the closed forms are exact, the patch loads are Gauss quadratures of smooth
 integrands (measured error ~1e-10 at the default resolution): 1e-8 relative. The comparison
-with PHYSICS.md's written formulas is between two exact expressions: 1e-12.
+with the theory's written formulas is between two exact expressions: 1e-12.
 """
 
 import math

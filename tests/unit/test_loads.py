@@ -30,7 +30,7 @@ MEDIA = {
 
 
 def f_closed(beta, v, m: Medium):
-    """f(beta, V) = sigma_n + sigma_tau cot(beta), PHYSICS.md section 3 (written out here)."""
+    """f(beta, V) = sigma_n + sigma_tau cot(beta), theory section 3 (written out here)."""
     sn = m.A1 * (v * math.sin(beta)) ** 2 + m.C1
     st = {"none": 0.0, "constant": m.tau0, "coulomb": m.k * sn,
           "mixed": min(m.k * sn, m.tau_s)}[m.friction]
@@ -50,7 +50,7 @@ def optimum_bodies():
 
 @pytest.mark.parametrize("friction", list(MEDIA))
 def test_optimum_bodies_have_least_drag(friction):
-    """Every optimum body at alpha = 0: D = f(beta, V) S (PHYSICS.md section 3)."""
+    """Every optimum body at alpha = 0: D = f(beta, V) S (theory section 3)."""
     m = MEDIA[friction]
     for body in optimum_bodies():
         Uc, Om = planar_state(V, 0.0, 0.0)

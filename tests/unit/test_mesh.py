@@ -1,6 +1,6 @@
 """Tests of models.mesh: topology, exactness of the surface, volume moments, sections, STL.
 
-PHYSICS.md sections 1 and 4. Reference bodies: L = 1 m, beta = 10 deg.
+theory sections 1 and 4. Reference bodies: L = 1 m, beta = 10 deg.
 """
 
 from __future__ import annotations
@@ -238,7 +238,7 @@ def test_cone_mesh_is_the_inscribed_pyramid():
 
 def test_cone_closed_forms():
     """Cone: V = pi R^2 L/3, x_c = 3L/4, J = 3/80 m (4R^2 + L^2), J_x = 3/10 m R^2
-    (PHYSICS.md section 4), by the symbolic moments and by the mesh (second order)."""
+    (theory section 4), by the symbolic moments and by the mesh (second order)."""
     body = BODIES["cone"]
     mass, R = 10.0, L * T
     mp = body.mass_properties(mass=mass)

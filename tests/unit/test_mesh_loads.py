@@ -1,4 +1,4 @@
-"""Tests of models.mesh_loads: invariants, numpy == CasADi, convergence (PHYSICS.md 2, 5).
+"""Tests of models.mesh_loads: invariants, numpy == CasADi, convergence (theory sections 2, 5).
 
 Planar state convention (section 1): ``U_c = -V (cos alpha, sin alpha, 0)``,
 ``Omega = (0, 0, omega)``.
@@ -215,7 +215,7 @@ def test_frictionless_cone_drag():
 @pytest.mark.parametrize("name", ["cone", "fin4_phase"])
 def test_mesh_loads_converge_to_patch_loads(name):
     """Where both apply, the mesh loads converge to the symbolic patch loads (models.loads,
-    PHYSICS.md 5.1) at order 2: alpha = 5 deg with pitch rate, Coulomb friction (the whole
+    theory section 5) at order 2: alpha = 5 deg with pitch rate, Coulomb friction (the whole
     lateral surface in contact, so no element is cut by the contact boundary)."""
     from limstab.models.loads import patch_loads
 

@@ -1,4 +1,4 @@
-"""Optimum angles, least drag and depth (models/optimum.py, PHYSICS.md section 3).
+"""Optimum angles, least drag and depth (models/optimum.py, theory section 3).
 
 Every number is checked against a second route written here independently of the module:
 numpy formulas of f and H, brute-force scans, scipy quadrature and closed-form conditions.

@@ -1,5 +1,5 @@
 """Linear stability (models/stability.py, models/motion.py) against the explicit form of
-PHYSICS.md section 7, the frictionless-cone closed forms, finite differences and exact
+theory section 7, the frictionless-cone closed forms, finite differences and exact
 identities.
 
 Tolerances: the CasADi Jacobian and the explicit form are two algebraic routes from the same
@@ -175,7 +175,7 @@ def test_two_fins_analyse_both_planes_and_report_the_worse():
 
 def _finite_difference_margin(body, medium, mp, V, h=1e-5):
     """Delta and tr A by a second route: the load derivatives by central differences of the
-    patch loads in alpha and q (PHYSICS.md section 7), A from its closed form."""
+    patch loads in alpha and q (theory section 7), A from its closed form."""
     from limstab.models.loads import patch_loads
 
     L = body.length
@@ -194,7 +194,7 @@ def _finite_difference_margin(body, medium, mp, V, h=1e-5):
 
 def test_margin_vs_speed_against_finite_differences_and_high_speed_limit():
     """The mapped frozen Delta(V) and tr A(V) (CasADi Jacobian of the path equations) against
-    central differences of the patch loads with A from PHYSICS.md's closed form: truncation
+    central differences of the patch loads with A from the theory's closed form: truncation
     O(h^2) ~ 1e-10 and round-off ~ 1e-16 / h ~ 1e-11 of the loads, so 1e-6 relative."""
     body = BODIES["finned4"]
     mp = body.mass_properties(density=7850.0)
