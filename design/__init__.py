@@ -1,0 +1,37 @@
+"""limstab.design: the design problem and the user's entry points.
+
+:class:`Penetrator` (a body with its mass properties in a medium: linear analysis,
+simulation, ``info()``, ``draw()``), the fin-design NLP (:class:`DesignSpec`,
+:func:`solve_fins`), the design case and job (:class:`DesignCase`, :func:`run_design`), the
+case files (:func:`load_case`, :func:`load_design_case`) and the command line. Names are
+imported on first use.
+
+>>> from limstab.design import DesignSpec
+>>> DesignSpec(mass=9.0, length=1.0, base_area=0.005).fins
+(3, 4, 6)
+"""
+
+from importlib import import_module
+
+_EXPORTS = {
+    "Penetrator": "penetrator", "Simulation": "penetrator",
+    "DesignSpec": "nlp", "FinDesign": "nlp", "solve_fins": "nlp", "OBJECTIVES": "nlp",
+    "DesignCase": "case", "SimulationSpec": "case", "load_case": "case",
+    "load_design_case": "case",
+    "DesignResult": "job", "run_design": "job",
+    "analyze": "analysis",
+    "margin_vs_mass": "studies", "margin_vs_centre": "studies", "margin_map": "studies",
+}
+__all__ = sorted(_EXPORTS)
+
+
+def __getattr__(name):
+    if name not in _EXPORTS:
+        raise AttributeError(f"module 'limstab.design' has no attribute {name!r}")
+    value = getattr(import_module(f".{_EXPORTS[name]}", __name__), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__():
+    return sorted(set(globals()) | set(__all__))

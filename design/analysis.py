@@ -30,7 +30,6 @@ import math
 from limstab.models.depth import axial_drag, depth_method, penetration_depth
 from limstab.models.errors import InputError
 from limstab.models.loads import patch_loads, planar_state
-from limstab.models.simulation import simulate
 from limstab.models.stability import speed_range, worst_plane
 
 __all__ = ["analyze", "simulate_case", "case_depth", "RESULT_KEYS"]
@@ -141,28 +140,17 @@ def case_depth(case) -> tuple[float | None, str]:
 
 
 def simulate_case(case, dof: int | None = None, progress: bool = False):
-    """Simulate a :class:`design.case.Case` from its ``[simulation]`` initial state at
+    """Simulate a :class:`limstab.design.case.Case` from its ``[simulation]`` initial state at
     ``motion.velocity``; returns ``(summary dict, Trajectory, LinearStability, H)``.
 
-    The summary has the keys of :meth:`Trajectory.summary` plus ``alpha0_deg``, the
-    rectilinear depth ``depth_H`` [m] (null where the body never stops), ``depth_ratio``,
-    the linear verdict ``linear_stable`` with ``margin`` and ``dominant_eigenvalue``
-    ([re, im] per unit s/L), and ``agrees`` (the simulated verdict is the linear one).
+    The summary is :meth:`limstab.design.penetrator.Simulation.to_dict` (the keys of
+    ``limstab simulate --json``).
     """
+    from .penetrator import Penetrator
+
     sim = case.simulation
     dof = sim.dof if dof is None else dof
-    body, medium, V0 = case.body, case.medium, case.motion.velocity
-    mp = case.mass_properties()
-    H, _ = case_depth(case)
-    lin = worst_plane(body, medium, mp, V0)  # a few calls: the virtual machine (~25 ms)
-    chi = sim.roll if dof == 6 else 0.0
-    traj = simulate(body, medium, mp, V0, sim.alpha0, sim.omega0, dof=dof, chi=chi,
-                    v_stop=sim.v_stop, v_min=sim.v_min, depth_H=H, progress=progress)
-    out = traj.summary()
-    lam = lin.eigenvalues[0]
-    out.update({"alpha0_deg": math.degrees(sim.alpha0), "depth_H": H,
-                "depth_ratio": None if H is None else traj.final_depth / H,
-                "linear_stable": bool(lin.stable), "margin": lin.margin,
-                "dominant_eigenvalue": [float(lam.real), float(lam.imag)],
-                "agrees": bool((traj.verdict == "stable") == lin.stable)})
-    return out, traj, lin, H
+    run = Penetrator.from_case(case).simulate(
+        case.motion.velocity, sim.alpha0, sim.omega0, dof=dof, roll=sim.roll,
+        v_stop=sim.v_stop, v_min=sim.v_min, progress=progress)
+    return run.to_dict(), run.trajectory, run.linear, run.depth_H

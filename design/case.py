@@ -495,6 +495,32 @@ class DesignCase:
     source: str = "<string>"
     text: str = ""
 
+    @classmethod
+    def create(cls, medium: Medium, velocity: float, spec, beta: float | None = None,
+               criterion: str | None = None, simulation: SimulationSpec | None = None,
+               source: str = "<script>") -> DesignCase:
+        """A design case from Python values, checked as a case file is: the ``medium``, the
+        design speed ``velocity`` [m/s], the :class:`limstab.design.nlp.DesignSpec`, and either
+        the half-angle ``beta`` [rad] or the ``criterion`` (``"drag"``, the default, or
+        ``"depth"``) whose optimum angle at ``velocity`` is taken. The derived fields
+        (``beta_source``, ``criterion``) cannot contradict the given ones."""
+        if not isinstance(medium, Medium):
+            raise InputError(f"medium must be a limstab.models.Medium, got {medium!r}")
+        motion = Motion(velocity=check_finite("motion.velocity", velocity, 0.0, None,
+                                              lo_open=True))
+        body = {"criterion": criterion} if criterion is not None else {}
+        if beta is not None:
+            body["beta_deg"] = math.degrees(check_finite("body.beta", beta, 0.0, math.pi / 2,
+                                                         True, True))
+        b, bsrc, crit = _half_angle(body, medium, motion)
+        from .nlp import DesignSpec
+
+        if not isinstance(spec, DesignSpec):
+            raise InputError(f"spec must be a limstab.design.nlp.DesignSpec, got {spec!r}")
+        return cls(medium=medium, velocity=motion.velocity, beta=b, beta_source=bsrc,
+                   criterion=crit, spec=spec, simulation=simulation or SimulationSpec(),
+                   source=source)
+
 
 def default_design_case_text() -> str:
     from importlib.resources import files
@@ -516,6 +542,14 @@ def load_design_case(path: str | Path | None = None) -> DesignCase:
         text, source = _read_case_text(path), str(path)
     data = _parse_toml(text, source)
     return parse_design_case(data, source, text)
+
+
+def _fin_counts(fins: list) -> tuple:
+    """The distinct fin counts in increasing order (left as given if not all integers, for
+    :class:`DesignSpec` to reject with its message)."""
+    if all(isinstance(n, int) and not isinstance(n, bool) for n in fins):
+        return tuple(sorted(set(fins)))
+    return tuple(fins)
 
 
 def parse_design_case(data: dict, source: str = "<dict>", text: str = "") -> DesignCase:
@@ -548,30 +582,21 @@ def parse_design_case(data: dict, source: str = "<dict>", text: str = "") -> Des
     fins = d.get("fins", [3, 4, 6])
     if isinstance(fins, int) and not isinstance(fins, bool):
         fins = [fins]
-    if (not isinstance(fins, list) or not fins
-            or any(isinstance(n, bool) or not isinstance(n, int) or not 2 <= n <= 64 for n in fins)):
+    if not isinstance(fins, list):
         raise InputError(f"design.fins = {fins!r} must be a list of fin counts in [2, 64]")
     objective = _choice("design", d, "objective", OBJECTIVES, default="margin")
     target = _number("design", d, "margin_target", unit="")
-    if objective == "min_span" and target is None:
-        raise InputError("design.margin_target is missing: objective = 'min_span' needs the "
-                         "required Delta")
     vmin = _number("design", d, "speed_min", 0.0, None, lo_open=True, unit=" [m/s]")
     vmax = _number("design", d, "speed_max", 0.0, None, lo_open=True, unit=" [m/s]")
-    if objective == "margin_worst":
-        if vmin is None or vmax is None or not vmin < vmax:
-            raise InputError("design.speed_min < design.speed_max [m/s] are needed by "
-                             "objective = 'margin_worst'")
     gmax = _number("design", d, "fin_gamma_max_deg", 0.0, 90.0, True, True, default=85.0,
                    unit=" [deg]")
     span_max = _number("design", d, "span_max", 0.0, None, lo_open=True, unit=" [m]")
     rmin = _number("design", d, "density_min", 0.0, None, lo_open=True, unit=" [kg/m^3]")
     rmax = _number("design", d, "density_max", 0.0, None, lo_open=True, unit=" [kg/m^3]")
-    if rmin is not None and rmax is not None and rmin >= rmax:
-        raise InputError(f"design.density_min = {rmin:g} must be below design.density_max = "
-                         f"{rmax:g} [kg/m^3]")
+    # the value rules across fields (fins, min_span's target, margin_worst's speeds, the
+    # density bounds) are DesignSpec's own
     spec = DesignSpec(mass=req["mass"], length=req["length"], base_area=req["base_area"],
-                      fins=tuple(sorted(set(fins))), objective=objective,
+                      fins=_fin_counts(fins), objective=objective,
                       margin_target=target, speed_min=vmin, speed_max=vmax,
                       gamma_max=math.radians(gmax), span_max=span_max, density_min=rmin,
                       density_max=rmax)

@@ -27,6 +27,7 @@ import math
 import sys
 
 from limstab.models.errors import InputError, NumericalError, one_line
+from limstab.models.serialize import json_ready
 
 from .analysis import RESULT_KEYS, analyze
 from .case import load_case
@@ -168,25 +169,12 @@ def format_table(result: dict) -> str:
     return "\n".join(lines) + "\n"
 
 
-def _json_ready(result, where: str = "result"):
-    """Reject non-finite numbers (JSON has no NaN/inf): they would be a bug, not a result."""
-    if isinstance(result, dict):
-        for k, v in result.items():
-            _json_ready(v, f"{where}.{k}")
-    elif isinstance(result, (list, tuple)):
-        for i, v in enumerate(result):
-            _json_ready(v, f"{where}[{i}]")
-    elif isinstance(result, float) and not math.isfinite(result):
-        raise RuntimeError(f"{where} = {result} is not finite")
-    return result
-
-
 # -- commands -------------------------------------------------------------------------------------
 
 def _cmd_analyze(args) -> int:
     result = analyze(load_case(args.case))
     if args.json:
-        print(json.dumps(_json_ready(result), indent=2, allow_nan=False))
+        print(json.dumps(json_ready(result), indent=2, allow_nan=False))
     else:
         sys.stdout.write(format_table(result))
     return 0
@@ -239,7 +227,7 @@ def _cmd_simulate(args) -> int:
 
 def _print_simulation(args, result) -> None:
     if args.json:
-        print(json.dumps(_json_ready(result), indent=2, allow_nan=False))
+        print(json.dumps(json_ready(result), indent=2, allow_nan=False))
     else:
         w = max(len(k) for k in result)
         for k, v in result.items():
@@ -268,7 +256,7 @@ def _cmd_design(args) -> int:
                              "are on stdout")
     out = result_json(res, None if failure else args.report)
     if args.json:
-        print(json.dumps(_json_ready(out), indent=2, allow_nan=False))
+        print(json.dumps(json_ready(out), indent=2, allow_nan=False))
     else:
         _print_design(out)
     if failure is not None:

@@ -50,7 +50,7 @@ from limstab.models.bodies.finned import (
 )
 from limstab.models.errors import InputError, NumericalError
 from limstab.models.loads import Resolution
-from limstab.models.medium import Medium
+from limstab.models.medium import Medium, check_finite
 from limstab.models.motion import linear_system
 from limstab.models.stability import high_speed_medium, stability_margin, worst_plane
 
@@ -98,7 +98,18 @@ class DesignSpec:
     """The ``[design]`` table in SI: ``mass`` [kg], ``length`` [m], ``base_area`` [m^2],
     ``fins`` (fin counts to try), ``objective`` (:data:`OBJECTIVES`), ``margin_target``
     (``min_span``), ``speed_min``/``speed_max`` [m/s] (``margin_worst``), ``gamma_max``
-    [rad], ``span_max`` [m] or None, ``density_min``/``density_max`` [kg/m^3] or None."""
+    [rad], ``span_max`` [m] or None, ``density_min``/``density_max`` [kg/m^3] or None.
+    Checked on construction (the same rules and messages as a case file).
+
+    Examples
+    --------
+    >>> DesignSpec(mass=9.0, length=1.0, base_area=0.005).objective
+    'margin'
+    >>> DesignSpec(mass=9.0, length=1.0, base_area=0.005, objective="min_span")
+    Traceback (most recent call last):
+    ...
+    limstab.models.errors.InputError: design.margin_target is missing: objective = 'min_span' needs the required Delta
+    """
 
     mass: float
     length: float
@@ -112,6 +123,44 @@ class DesignSpec:
     span_max: float | None = None
     density_min: float | None = None
     density_max: float | None = None
+
+    def __post_init__(self):
+        """Every value check of the design problem, in one place (a script and a case file
+        meet the same rules and messages)."""
+        for key in ("mass", "length", "base_area"):
+            check_finite(f"design.{key}", getattr(self, key), 0.0, None, lo_open=True)
+        fins = self.fins
+        if (not isinstance(fins, tuple) or not fins
+                or any(isinstance(n, bool) or not isinstance(n, int) or not 2 <= n <= 64
+                       for n in fins)):
+            raise InputError(f"design.fins = {list(fins) if isinstance(fins, tuple) else fins!r}"
+                             " must be a list of fin counts in [2, 64]")
+        if self.objective not in OBJECTIVES:
+            raise InputError(f"design.objective = {self.objective!r} is unknown; allowed: "
+                             + ", ".join(repr(o) for o in OBJECTIVES))
+        if self.objective == "min_span" and self.margin_target is None:
+            raise InputError("design.margin_target is missing: objective = 'min_span' needs "
+                             "the required Delta")
+        if self.objective == "margin_worst" and not (
+                self.speed_min and self.speed_max and 0 < self.speed_min < self.speed_max):
+            raise InputError("design.speed_min < design.speed_max [m/s] are needed by "
+                             "objective = 'margin_worst'")
+        check_finite("design.fin_gamma_max_deg", math.degrees(self.gamma_max), 0.0, 90.0,
+                     True, True)
+        for key in ("span_max", "density_min", "density_max"):
+            if getattr(self, key) is not None:
+                check_finite(f"design.{key}", getattr(self, key), 0.0, None, lo_open=True)
+        if (self.density_min is not None and self.density_max is not None
+                and self.density_min >= self.density_max):
+            raise InputError(f"design.density_min = {self.density_min:g} must be below "
+                             f"design.density_max = {self.density_max:g} [kg/m^3]")
+
+    def structure(self) -> tuple:
+        """The fields that shape the built NLP, the key of its cached solver: not ``mass``,
+        ``length`` and ``base_area`` (NLP parameters), ``gamma_max`` (a bound on the
+        variables) or ``fins`` (one NLP per fin count)."""
+        return (self.objective, self.margin_target, self.speed_min, self.speed_max,
+                self.span_max, self.density_min, self.density_max)
 
 
 @dataclass(frozen=True)
@@ -285,9 +334,7 @@ def build_problem(N: int, beta: float, medium: Medium, V: float, spec: DesignSpe
     """The NLP of one fin count (cached per problem structure: ``m``, ``L`` and ``S`` are NLP
     parameters, so one solver serves every (m, L, S), and the parametric sensitivities of the
     optimum come from the same graph)."""
-    from dataclasses import replace
-
-    key = (N, beta, medium, V, replace(spec, mass=0.0, length=0.0, base_area=0.0))
+    key = (N, beta, medium, V, spec.structure())
     hit = recall(_SOLVERS, key)
     if hit is not None:
         return hit
@@ -391,15 +438,6 @@ def area_range(N: int, beta: float, spec: DesignSpec) -> tuple[float, float]:
 
 def solve_fins(N: int, beta: float, medium: Medium, V: float, spec: DesignSpec) -> FinDesign:
     """Solve the NLP for ``N`` fins (module docstring); raises :class:`DesignError`."""
-    if spec.objective not in OBJECTIVES:
-        raise InputError(f"design.objective = {spec.objective!r} is unknown; allowed: "
-                         + ", ".join(repr(o) for o in OBJECTIVES))
-    if spec.objective == "min_span" and spec.margin_target is None:
-        raise InputError("design.margin_target is needed by objective = 'min_span'")
-    if spec.objective == "margin_worst" and not (
-            spec.speed_min and spec.speed_max and 0 < spec.speed_min < spec.speed_max):
-        raise InputError("design.speed_min < design.speed_max [m/s] are needed by objective = "
-                         "'margin_worst'")
     S_oc, S_max = area_range(N, beta, spec)
     if not S_oc < spec.base_area <= S_max:
         raise DesignError(

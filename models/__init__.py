@@ -1,0 +1,45 @@
+"""limstab.models: the physics (theory sections 1-7), and only the physics.
+
+The medium and its stresses, the body families, the exact loads, the equations of motion,
+the linear stability criteria, the nonlinear motion and the penetration depth, as CasADi
+expressions of state and design parameters. It knows nothing of the design problem or of
+reports. The names below are the curated public API; they are imported on first use, so
+``import limstab.models`` is cheap.
+
+>>> from limstab.models import Cone, preset, drag_optimum_angle
+>>> clay = preset("clay")
+>>> cone = Cone(length=1.0, beta=drag_optimum_angle(600.0, clay))
+>>> round(cone.mass_properties(density=7850.0).x_c, 6)   # homogeneous cone: 3L/4
+0.75
+"""
+
+from importlib import import_module
+
+_EXPORTS = {
+    "Medium": "medium", "preset": "medium", "PRESETS": "medium", "FRICTION_MODELS": "medium",
+    "Cone": "bodies", "FinnedBody": "bodies", "SkirtCone": "bodies", "MassProperties": "bodies",
+    "cone_base_area": "bodies.cone", "finned_base_area": "bodies.finned",
+    "pyramid_base_area": "bodies.finned",
+    "drag_optimum_angle": "optimum", "depth_optimum_angle": "optimum",
+    "least_drag": "optimum", "resistance": "optimum",
+    "patch_loads": "loads", "planar_state": "loads", "Resolution": "loads",
+    "LinearStability": "stability", "linear_stability": "stability",
+    "worst_plane": "stability", "speed_range": "stability", "SpeedRange": "stability",
+    "stability_margin": "stability", "default_v_min": "stability",
+    "Trajectory": "simulation", "simulate": "simulation", "VerdictRules": "simulation",
+    "penetration_depth": "depth",
+    "InputError": "errors", "NumericalError": "errors",
+}
+__all__ = sorted(_EXPORTS)
+
+
+def __getattr__(name):
+    if name not in _EXPORTS:
+        raise AttributeError(f"module 'limstab.models' has no attribute {name!r}")
+    value = getattr(import_module(f".{_EXPORTS[name]}", __name__), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__():
+    return sorted(set(globals()) | set(__all__))

@@ -58,12 +58,16 @@ def penetration_depth(body, medium, mass: float, V0: float) -> float:
 
     Examples
     --------
+    A frictionless cone has ``H = m / (2 a S) ln(1 + a V0^2 / C1)``, ``a = A1 sin^2 beta``:
+
     >>> import math
-    >>> from limstab.models import Cone, preset
+    >>> from limstab.models import Cone, Medium
+    >>> med = Medium(A1=2000.0, C1=1.0e6, friction="none")
     >>> cone = Cone(length=1.0, beta=math.radians(10.0))
-    >>> H = penetration_depth(cone, preset("clay"), mass=10.0, V0=300.0)
-    >>> round(H, 2)
-    8.56
+    >>> H = penetration_depth(cone, med, mass=10.0, V0=300.0)
+    >>> a = med.A1 * math.sin(cone.beta) ** 2
+    >>> abs(H / (10.0 / (2 * a * cone.base_area) * math.log1p(a * 300.0**2 / med.C1)) - 1) < 1e-12
+    True
     """
     # The closed form also decides whether any body stops in this medium (C1 > 0 or friction
     # that does not vanish at zero speed), whatever its shape.

@@ -162,6 +162,10 @@ class Trajectory:
     def final_depth(self) -> float:
         return float(self.depth[-1])
 
+    def to_dict(self) -> dict:
+        """The scalar results as plain data (:meth:`summary`; the arrays are attributes)."""
+        return self.summary()
+
     def summary(self) -> dict:
         """JSON-ready scalars (SI, angles in rad and deg)."""
         return {"dof": self.dof, "depth": self.final_depth, "final_speed": self.final_speed,

@@ -43,6 +43,7 @@ from .jit import compiled_by_key
 from .loads import DEFAULT_RESOLUTION, Resolution
 from .medium import InputError, Medium, check_finite
 from .motion import compile_key, linear_system
+from .serialize import record
 
 __all__ = ["LinearStability", "linear_stability", "stability_margin", "linear_system_function",
            "mapped_margins", "analysis_planes", "worst_plane",
@@ -131,6 +132,15 @@ class LinearStability:
         r = abs(self.eigenvalues[0].real)
         return 1 / r if r > 0 else math.inf
 
+    FIELDS = ("V", "chi", "length", "mass", "J", "x_c", "d0", "Y_a", "Y_q", "M_a", "M_q", "A",
+              "x_cp", "static_margin", "margin", "c", "critical_mass", "trace", "det", "stable",
+              "eigenvalues", "damping_ratio", "wavelength", "efold_length")
+    """The names of :meth:`to_dict` (fields and derived properties)."""
+
+    def to_dict(self) -> dict:
+        """The named results as plain data (SI; ``A`` a nested list, eigenvalues ``[re, im]``)."""
+        return record(self, self.FIELDS)
+
     def info(self) -> str:
         """A readable summary."""
         ev = ", ".join(f"{e.real:+.4g}{e.imag:+.4g}i" for e in self.eigenvalues)
@@ -144,7 +154,19 @@ class LinearStability:
 def stability_margin(J, det_A, length, Y_a):
     """The margin of stability of motion ``Delta = J det(A) / (L^3 |Y_a|)`` [-] (theory
     section 7): ``J`` [kg m^2] about the plane's normal, ``det A`` per unit ``sbar^2``, ``L``
-    [m], ``Y_a`` [kg/m] per ``V^2``. Floats, arrays or CasADi expressions (the NLP's)."""
+    [m], ``Y_a`` [kg/m] per ``V^2``. Floats, arrays or CasADi expressions (the NLP's).
+
+    Examples
+    --------
+    It is the ``margin`` of a :class:`LinearStability`:
+
+    >>> from limstab.models import Cone, preset, drag_optimum_angle
+    >>> clay = preset("clay")
+    >>> cone = Cone(length=1.0, beta=drag_optimum_angle(600.0, clay))
+    >>> lin = linear_stability(cone, clay, cone.mass_properties(density=7850.0), 600.0)
+    >>> abs(stability_margin(lin.J, lin.det, lin.length, lin.Y_a) - lin.margin) < 1e-15
+    True
+    """
     return J * det_A / (length**3 * abs(Y_a))
 
 
@@ -284,6 +306,14 @@ class SpeedRange:
     def stable(self) -> bool:
         """Delta > 0 and tr A < 0 at every speed of the range."""
         return bool(np.all(self.margins > 0) and np.all(self.traces < 0))
+
+    FIELDS = ("v_min", "v_max", "margin_min", "v_at_min", "stable", "speeds", "margins",
+              "traces", "high")
+    """The names of :meth:`to_dict`."""
+
+    def to_dict(self) -> dict:
+        """The named results as plain data (``high``: the high-velocity limit's dict)."""
+        return record(self, self.FIELDS)
 
 
 def speed_range(body, medium, mass_props, v_max: float, v_min: float | None = None,

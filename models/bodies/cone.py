@@ -28,7 +28,19 @@ def cone_base_area(beta, length):
 
 @dataclass(frozen=True)
 class Cone(BodyBase):
-    """Circular cone, vertex at the origin. ``beta`` [rad] half-angle, ``length`` [m]."""
+    """Circular cone, vertex at the origin. ``beta`` [rad] half-angle, ``length`` [m].
+
+    Examples
+    --------
+    A homogeneous cone has ``x_c = 3L/4`` and ``J = (3/80) m (4 R^2 + L^2)``:
+
+    >>> import math
+    >>> cone = Cone(length=2.0, beta=math.radians(5.0))
+    >>> mp = cone.mass_properties(mass=10.0)
+    >>> R = cone.base_radius
+    >>> abs(mp.x_c - 1.5) < 1e-12, abs(mp.J / (3 / 80 * 10.0 * (4 * R**2 + 4.0)) - 1) < 1e-12
+    (True, True)
+    """
 
     length: float
     beta: float

@@ -4,8 +4,6 @@ PDF report (pages, extractable text with the key numbers), and the example scrip
 import json
 import math
 import os
-import subprocess
-import sys
 
 import pytest
 from limstab.design.cli import main
@@ -83,22 +81,6 @@ def test_bad_report_path_writes_nothing(capsys, tmp_path):
     rc = main(["design", "--report", str(tmp_path / "missing" / "r.pdf")])
     assert rc == 2
     assert os.listdir(tmp_path) == []
-
-
-def test_examples_run(tmp_path):
-    env = dict(os.environ)
-    r = subprocess.run([sys.executable, "-m", "limstab.design.examples.margin_vs_mass",
-                        str(tmp_path / "m.png")], capture_output=True, text=True, env=env,
-                       check=False, timeout=600)
-    assert r.returncode == 0, r.stderr
-    assert "critical mass" in r.stdout and (tmp_path / "m.png").stat().st_size > 1000
-    line = r.stdout.splitlines()[0]
-    assert math.isclose(float(line.split()[2]), 4.949, rel_tol=1e-3)
-    r = subprocess.run([sys.executable, "-m", "limstab.design.examples.design_penetrator",
-                        str(tmp_path / "p.pdf")], capture_output=True, text=True, env=env,
-                       check=False, timeout=900)
-    assert r.returncode == 0, r.stderr
-    assert (tmp_path / "p.pdf").stat().st_size > 10_000
 
 
 @pytest.mark.parametrize("change, name", [

@@ -1,0 +1,52 @@
+"""The examples in the docstrings run (doctest), under the installed module names.
+
+Collected by importing ``limstab.models``, ``limstab.design`` and ``limstab.reports`` module by
+module (not by pytest's ``--doctest-modules``, which would import the folders a second time
+under their bare names). The scripts in ``design/examples`` run as whole programs in
+tests/integration/test_examples.py.
+"""
+
+from __future__ import annotations
+
+import doctest
+import importlib
+import pkgutil
+
+import limstab.design
+import limstab.models
+import limstab.reports
+import pytest
+
+SKIP = ("limstab.design.examples",)
+
+
+def _modules() -> list:
+    names = []
+    for pkg in (limstab.models, limstab.design, limstab.reports):
+        names.append(pkg.__name__)
+        for info in pkgutil.walk_packages(pkg.__path__, pkg.__name__ + "."):
+            if not info.name.startswith(SKIP):
+                names.append(info.name)
+    return sorted(names)
+
+
+MODULES = _modules()
+FLAGS = doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE
+
+
+@pytest.mark.parametrize("name", MODULES)
+def test_docstring_examples(name):
+    result = doctest.testmod(importlib.import_module(name), optionflags=FLAGS, verbose=False)
+    assert result.failed == 0, f"{result.failed} of {result.attempted} examples failed in {name}"
+
+
+def test_the_public_objects_have_examples():
+    """The entry points of the API carry a runnable example (so the test above runs them)."""
+    from limstab.design import DesignSpec, Penetrator
+    from limstab.models import Cone, penetration_depth, stability_margin
+
+    for obj in (limstab.models, limstab.design, Penetrator, DesignSpec, Cone,
+                penetration_depth, stability_margin):
+        finder = doctest.DocTestFinder(recurse=False)
+        tests = finder.find(obj, obj.__name__, globs={})
+        assert sum(len(t.examples) for t in tests) > 0, f"{obj.__name__} has no example"
