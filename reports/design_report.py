@@ -1,10 +1,15 @@
-"""The PDF report of ``limstab design`` (matplotlib, multi-page); computes nothing physical.
+"""The PDF report of ``limstab design`` (matplotlib, multi-page A4); computes nothing physical.
 
-Pages: 1 summary (inputs with units and sources, the result, the verdicts); 2 drawings of the
-designed body (side, top and base views and a 3-D view, from its surface mesh); 3 the NLP per
-fin count with the active constraints; 4 the comparison table; 5 the simulated motions; 6 the
-key formulas; 7 provenance (version, case file and its SHA-256). Written to a temporary file
-in the target directory and renamed.
+Pages (:data:`SECTIONS`): 1 summary (the design's key numbers, the verdict, the key figure,
+the contents); 2 inputs and results in detail; 3 drawings of the designed body (side, top and
+base views with the main dimensions, a shaded 3-D view); 4 the NLP per fin count with the
+active constraints and sensitivities; 5 the comparison with the other bodies; 6 the studies
+(the seed's claims); 7 the simulated motions; 8 the key formulas; 9 provenance (version, the
+case file and its SHA-256). Every number is text (tables and captions, extractable from the
+PDF); every page has its number. A part that could not be computed says "not computed" and
+why. The figures are :class:`matplotlib.figure.Figure` objects (no pyplot state, no backend
+chosen: a script that imports this module can still use pyplot). Written to a temporary file
+in the target directory and renamed (:func:`limstab.models.files.atomic_output`).
 """
 
 from __future__ import annotations
@@ -12,24 +17,48 @@ from __future__ import annotations
 import datetime
 import hashlib
 import math
-import textwrap
 
-import matplotlib
+import numpy as np
+from limstab.models.files import atomic_output
+from matplotlib.backends.backend_pdf import PdfPages
+from matplotlib.lines import Line2D
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from limstab.models.files import atomic_output  # noqa: E402
-from matplotlib.backends.backend_pdf import PdfPages  # noqa: E402
-from matplotlib.collections import LineCollection, PolyCollection  # noqa: E402
-from mpl_toolkits.mplot3d.art3d import Poly3DCollection  # noqa: E402
+from . import layout as lay
+from .drawings import Outline, draw_3d, draw_base, draw_view
+from .layout import Column
+from .study_figures import draw_centre_sweeps, draw_margin_map, draw_mass_sweeps
 
-from .study_figures import studies_figure  # noqa: E402
+SECTIONS = (("summary", "Summary"),
+            ("inputs", "Inputs and results"),
+            ("drawings", "Drawings of the designed body"),
+            ("nlp", "The NLP, per fin count"),
+            ("comparison", "Comparison with the bodies a designer would otherwise pick"),
+            ("studies", "Studies: the seed's claims"),
+            ("simulation", "Simulated motion"),
+            ("formulas", "Key formulas"),
+            ("provenance", "Provenance"))
+SHORT = {"summary": "Summary", "inputs": "Inputs", "drawings": "Drawings", "nlp": "NLP",
+         "comparison": "Comparison", "studies": "Studies", "simulation": "Simulation",
+         "formulas": "Formulas", "provenance": "Provenance"}
+PAGES = tuple(title for _, title in SECTIONS)
+NOT_COMPUTED = "not computed"
+GOOD, BAD, NEUTRAL = "#1b7837", "#b2182b", "0.35"
+ALPHA_FLOOR = 1e-3
+"""The log plots of |alpha| stop at this fraction of the initial perturbation alpha0: below it
+the perturbation has decayed (by 60 dB) and what remains is the integrator's tolerance."""
 
-A4 = (8.27, 11.69)
-PAGES = ("Summary", "Drawings of the designed body", "The NLP, per fin count",
-         "Comparison with the bodies a designer would otherwise pick", "Simulated motion",
-         "Key formulas", "Provenance", "Studies: the seed's claims")
+
+# -- number formats (one place: the summary and the tests read the same precision) ----------
+
+KEY_FORMATS = {"fins": "d", "fin_vertex": ".5f", "fin_gamma_deg": ".4f", "span": ".5f",
+               "base_area": ".5g", "margin": "+.5f", "static_margin": "+.5f",
+               "critical_mass": ".5g", "drag": ".5g", "depth": ".5g", "density": ".5g",
+               "x_c": ".5f"}
+
+
+def _num(v, spec: str, missing: str = "n/a") -> str:
+    """``format(v, spec)``, or ``missing`` where a failed row has no value."""
+    return missing if v is None else format(v, spec)
 
 
 def _fmt(v, nd=4):
@@ -42,291 +71,43 @@ def _fmt(v, nd=4):
     return str(v)
 
 
-def _num(v, spec: str) -> str:
-    """``format(v, spec)``, or "n/a" where a failed row has no value."""
-    return "n/a" if v is None else format(v, spec)
-
-
-def _text_page(pdf, title, lines, size=9.0):
-    fig = plt.figure(figsize=A4)
-    fig.text(0.07, 0.955, title, fontsize=14, weight="bold", va="top")
-    y = 0.92
-    for line in lines:
-        fig.text(0.07, y, line, fontsize=size, family="monospace", va="top")
-        y -= 0.0165 * size / 9.0 * (1 + line.count("\n"))
-        if y < 0.04:
-            break
-    pdf.savefig(fig)
-    plt.close(fig)
-
-
-def _summary_lines(res, version):
-    c, sp, m = res.case, res.case.spec, res.case.medium
-    b = res.rows["finned"]
-    lines = [
-        f"limstab {version} -- design of a finned optimum body ({datetime.date.today()})",
-        f"case: {c.source}",
-        "",
-        "INPUTS (SI units; angles in degrees)",
-        f"  medium            {m.name}: A1 = {m.A1:g} kg/m^3, C1 = {m.C1:g} Pa, friction {m.friction}"
-        + (f", k = {m.k:g}" if m.friction in ("coulomb", "mixed") else "")
-        + (f", tau_s = {m.tau_s:g} Pa" if m.friction == "mixed" else ""),
-        "                    (local interaction model, sigma_n = A1 (U.nu)^2 + C1)",
-        f"  design speed      V = {c.velocity:g} m/s",
-        f"  nose half-angle   beta = {math.degrees(c.beta):.4f} deg ({c.beta_source})",
-        f"  mass, length      m = {sp.mass:g} kg, L = {sp.length:g} m",
-        f"  base area         S = {sp.base_area:g} m^2 "
-        f"(optimum cone of this length: {math.pi * (sp.length * math.tan(c.beta)) ** 2:.5g} m^2)",
-        f"  fin counts        {', '.join(map(str, sp.fins))}",
-        f"  objective         {sp.objective}"
-        + (f" (target Delta >= {sp.margin_target:g})" if sp.margin_target is not None else ""),
-        f"  constraints       gamma <= {math.degrees(sp.gamma_max):g} deg"
-        + (f", span <= {sp.span_max:g} m" if sp.span_max else "")
-        + (f", density >= {sp.density_min:g}" if sp.density_min else "")
-        + (f", density <= {sp.density_max:g} kg/m^3" if sp.density_max else ""),
-        "",
-        "RESULT",
-        f"  best fin count    N = {b['fins']}  (IPOPT: {res.best.status}, "
-        f"{res.best.iterations} iterations)",
-        f"  fin geometry      x_f = {b['fin_vertex']:.5f} m, gamma = {b['fin_gamma_deg']:.4f} deg, "
-        f"span = {b['span']:.5f} m",
-        f"  active            {', '.join(res.best.active) or 'none (interior optimum)'}",
-        f"  margin Delta      {_num(b['margin'], '+.5f')}   (static margin h = "
-        f"{_num(b['static_margin'], '+.5f')})",
-        "  critical mass     " + _critical_mass_text(b)
-        + f"; density {_num(b['density'], '.5g')} kg/m^3",
-        f"  drag, depth       D = {_num(b['drag'], '.5g')} N at V, H = {_fmt(b['depth'], 5)} m",
-        "",
-        "SIMULATION (Cauchy problem, perturbation alpha0 = "
-        f"{math.degrees(c.simulation.alpha0):g} deg)",
-    ]
-    for name, t in res.trajectories.items():
-        lines.append(f"  {name:22s} {t.verdict:9s} depth {t.final_depth:8.4g} m, "
-                     f"max |alpha| {math.degrees(t.max_alpha):.3g} deg")
-    for name in res.failures:
-        if name.startswith("simulation: "):
-            lines.append(f"  {name[12:]:22s} not simulated (see the notes)")
-    st = res.studies
-    if st:
-        lines += ["", "STUDIES (the seed's claims, page 5)"]
-        if st["mass"] is not None:
-            crit = "; ".join(f"{sw.name} {_fmt(sw.critical_mass, 4)}"
-                             + (" kg" if sw.critical_mass else "") for sw in st["mass"])
-            lines.append(f"  critical mass  {crit}")
-        mm = st["map"]
-        if mm is not None:
-            lines += [f"  (m, S) map     m in [{mm.masses[0]:.3g}, {mm.masses[-1]:.3g}] kg, S "
-                      f"in [{mm.areas[0]:.3g}, {mm.areas[-1]:.3g}] m^2: Delta* > 0 at "
-                      f"{100 * mm.positive_fraction:.0f} %",
-                      "                 of the points with an optimum finned body; least "
-                      f"Delta* {np.nanmin(mm.margin):+.4f}"]
-    lines += ["", "NOTES"]
-    for n in res.notes:
-        lines += textwrap.wrap(n, 86, initial_indent="  - ", subsequent_indent="    ")
-    lines += ["", "How to read: Delta > 0 (with tr A < 0) means small perturbations of the",
-              "rectilinear motion decay; Delta = h + c/m, so a lighter body or a centre of mass",
-              "nearer the vertex raises it. The fins keep the body an optimum body (least drag",
-              "for its base area): every loaded surface has the optimum inclination beta."]
-    return lines
-
-
 def _critical_mass_text(b) -> str:
-    if b["critical_mass"] is not None:
-        return f"{b['critical_mass']:.5g} kg"
-    if b["static_margin"] is None:
-        return "n/a"
+    if b.get("critical_mass") is not None:
+        return format(b["critical_mass"], KEY_FORMATS["critical_mass"])
+    if b.get("static_margin") is None:
+        return NOT_COMPUTED
     if b["static_margin"] >= 0:
-        return "none (h >= 0: no mass limit)"
-    return "none (h < 0 and c <= 0: unstable at any mass)"
+        return "none (h \u2265 0: no mass limit)"
+    return "none (h < 0 and c \u2264 0: unstable at any mass)"
 
 
-def _drawings(pdf, body):
-    mesh = body.mesh(48)
-    V = mesh.vertices
-    F = mesh.faces
-    fig = plt.figure(figsize=A4)
-    fig.text(0.07, 0.955, PAGES[1], fontsize=14, weight="bold", va="top")
-    fig.text(0.07, 0.925, f"{body.fins} fins, x_f = {body.fin_vertex:.4f} m, gamma = "
-             f"{math.degrees(body.fin_gamma):.3f} deg, L = {body.length:g} m, span = "
-             f"{body.span:.4f} m (lengths in m; side and top views stretched across)",
-             fontsize=8.5, va="top")
-    views = ((0, 1, "side view (x, y)"), (0, 2, "top view (x, z)"))
-    for k, (i, j, title) in enumerate(views):
-        ax = fig.add_axes([0.08, 0.74 - 0.2 * k, 0.86, 0.13])
-        edges = V[F[:: max(1, len(F) // 6000)]][:, [0, 1, 2, 0]][:, :, [i, j]]
-        ax.add_collection(LineCollection(edges, colors="0.35", linewidths=0.15))
-        ax.autoscale_view()
-        ax.set_title(title, fontsize=9)
-        ax.set_xlabel("x [m]", fontsize=8)
-        ax.tick_params(labelsize=7)
-    ax = fig.add_axes([0.08, 0.08, 0.38, 0.38])
-    sel = np.abs(V[F].mean(axis=1)[:, 0] - body.length) < 1e-9
-    ax.add_collection(PolyCollection(V[F[sel]][:, :, [1, 2]], facecolors="0.75",
-                                     linewidths=0))
-    edges = V[F[~sel][:: max(1, len(F) // 4000)]][:, [0, 1, 2, 0]][:, :, [1, 2]]
-    ax.add_collection(LineCollection(edges, colors="0.3", linewidths=0.15))
-    ax.autoscale_view()
-    ax.set_aspect("equal")
-    ax.set_title("base view (y, z), from behind", fontsize=9)
-    ax.tick_params(labelsize=7)
-    ax3 = fig.add_axes([0.5, 0.05, 0.48, 0.45], projection="3d")
-    coll = Poly3DCollection(V[F], facecolor="0.7", edgecolor="0.35", lw=0.05)
-    ax3.add_collection3d(coll)
-    r = body.span
-    ax3.set_xlim(0, body.length)
-    ax3.set_ylim(-r, r)
-    ax3.set_zlim(-r, r)
-    ax3.set_box_aspect((body.length, 2 * r * 4, 2 * r * 4))
-    ax3.view_init(elev=20, azim=-60)
-    ax3.set_title("3-D view (radial scale x4)", fontsize=9)
-    ax3.tick_params(labelsize=6)
-    pdf.savefig(fig)
-    plt.close(fig)
+def _row_reason(r) -> str:
+    return r.get("error") or ""
 
 
-def _nlp_lines(res):
-    lines = ["Maximize the objective over the fin parameters (x_f, gamma) at fixed m, L, S,",
-             "beta; IPOPT with exact first and second derivatives (CasADi). Constraints:",
-             "base area = S; the ridge x* = x_f/(1 - cos gamma) starts before the base;",
-             "no overlap, gamma - arccos(1 - x_f/L) <= pi/N; gamma <= gamma_max; x_f >= 1e-5 L",
-             "(the ribbed end, where the geometry's derivatives are infinite). IPOPT is local",
-             "and Delta can peak at either end of the feasible curve, so it is started from",
-             "both ends and the middle of the curve; the best solution is kept.", "",
-             f"{'N':>3s} {'status':24s} {'x_f m':>9s} {'gamma deg':>10s} {'span m':>9s} "
-             f"{'Delta':>9s} {'iter':>5s} {'time s':>7s}  active"]
-    for N, r in res.per_fin_count.items():
-        if isinstance(r, str):
-            lines.append(f"{N:3d} infeasible / failed: {r[:80]}")
-            continue
-        lines.append(f"{N:3d} {r.status:24s} {r.body.fin_vertex:9.5f} "
-                     f"{math.degrees(r.body.fin_gamma):10.4f} {r.body.span:9.5f} "
-                     f"{r.margin:+9.5f} {r.iterations:5d} {r.solve_time:7.2f}  "
-                     f"{', '.join(r.active) or '-'}")
-    lines += ["", f"best: N = {res.best.fins} (objective {res.best.objective} = "
-              f"{res.best.objective_value:.6g})"]
-    lines += textwrap.wrap("IPOPT's status from each start: " + ", ".join(res.best.start_status),
-                           88, subsequent_indent="  ")
-    lines.append("Active constraints are the design insight:")
-    act = res.best.active
-    if "fin_gamma_max" in act:
-        lines += ["  gamma at its bound: the fins are as thin as allowed; a larger gamma_max",
-                  "  (thinner fins) would raise the objective."]
-    if "fin_vertex_min" in act:
-        lines.append("  x_f at its bound: the best body is (nearly) ribbed, fins from the vertex.")
-    for a in act:
-        if a not in ("fin_gamma_max", "fin_vertex_min"):
-            lines.append(f"  {a}: active (its bound limits the objective).")
-    if not act:
-        lines.append("  none: an interior optimum along the feasible curve.")
-    lines.append("")
-    sens = res.best.sensitivities
-    lines += ["Sensitivities of the optimum (best N; envelope theorem: the parameter gradient",
-              "of the Lagrangian at the solution, with IPOPT's multipliers, by CasADi AD):",
-              f"  d objective*/d m = {sens['d_objective_d_mass']:+.5g} per kg",
-              f"  d objective*/d L = {sens['d_objective_d_length']:+.5g} per m",
-              f"  d objective*/d S = {sens['d_objective_d_base_area']:+.5g} per m^2",
-              ("  (a lighter body raises Delta, seed claim 2; a larger base area allows larger fins)"
-               if res.best.objective != "min_span" else "  (objective: the span [m])")]
-    return lines
+# -- the document -------------------------------------------------------------------------------
 
+class _Doc:
+    """The pages in order, their numbers, the footer."""
 
-def _comparison_lines(res):
-    cols = ("beta_deg", "drag", "depth", "static_margin", "margin", "critical_mass",
-            "density", "span")
-    head = f"{'body':20s} {'beta deg':>8s} {'drag N':>9s} {'depth m':>8s} {'h':>8s} " \
-           f"{'Delta':>8s} {'m_cr kg':>8s} {'rho kg/m3':>9s} {'span m':>7s}"
-    lines = [f"Same mass m = {res.case.spec.mass:g} kg and length, homogeneous; design speed "
-             f"{res.case.velocity:g} m/s.", "", head]
-    for name, r in res.rows.items():
-        if r.get("error"):
-            lines.append(f"{name:20s} not computed (see below)")
-            continue
-        vals = [r[c] for c in cols]
-        lines.append(f"{name:20s} {vals[0]:8.4f} {vals[1]:9.5g} {_fmt(vals[2], 5):>8s} "
-                     f"{vals[3]:+8.4f} {vals[4]:+8.4f} {_fmt(vals[5], 4):>8s} "
-                     f"{vals[6]:9.5g} {vals[7]:7.4f}")
-    for name, r in res.rows.items():
-        if r.get("skirt_start") is not None:
-            lines.append(f"  {name}: skirt from x_s = {r['skirt_start']:.5f} m at "
-                         f"{r['skirt_beta_deg']:.4f} deg")
-    lines += ["", "The cone has the same length and mass but the least base area of an optimum",
-              "body (pi (L tan beta)^2); the skirt cones and ribbed bodies have the same S. The",
-              "skirt starts x_s are chosen by IPOPT: least drag with the designed Delta, and the",
-              "largest Delta. The designed body is an optimum body: its drag is f(beta) S, the",
-              "least for its base area; so is a ribbed body (x_f = 0), where one exists."]
-    for n in res.notes:
-        lines += textwrap.wrap(n, 86, initial_indent="Note: ", subsequent_indent="      ")
-    return lines
+    def __init__(self, res, version):
+        self.res, self.version = res, version
+        self.keys = [k for k, _ in SECTIONS]
+        self.total = len(self.keys)
+        c = res.case
+        self.footer = (f"limstab {version} \u00b7 design report \u00b7 case {c.source} "
+                       f"\u00b7 {datetime.date.today()}").replace("limstab  ", "limstab ")
 
+    def number(self, key):
+        return self.keys.index(key) + 1
 
-def _studies_page(pdf, res):
-    st = res.studies
-    fig = studies_figure(st["mass"], st["centre"], st["map"], res.case.spec.mass,
-                         res.failures)
-    mm = st["map"]
-    bottom = ("Bottom: the (m, S) map could not be computed" if mm is None else
-              f"Bottom: the best Delta* at each (m, S), L = {mm.length:g} m: "
-              f"{int(np.isfinite(mm.margin).sum())} points with an optimum finned body, "
-              f"Delta* > 0 at {100 * mm.positive_fraction:.0f} % of them")
-    fig.suptitle(
-        f"{PAGES[7]} (homogeneous bodies, {res.case.velocity:g} m/s)\n"
-        "Top: Delta = h + c/m falls as the mass grows; a body with h < 0 is stable only below "
-        "its critical mass m_cr.\nMiddle: at fixed mass and radius of gyration, moving the "
-        "centre of mass forward raises Delta (the zero lies aft of x_cp: damping).\n"
-        f"{bottom}\n"
-        "(objective margin, no span or density bounds; near the cone's area S_cone the fins "
-        "vanish and the body is the cone).", fontsize=8, x=0.02, ha="left")
-    pdf.savefig(fig)
-    plt.close(fig)
+    def page(self, key, title=None):
+        return lay.new_page(title or dict(SECTIONS)[key], self.number(key), self.total,
+                            self.footer)
 
-
-def _simulation_page(pdf, res):
-    fig, axs = plt.subplots(2, 1, figsize=A4)
-    fig.suptitle(PAGES[4], fontsize=14, weight="bold", x=0.07, ha="left")
-    for name, t in res.trajectories.items():
-        a = np.maximum(np.abs(np.degrees(t.alpha)), 1e-9)
-        axs[0].semilogy(t.path, a, lw=1.1, label=f"{name}: {t.verdict}")
-        axs[1].plot(t.lateral, t.depth, lw=1.1, label=f"{name}: depth {t.final_depth:.4g} m")
-    axs[0].set_xlabel("path s [m]")
-    axs[0].set_ylabel("|alpha| [deg]")
-    axs[0].legend(fontsize=8)
-    axs[0].set_title("angle of attack from the same perturbation", fontsize=10)
-    axs[1].set_xlabel("lateral offset [m]")
-    axs[1].set_ylabel("depth along the initial velocity [m]")
-    axs[1].invert_yaxis()
-    axs[1].legend(fontsize=8)
-    axs[1].set_title("path of the centre of mass", fontsize=10)
-    fig.tight_layout(rect=(0, 0, 1, 0.96))
-    pdf.savefig(fig)
-    plt.close(fig)
-
-
-FORMULAS = [
-    "Local interaction model (PHYSICS.md section 2), element with outward normal nu,",
-    "velocity U = U_c + Omega x r, loaded iff U.nu > 0:",
-    "  sigma_n = A1 (U.nu)^2 + C1,  sigma_t = 0 | tau0 | k sigma_n | min(k sigma_n, tau_s)",
-    "  t = -sigma_n nu - sigma_t U_t/|U_t|,  F = int t dS,  M = int r x t dS",
-    "",
-    "Optimum bodies (section 3): least drag for the base area, D* = f(beta*, V) S, with every",
-    "loaded surface at the optimum inclination beta*; the fins are planes tangent to a",
-    "shorter cone of the same half-angle (section 4).",
-    "",
-    "Linearized plane motion in the path coordinate sbar = s/L (section 7), z = (alpha, q),",
-    "q = omega L / V:  dz/dsbar = A z, A = Jacobian of the exact equations of motion (CasADi):",
-    "  A = [[ (L/m)(d0 - Y_a),   -(1 + L Y_q/m)       ],",
-    "       [ L^2 M_a / J,        L^2 M_q/J + L d0/m   ]]",
-    "  stable iff tr A < 0 and det A > 0",
-    "  centre of pressure x_cp = x_c + M_a/Y_a, static margin h = M_a/(L Y_a)",
-    "  margin of stability of motion Delta = J det(A)/(L^3 |Y_a|) = h + c/m,",
-    "  c = [(d0 - Y_a)(M_q + d0 k^2/L) + Y_q M_a]/Y_a,  critical mass m_cr = c/(-h)",
-    "",
-    "The NLP (section 8): maximize Delta(x_f, gamma) subject to base area = S, ridge before",
-    "the base, no fin overlap, gamma <= gamma_max (without it Delta has no maximum).",
-    "",
-    "The Cauchy problem (section 6): m dU_c/dt + m Omega x U_c = F, I dOmega/dt + Omega x",
-    "I Omega = M, integrated (LSODA) to rest from a small perturbation; the verdict is the",
-    "growth or decay of |alpha| and the loss of depth against the rectilinear depth H.",
-]
+    def contents(self) -> str:
+        return "Contents: " + "  \u00b7  ".join(f"{self.number(k)} {SHORT[k]}"
+                                               for k in self.keys)
 
 
 def write_design_report(res, path: str, version: str = "") -> str:
@@ -334,19 +115,750 @@ def write_design_report(res, path: str, version: str = "") -> str:
     path. Atomic: a temporary file in the same directory, then a rename."""
     text = res.case.text or ""
     sha = hashlib.sha256(text.encode()).hexdigest()
+    doc = _Doc(res, version)
+    builders = {"summary": _summary_page, "inputs": _inputs_page, "drawings": _drawings_page,
+                "nlp": _nlp_page, "comparison": _comparison_page, "studies": _studies_page,
+                "simulation": _simulation_page, "formulas": _formulas_page,
+                "provenance": lambda d: _provenance_page(d, text, sha)}
     with atomic_output(path, ".pdf") as tmp, PdfPages(tmp) as pdf:
-        _text_page(pdf, f"limstab design report -- {PAGES[0]}", _summary_lines(res, version))
-        _drawings(pdf, res.best.body)
-        _text_page(pdf, PAGES[2], _nlp_lines(res), size=8.0)
-        _text_page(pdf, PAGES[3], _comparison_lines(res), size=7.6)
-        if res.studies:
-            _studies_page(pdf, res)
-        _simulation_page(pdf, res)
-        _text_page(pdf, PAGES[5], FORMULAS, size=8.5)
-        _text_page(pdf, PAGES[6], [f"limstab {version}", f"case file: {res.case.source}",
-                                   f"SHA-256 of the case text: {sha}", "",
-                                   "case text:", ""] + text.splitlines(), size=8.0)
+        for key in doc.keys:
+            pdf.savefig(builders[key](doc))
         info = pdf.infodict()
         info["Title"] = "limstab design report"
         info["Subject"] = f"case {res.case.source}, sha256 {sha}"
+        info["Creator"] = f"limstab {version}".strip()
     return path
+
+
+# -- page 1: summary ----------------------------------------------------------------------------
+
+def summary_rows(res):
+    """The key numbers of the summary: ``(label, symbol, value text, unit, key)`` with ``key``
+    the :data:`KEY_FORMATS` / ``result_json()['best']`` key the value comes from (None for
+    text rows)."""
+    b = res.rows["finned"]
+    F = KEY_FORMATS
+
+    def v(key):
+        return _num(b.get(key), F[key], NOT_COMPUTED)
+
+    t = res.trajectories.get("finned")
+    return [
+        ("fin count", "N", v("fins"), "", "fins"),
+        ("fin vertex (inner cone)", "x_f", v("fin_vertex"), "m", "fin_vertex"),
+        ("fin half-angle", "\u03b3", v("fin_gamma_deg"), "deg", "fin_gamma_deg"),
+        ("span (largest radius)", "r_max", v("span"), "m", "span"),
+        ("base area", "S", v("base_area"), "m\u00b2", "base_area"),
+        ("margin of stability", "\u0394", v("margin"), "\u2013", "margin"),
+        ("static margin", "h", v("static_margin"), "\u2013", "static_margin"),
+        ("critical mass", "m_cr", _critical_mass_text(b),
+         "kg" if b.get("critical_mass") is not None else "", "critical_mass"),
+        ("drag at the design speed", "D", v("drag"), "N", "drag"),
+        ("rectilinear depth", "H", v("depth"), "m", "depth"),
+        ("density (homogeneous)", "\u03c1", v("density"), "kg/m\u00b3", "density"),
+        ("centre of mass", "x_c", v("x_c"), "m", "x_c"),
+        ("simulated verdict", "", t.verdict if t is not None else NOT_COMPUTED, "", None),
+    ]
+
+
+def _verdict(res):
+    """(headline, colour, detail lines) of the summary's verdict box."""
+    b, c = res.rows["finned"], res.rows.get("cone", {})
+    t, tc = res.trajectories.get("finned"), res.trajectories.get("cone")
+    a0 = math.degrees(res.case.simulation.alpha0)
+    if b.get("error"):
+        return ("NOT COMPUTED", NEUTRAL,
+                [f"the designed body's analysis failed: {b['error']}"])
+    lin = "stable" if b.get("stable") else "unstable"
+    sim = t.verdict if t is not None else None
+    word = sim or lin
+    colour = GOOD if word == "stable" and lin == "stable" else BAD if word != "stable" \
+        else NEUTRAL
+    head = f"{word.upper()}: the designed {b['fins']}-fin body"
+    if sim is not None and sim != lin:
+        head += f" (linear analysis: {lin})"
+    lines = [f"linear analysis: \u0394 = {b['margin']:+.5f} ({lin}; \u0394 > 0 with tr A < 0 "
+             f"means small perturbations decay), static margin h = {b['static_margin']:+.5f}",
+             (f"simulated from \u03b1\u2080 = {a0:g}\u00b0: {sim}, max |\u03b1| = "
+              f"{math.degrees(t.max_alpha):.3g}\u00b0, depth {t.final_depth:.4g} m"
+              if t is not None else "simulation: " + NOT_COMPUTED + " "
+              + _failure(res, "simulation: finned"))]
+    if c and not c.get("error"):
+        lines.append(f"the optimum cone of the same mass and length: \u0394 = "
+                     f"{c['margin']:+.4f} ({'stable' if c['stable'] else 'unstable'})"
+                     + (f", simulated {tc.verdict}, depth {tc.final_depth:.4g} m"
+                        if tc is not None else ""))
+    return head, colour, lines
+
+
+def _failure(res, key) -> str:
+    why = res.failures.get(key)
+    return f"({why})" if why else ""
+
+
+def _summary_page(doc):
+    res = doc.res
+    c, sp, m = res.case, res.case.spec, res.case.medium
+    fig = doc.page("summary", "limstab design report \u2014 Summary")
+    y = lay.TOP
+    y -= lay.paragraph(fig, y, f"Finned optimum penetrator for {m.name} at V = "
+                       f"{c.velocity:g} m/s: m = {sp.mass:g} kg, L = {sp.length:g} m, "
+                       f"S = {sp.base_area:g} m\u00b2, objective {sp.objective}; case "
+                       f"{c.source}.", size=8.6, color=lay.MUTED)
+    # verdict box
+    head, colour, lines = _verdict(res)
+    top = y - 0.004
+    fig.text(lay.LEFT + 0.012, top - 0.006, head, fontsize=13, weight="bold", color=colour,
+             va="top")
+    yy = top - 0.006 - lay.pt(13 * 1.6)
+    for line in lines:
+        yy -= lay.paragraph(fig, yy, line, x=lay.LEFT + 0.012, width=lay.RIGHT - lay.LEFT
+                            - 0.024, size=8.4)
+    lay.box(fig, lay.LEFT, yy, lay.RIGHT - lay.LEFT, top - yy, facecolor="#f4f7fa",
+            edgecolor=colour)
+    y = yy - 0.022
+    # key numbers (left) and the body (right)
+    lay.heading(fig, y, "The design")
+    cols = [Column("quantity", 0.205, "left"), Column("symbol", 0.06, "center"),
+            Column("value", 0.115, "right"), Column("unit", 0.06, "left")]
+    rows = [[q, s, v, u] for q, s, v, u, _ in summary_rows(res)]
+    used = lay.table(fig, y - 0.025, cols, rows, size=8.2)
+    y_tab_end = y - 0.025 - used
+    x0 = 0.57
+    fig.text(x0, y, "The designed body", fontsize=10.5, weight="bold", color=lay.INK,
+             va="top")
+    body = res.best.body
+    o = Outline(body)
+    ax = fig.add_axes([x0 - 0.01, y - 0.135, lay.RIGHT - x0 + 0.02, 0.10])
+    lim = draw_view(ax, body, "side", dimensions=False, x_c=res.rows["finned"].get("x_c"),
+                    lw=1.0, outline=o)
+    _frame(ax, lim)
+    axb = fig.add_axes([x0 + 0.055, y_tab_end + 0.045, 0.25, y - 0.15 - y_tab_end - 0.05])
+    draw_base(axb, body, dimensions=False, outline=o, lw=1.0)
+    lay.caption(fig, y_tab_end + 0.04, "Figure 1.",
+                f"Side view (true proportions, centre of mass marked) and the base seen from "
+                f"behind: {body.fins} fins whose planes touch an inner cone with vertex at "
+                f"x_f; dimensioned drawings on page {doc.number('drawings')}.",
+                x=x0, width=lay.RIGHT - x0, size=7.4)
+    # key figure
+    y = y_tab_end - 0.02
+    fig.text(lay.LEFT, y, "Key figure: the same small perturbation, designed body against the "
+             "optimum cone", fontsize=10.5, weight="bold", color=lay.INK, va="top")
+    h = y - 0.028 - 0.135
+    a1 = fig.add_axes([lay.LEFT + 0.035, 0.135, 0.40, h])
+    a2 = fig.add_axes([lay.LEFT + 0.545, 0.135, 0.32, h])
+    _alpha_linear(a1, res, names=("finned", "cone"))
+    _path_plot(a2, res, names=("finned", "cone"))
+    lay.caption(fig, 0.095, "Figure 2.",
+                "Left: the angle of attack after a perturbation of "
+                f"{math.degrees(c.simulation.alpha0):g}\u00b0: it dies out within a few body "
+                "lengths for the designed body (stable) and grows for the cone. Right: the "
+                "path of the centre of mass; the stable body keeps its line, the unstable one "
+                "turns away and loses depth. Details on page "
+                f"{doc.number('simulation')}.", size=7.6)
+    fig.text(lay.LEFT, 0.052, doc.contents(), fontsize=7.4, color=lay.ACCENT, va="top")
+    return fig
+
+
+def _frame(ax, lim, pad=0.02):
+    xmin, xmax, umin, umax = lim
+    du = umax - umin
+    ax.set_xlim(xmin, xmax)
+    ax.set_ylim(umin - pad * du, umax + pad * du)
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_axis_off()
+
+
+# -- page 2: inputs and results ----------------------------------------------------------------
+
+def _inputs_page(doc):
+    res = doc.res
+    c, sp, m = res.case, res.case.spec, res.case.medium
+    b = res.rows["finned"]
+    fig = doc.page("inputs")
+    y = lay.TOP
+    y -= lay.heading(fig, y, "Inputs (the case file; SI units, angles in degrees)")
+    fric = m.friction + (f", k = {m.k:g}" if m.friction in ("coulomb", "mixed") else "") \
+        + (f", \u03c4_s = {m.tau_s:g} Pa" if m.friction == "mixed" else "")
+    S_cone = math.pi * (sp.length * math.tan(c.beta)) ** 2
+    cons = [f"\u03b3 \u2264 {math.degrees(sp.gamma_max):g}\u00b0"]
+    if sp.span_max:
+        cons.append(f"span \u2264 {sp.span_max:g} m")
+    if sp.density_min:
+        cons.append(f"density \u2265 {sp.density_min:g} kg/m\u00b3")
+    if sp.density_max:
+        cons.append(f"density \u2264 {sp.density_max:g} kg/m\u00b3")
+    rows = [
+        ["medium", "", m.name, "", "local interaction model, \u03c3_n = A1 (U\u00b7\u03bd)\u00b2 + C1"],
+        ["  density coefficient", "A1", f"{m.A1:g}", "kg/m\u00b3", ""],
+        ["  strength coefficient", "C1", f"{m.C1:g}", "Pa", ""],
+        ["  friction", "", fric, "", ""],
+        ["design speed", "V", f"{c.velocity:g}", "m/s", ""],
+        ["nose half-angle", "\u03b2", f"{math.degrees(c.beta):.4f}", "deg", c.beta_source],
+        ["mass", "m", f"{sp.mass:g}", "kg", ""],
+        ["length", "L", f"{sp.length:g}", "m", ""],
+        ["base area", "S", f"{sp.base_area:g}", "m\u00b2",
+         f"optimum cone of this length: {S_cone:.5g} m\u00b2"],
+        ["fin counts", "N", ", ".join(map(str, sp.fins)), "", ""],
+        ["objective", "", sp.objective, "",
+         f"target \u0394 \u2265 {sp.margin_target:g}" if sp.margin_target is not None else ""],
+        ["constraints", "", ", ".join(cons), "", ""],
+        ["perturbation", "\u03b1\u2080", f"{math.degrees(c.simulation.alpha0):g}", "deg",
+         "initial angle of attack of the simulations"],
+    ]
+    cols = [Column("quantity", 0.19, "left"), Column("symbol", 0.06, "center"),
+            Column("value", 0.19, "right"), Column("unit", 0.07, "left"),
+            Column("source / note", 0.35, "left")]
+    y -= lay.table(fig, y, cols, rows) + 0.02
+
+    y -= lay.heading(fig, y, "Result")
+    rows = [
+        ["best fin count", "N", f"{b['fins']}", "",
+         f"IPOPT: {res.best.status}, {res.best.iterations} iterations"],
+        ["fin vertex", "x_f", _num(b.get("fin_vertex"), ".5f"), "m",
+         f"x_f = {b['fin_vertex']:.5f} m" if b.get("fin_vertex") is not None else ""],
+        ["fin half-angle", "\u03b3", _num(b.get("fin_gamma_deg"), ".4f"), "deg", ""],
+        ["span", "", _num(b.get("span"), ".5f"), "m", ""],
+        ["active constraints", "", ", ".join(res.best.active) or "none", "",
+         "" if res.best.active else "interior optimum"],
+        ["margin of stability", "\u0394", _num(b.get("margin"), "+.5f"), "", ""],
+        ["static margin", "h", _num(b.get("static_margin"), "+.5f"), "", ""],
+        ["critical mass", "m_cr", _critical_mass_text(b), "", ""],
+        ["density", "\u03c1", _num(b.get("density"), ".5g"), "kg/m\u00b3", "homogeneous body"],
+        ["drag at V", "D", _num(b.get("drag"), ".5g"), "N", ""],
+        ["rectilinear depth", "H", _num(b.get("depth"), ".5g", "none"), "m", ""],
+    ]
+    if b.get("error"):
+        rows.append(("analysis", f"{NOT_COMPUTED}: {b['error']}"))
+    y -= lay.table(fig, y, cols, rows) + 0.02
+
+    st = res.studies
+    y -= lay.heading(fig, y, f"Studies (page {doc.number('studies')})")
+    items = []
+    if not st:
+        items.append(f"the studies: {NOT_COMPUTED} {_study_reason(res, None)}")
+    else:
+        if st["mass"] is not None:
+            items.append("critical mass: " + "; ".join(
+                f"{sw.name} {_fmt(sw.critical_mass, 4)}" + (" kg" if sw.critical_mass else "")
+                for sw in st["mass"]))
+        else:
+            items.append(f"Delta against mass: {NOT_COMPUTED} "
+                         f"{_study_reason(res, 'Delta against mass')}")
+        mm = st["map"]
+        if mm is not None:
+            items.append(f"(m, S) map, m in [{mm.masses[0]:.3g}, {mm.masses[-1]:.3g}] kg, S in "
+                         f"[{mm.areas[0]:.3g}, {mm.areas[-1]:.3g}] m\u00b2: Delta* > 0 at "
+                         f"{100 * mm.positive_fraction:.0f} % of the points with an optimum "
+                         f"finned body; least Delta* {np.nanmin(mm.margin):+.4f}")
+        else:
+            items.append(f"(m, S) map: {NOT_COMPUTED} {_study_reason(res, '(m, S) map')}")
+    y -= lay.bullets(fig, y, items) + 0.012
+
+    y -= lay.heading(fig, y, "Notes")
+    y -= lay.bullets(fig, y, list(res.notes) or ["none"]) + 0.012
+    y -= lay.heading(fig, y, "How to read")
+    lay.paragraph(fig, y, "\u0394 > 0 (with tr A < 0) means small perturbations of the "
+                  "rectilinear motion decay; \u0394 = h + c/m, so a lighter body or a centre "
+                  "of mass nearer the vertex raises it. The fins keep the body an optimum body "
+                  "(least drag for its base area): every loaded surface has the optimum "
+                  "inclination \u03b2.")
+    return fig
+
+
+def _study_reason(res, name) -> str:
+    if name is not None and f"study: {name}" in res.failures:
+        return f"({res.failures[f'study: {name}']})"
+    why = [f"{k[7:]}: {v}" for k, v in res.failures.items() if k.startswith("study: ")]
+    return f"({'; '.join(why)})" if why else "(the job did not run the studies)"
+
+
+# -- page 3: drawings --------------------------------------------------------------------------
+
+def _drawings_page(doc):
+    res = doc.res
+    body = res.best.body
+    fig = doc.page("drawings")
+    b = res.rows["finned"]
+    y = lay.TOP
+    y -= lay.paragraph(fig, y, f"{body.fins} fins, x_f = {body.fin_vertex:.4f} m, "
+                       f"\u03b3 = {math.degrees(body.fin_gamma):.3f}\u00b0, L = "
+                       f"{body.length:g} m, span = {body.span:.4f} m, nose half-angle "
+                       f"\u03b2 = {math.degrees(body.beta):.4f}\u00b0. Lengths in metres; "
+                       "side and top views in true proportions.", color=lay.MUTED)
+    o = Outline(body)
+    w = lay.RIGHT - lay.LEFT
+    views = (("side", "Side view (x, y), seen from +z", y - 0.02),
+             ("top", "Top view (x, z), seen from +y", y - 0.255))
+    for view, title, yt in views:
+        fig.text(lay.LEFT, yt, title, fontsize=9.5, weight="bold", va="top")
+        ax = fig.add_axes([lay.LEFT, yt - 0.215, w, 0.2])
+        lim = draw_view(ax, body, view, dimensions=True,
+                        x_c=b.get("x_c") if view == "side" else None, outline=o)
+        _frame(ax, lim)
+    y = y - 0.50
+    lay.caption(fig, y, "Figure 3.",
+                "Outline (thick), fin ridges and the junctions of the fin planes with the bow "
+                "cone (thin, the side toward the viewer), centre line (chain). The chain line "
+                "from the axis at x_f to the base is the fin ridge continued: the fin planes "
+                "touch an inner cone of the same half-angle with its vertex at x_f; the ridge "
+                "leaves the bow cone at x* = x_f/(1 \u2212 cos \u03b3). The quartered circle "
+                f"is the centre of mass of the homogeneous body (x_c = "
+                f"{_num(b.get('x_c'), '.4f')} m).")
+    y -= 0.06
+    fig.text(lay.LEFT, y, "Base view (y, z), seen from behind", fontsize=9.5, weight="bold",
+             va="top")
+    fig.text(0.52, y, "3-D view (shaded)", fontsize=9.5, weight="bold", va="top")
+    hb = y - 0.02 - 0.13
+    axb = fig.add_axes([lay.LEFT, 0.13, 0.40, hb])
+    draw_base(axb, body, outline=o)
+    ax3 = fig.add_axes([0.47, 0.11, 0.50, hb + 0.03], projection="3d")
+    radial = 2.0
+    ntri = draw_3d(ax3, body, resolution=16, radial_scale=radial)
+    lay.caption(fig, 0.115, "Figure 4.",
+                "Left: the base section (grey) with the bow cone's circle (dashed) and the "
+                "span, axis to fin tip. Right: the surface mesh "
+                f"({ntri} triangles), radial scale \u00d7{radial:g} so that the fins show; "
+                "lit from the upper left.", size=7.6)
+    return fig
+
+
+# -- page 4: the NLP ---------------------------------------------------------------------------
+
+def _nlp_page(doc):
+    res = doc.res
+    fig = doc.page("nlp")
+    y = lay.TOP
+    y -= lay.paragraph(fig, y, "Maximize the objective over the fin parameters (x_f, \u03b3) "
+                       "at fixed m, L, S, \u03b2; IPOPT with exact first and second derivatives "
+                       "(CasADi). Constraints: base area = S; the ridge x* = x_f/(1 \u2212 cos "
+                       "\u03b3) starts before the base; no overlap, \u03b3 \u2212 arccos(1 \u2212 "
+                       "x_f/L) \u2264 \u03c0/N; \u03b3 \u2264 \u03b3_max; x_f \u2265 1e-5 L (the "
+                       "ribbed end, where the geometry's derivatives are infinite). IPOPT is "
+                       "local and \u0394 can peak at either end of the feasible curve, so it is "
+                       "started from both ends and the middle of the curve; the best solution "
+                       "is kept.") + 0.008
+    cols = [Column("N", 0.04, "right"), Column("IPOPT status", 0.19, "left"),
+            Column("x_f\n[m]", 0.085), Column("\u03b3\n[deg]", 0.08),
+            Column("span\n[m]", 0.085), Column("\u0394", 0.085),
+            Column("iterations", 0.08), Column("time\n[s]", 0.06),
+            Column("active constraints", 0.155, "left")]
+    rows = []
+    for N, r in res.per_fin_count.items():
+        if isinstance(r, str):
+            rows.append((f"{N}", f"infeasible / failed: {r}"))
+            continue
+        rows.append([f"{N}", r.status, f"{r.body.fin_vertex:.5f}",
+                     f"{math.degrees(r.body.fin_gamma):.4f}", f"{r.body.span:.5f}",
+                     f"{r.margin:+.5f}", f"{r.iterations}", f"{r.solve_time:.2f}",
+                     ", ".join(r.active) or "\u2013"])
+    y -= lay.table(fig, y, cols, rows) + 0.012
+    y -= lay.paragraph(fig, y, f"Best: N = {res.best.fins} (objective {res.best.objective} = "
+                       f"{res.best.objective_value:.6g}). IPOPT's status from each start: "
+                       + ", ".join(res.best.start_status) + ".") + 0.01
+    y -= lay.heading(fig, y, "Active constraints are the design insight")
+    act = res.best.active
+    items = []
+    if "fin_gamma_max" in act:
+        items.append("\u03b3 at its bound: the fins are as thin as allowed; a larger "
+                     "\u03b3_max (thinner fins) would raise the objective.")
+    if "fin_vertex_min" in act:
+        items.append("x_f at its bound: the best body is (nearly) ribbed, fins from the vertex.")
+    items += [f"{a}: active (its bound limits the objective)." for a in act
+              if a not in ("fin_gamma_max", "fin_vertex_min")]
+    if not act:
+        items.append("none: an interior optimum along the feasible curve.")
+    y -= lay.bullets(fig, y, items) + 0.01
+    y -= lay.heading(fig, y, "Sensitivities of the optimum (best N)")
+    y -= lay.paragraph(fig, y, "Envelope theorem: the parameter gradient of the Lagrangian at "
+                       "the solution, with IPOPT's multipliers, by CasADi AD.") + 0.004
+    sens = res.best.sensitivities
+    q = "\u0394*" if res.best.objective != "min_span" else "span*"
+    unit = "" if res.best.objective != "min_span" else " m"
+    rows = [[f"\u2202{q}/\u2202m", f"{sens['d_objective_d_mass']:+.5g}", f"{unit} per kg"],
+            [f"\u2202{q}/\u2202L", f"{sens['d_objective_d_length']:+.5g}", f"{unit} per m"],
+            [f"\u2202{q}/\u2202S", f"{sens['d_objective_d_base_area']:+.5g}",
+             f"{unit} per m\u00b2"]]
+    cols = [Column("derivative", 0.13, "left"), Column("value", 0.12),
+            Column("unit", 0.12, "left")]
+    used = lay.table(fig, y, cols, rows)
+    lay.paragraph(fig, y - 0.01, "A lighter body raises \u0394 (seed claim 2); a larger base "
+                  "area allows larger fins." if res.best.objective != "min_span" else
+                  "Objective: the span [m].", x=0.47, width=lay.RIGHT - 0.47, color=lay.MUTED)
+    y -= used + 0.025
+    # the objective per fin count
+    ok = [(N, r) for N, r in res.per_fin_count.items() if not isinstance(r, str)]
+    if ok and y > 0.25:
+        ax = fig.add_axes([lay.LEFT + 0.07, 0.12, 0.5, y - 0.15])
+        Ns = [N for N, _ in ok]
+        vals = [r.margin for _, r in ok]
+        colors = [lay.ACCENT if N == res.best.fins else "0.7" for N in Ns]
+        ax.bar([str(N) for N in Ns], vals, color=colors, width=0.6)
+        for i, v in enumerate(vals):
+            ax.text(i, v, f"{v:+.4f}", ha="center", va="bottom" if v >= 0 else "top",
+                    fontsize=7.5)
+        ax.axhline(0, color="0.3", lw=0.7)
+        ax.set_xlabel("fin count N")
+        ax.set_ylabel("\u0394 at the optimum")
+        _style(ax)
+        lay.caption(fig, y - 0.02, "Figure 5.", "\u0394 at the optimum for each fin count "
+                    "(dark: the best). Read the gain of adding fins: each fin count has its own "
+                    "optimum x_f and \u03b3; failed or infeasible counts are listed in the "
+                    "table.", x=0.64, width=lay.RIGHT - 0.64)
+    return fig
+
+
+def _style(ax, size=7.5):
+    ax.tick_params(labelsize=size)
+    ax.xaxis.label.set_size(size + 0.5)
+    ax.yaxis.label.set_size(size + 0.5)
+    for s in ("top", "right"):
+        ax.spines[s].set_visible(False)
+    ax.grid(True, color="0.9", lw=0.5)
+    ax.set_axisbelow(True)
+
+
+# -- page 5: comparison ------------------------------------------------------------------------
+
+def _comparison_page(doc):
+    res = doc.res
+    fig = doc.page("comparison")
+    y = lay.TOP
+    y -= lay.paragraph(fig, y, f"Same mass m = {res.case.spec.mass:g} kg and length, "
+                       f"homogeneous; design speed {res.case.velocity:g} m/s.") + 0.004
+    cols = [Column("body", 0.175, "left"), Column("\u03b2\n[deg]", 0.065),
+            Column("drag D\n[N]", 0.085), Column("depth H\n[m]", 0.08),
+            Column("h", 0.075), Column("\u0394", 0.075), Column("m_cr\n[kg]", 0.075),
+            Column("\u03c1\n[kg/m\u00b3]", 0.085), Column("span\n[m]", 0.07),
+            Column("verdict", 0.075, "left")]
+    rows = []
+    for name, r in res.rows.items():
+        if r.get("error"):
+            rows.append((name, f"{NOT_COMPUTED}: {r['error']}"))
+            continue
+        rows.append([name, f"{r['beta_deg']:.4f}", f"{r['drag']:.5g}",
+                     _num(r["depth"], ".5g", "none"), f"{r['static_margin']:+.4f}",
+                     f"{r['margin']:+.4f}", _fmt(r["critical_mass"], 4),
+                     f"{r['density']:.5g}", f"{r['span']:.4f}",
+                     "stable" if r["stable"] else "unstable"])
+    y -= lay.table(fig, y, cols, rows) + 0.01
+    skirts = [f"{name}: skirt from x_s = {r['skirt_start']:.5f} m at "
+              f"{r['skirt_beta_deg']:.4f}\u00b0" for name, r in res.rows.items()
+              if r.get("skirt_start") is not None]
+    if skirts:
+        y -= lay.bullets(fig, y, skirts) + 0.006
+    y -= lay.paragraph(fig, y, "The cone has the same length and mass but the least base area "
+                       "of an optimum body (\u03c0 (L tan \u03b2)\u00b2); the skirt cones and "
+                       "ribbed bodies have the same S. The skirt starts x_s are chosen by IPOPT: "
+                       "least drag with the designed \u0394, and the largest \u0394. The designed "
+                       "body is an optimum body: its drag is f(\u03b2) S, the least for its base "
+                       "area; so is a ribbed body (x_f = 0), where one exists.") + 0.006
+    if res.notes:
+        y -= lay.bullets(fig, y, [f"Note: {n}" for n in res.notes], size=8.0) + 0.01
+    ok = {n: r for n, r in res.rows.items() if not r.get("error")}
+    if ok and y > 0.3:
+        h = y - 0.06 - 0.16
+        a1 = fig.add_axes([lay.LEFT + 0.14, 0.16, 0.30, h])
+        a2 = fig.add_axes([lay.LEFT + 0.6, 0.16, 0.26, h])
+        names = list(ok)[::-1]
+        a1.barh(names, [ok[n]["drag"] for n in names],
+                color=[lay.ACCENT if n == "finned" else "0.7" for n in names], height=0.55)
+        a1.set_xlabel("drag D [N] at the design speed")
+        a2.barh(range(len(names)), [ok[n]["margin"] for n in names], height=0.55,
+                color=[GOOD if ok[n]["margin"] > 0 else BAD for n in names])
+        a2.set_yticks(range(len(names)), [""] * len(names))
+        a2.axvline(0, color="0.3", lw=0.7)
+        a2.set_xlabel("margin of stability \u0394")
+        for ax in (a1, a2):
+            _style(ax)
+            ax.grid(True, axis="x", color="0.9", lw=0.5)
+        a1.tick_params(axis="y", labelsize=7.5)
+        lay.caption(fig, 0.12, "Figure 6.",
+                    "Drag (left) and \u0394 (right, green: stable) of the bodies of the table "
+                    "that could be computed. Read the price of stability: the designed body "
+                    "reaches \u0394 > 0 at the least drag for its base area, where the cone "
+                    "is unstable and a skirt with the same \u0394 costs more drag.")
+    return fig
+
+
+# -- page 6: studies ---------------------------------------------------------------------------
+
+def _studies_page(doc):
+    res = doc.res
+    st = res.studies or {}
+    fig = doc.page("studies")
+    y = lay.TOP
+    y -= lay.paragraph(fig, y, f"Homogeneous bodies at {res.case.velocity:g} m/s. Objective "
+                       "margin, no span or density bounds for the map; near the cone's area "
+                       "S_cone the fins vanish and the body is the cone.", color=lay.MUTED)
+    panels = [
+        ("Delta against mass", "mass",
+         lambda ax, d: draw_mass_sweeps(ax, d, res.case.spec.mass),
+         "\u0394 = h + c/m falls as the mass grows; a body with h < 0 is stable only below "
+         "its critical mass m_cr (dashed). Read where each curve crosses zero, and how far the "
+         "design mass (dotted) is from it."),
+        ("Delta against the centre of mass", "centre", draw_centre_sweeps,
+         "At fixed mass and radius of gyration, moving the centre of mass forward raises "
+         "\u0394 (dots: homogeneous bodies, dashed: the centres of pressure x_cp); the zero "
+         "lies aft of x_cp: damping."),
+        ("(m, S) map", "map", draw_margin_map, None),
+    ]
+    top = y - 0.01
+    hpanel = (top - 0.07) / 3
+    for i, (name, key, draw, text) in enumerate(panels):
+        yt = top - i * hpanel
+        data = st.get(key)
+        ax = fig.add_axes([lay.LEFT + 0.05, yt - hpanel + 0.085, 0.78 if key == "map" else
+                           0.82, hpanel - 0.1])
+        if data is None:
+            ax.set_axis_off()
+            why = _study_reason(res, name) if st else _study_reason(res, None)
+            ax.text(0.5, 0.5, f"{name}: {NOT_COMPUTED}", ha="center", va="center",
+                    fontsize=10, weight="bold", transform=ax.transAxes, color=BAD)
+            lay.paragraph(fig, yt - hpanel / 2 - 0.02, why, x=lay.LEFT + 0.1,
+                          width=0.7, color=lay.MUTED)
+            continue
+        draw(ax, data)
+        _style(ax)
+        if key == "map":
+            mm = data
+            text = (f"The best \u0394* at each (m, S), L = {mm.length:g} m: "
+                    f"{int(np.isfinite(mm.margin).sum())} points with an optimum finned body, "
+                    f"Delta* > 0 at {100 * mm.positive_fraction:.0f} % of them. Read the "
+                    "black line \u0394* = 0: designs above it and to the left are stable; the "
+                    "star is the design.")
+        lay.caption(fig, yt - hpanel + 0.06, f"Figure {7 + i}.", text, size=7.6)
+    return fig
+
+
+# -- page 7: simulation ------------------------------------------------------------------------
+
+def _envelope(a):
+    """The running peak of |alpha| from the right (the upper envelope of the oscillation)."""
+    return np.maximum.accumulate(a[::-1])[::-1]
+
+
+def _alpha_linear(ax, res, names=None, size=7.5):
+    for k, (name, t) in enumerate(res.trajectories.items()):
+        if names and name not in names:
+            continue
+        ax.plot(t.path, np.abs(np.degrees(t.alpha)), lw=1.0, color=f"C{k}",
+                label=f"{name}: {t.verdict}")
+    ax.set_xlabel("path s [m]")
+    ax.set_ylabel("angle of attack |\u03b1| [deg]")
+    ax.set_ylim(bottom=0)
+    ax.set_xlim(left=0)
+    ax.legend(fontsize=size - 0.5, frameon=False)
+    _style(ax, size)
+
+
+def _path_plot(ax, res, names=None, size=7.5):
+    for k, (name, t) in enumerate(res.trajectories.items()):
+        if names and name not in names:
+            continue
+        ax.plot(t.lateral, t.depth, lw=1.1, color=f"C{k}",
+                label=f"{name}: {t.final_depth:.4g} m")
+        r = res.rows.get(name, {})
+        if r.get("depth") is not None:
+            ax.plot([t.lateral[-1]], [r["depth"]], marker="_", ms=10, color=f"C{k}")
+    ax.plot([0], [0], "o", color="k", ms=3)
+    ax.set_xlabel("lateral offset [m]")
+    ax.set_ylabel("depth along the initial velocity [m]")
+    ax.invert_yaxis()
+    ax.legend(fontsize=size - 0.5, frameon=False, loc="lower right")
+    _style(ax, size)
+
+
+def _simulation_page(doc):
+    res = doc.res
+    c = res.case
+    a0 = math.degrees(c.simulation.alpha0)
+    fig = doc.page("simulation")
+    y = lay.TOP
+    y -= lay.paragraph(fig, y, f"The Cauchy problem from the rectilinear motion at "
+                       f"{c.velocity:g} m/s with an initial angle of attack \u03b1\u2080 = "
+                       f"{a0:g}\u00b0, integrated to rest (LSODA); each body is judged over "
+                       "the path where its speed is above v_min.") + 0.004
+    cols = [Column("body", 0.18, "left"), Column("verdict", 0.08, "left"),
+            Column("depth\n[m]", 0.08), Column("H rectilinear\n[m]", 0.11),
+            Column("max |\u03b1|\n[deg]", 0.085), Column("growth", 0.08),
+            Column("decay", 0.085), Column("judged path\n[m]", 0.11),
+            Column("final V\n[m/s]", 0.08)]
+    rows = []
+    for name, t in res.trajectories.items():
+        H = res.rows.get(name, {}).get("depth")
+        rows.append([name, t.verdict, f"{t.final_depth:.4g}", _num(H, ".4g", "none"),
+                     f"{math.degrees(t.max_alpha):.3g}", f"{t.growth:.3g}", f"{t.decay:.3g}",
+                     f"{t.judged_path:.4g}", f"{t.final_speed:.3g}"])
+    for name, why in res.failures.items():
+        if name.startswith("simulation: "):
+            rows.append((name[12:], f"not simulated: {why}"))
+    for name, r in res.rows.items():
+        if name in ("finned", "cone", "skirt (same Delta)") and r.get("error") \
+                and name not in res.trajectories:
+            rows.append((name, f"not simulated: the row is {NOT_COMPUTED}"))
+    y -= lay.table(fig, y, cols, rows, notes=[
+        "growth: the largest |\u03b1| after the first body length over its value there; decay: "
+        "the same over the last fifth of the judged path (stable: below 0.5)."]) + 0.008
+    if not res.trajectories:
+        fig.text(0.5, 0.5, f"no simulation: {NOT_COMPUTED}", ha="center", fontsize=12,
+                 color=BAD)
+        return fig
+    h = (y - 0.08) / 2
+    a1 = fig.add_axes([lay.LEFT + 0.06, y - h + 0.03, 0.37, h - 0.06])
+    a2 = fig.add_axes([lay.LEFT + 0.53, y - h + 0.03, 0.33, h - 0.06])
+    _alpha_linear(a1, res)
+    _alpha_log(a2, res, c.simulation.alpha0)
+    y -= h
+    y -= lay.caption(fig, y, "Figure 10.",
+                     "Left: |\u03b1| on a linear scale over the whole path: the stable bodies "
+                     "lose the perturbation within a few body lengths, an unstable one grows "
+                     "to a large angle (tumbling). Right: the first part of the path on a log "
+                     "scale, the upper envelope of the oscillation thick, the raw |\u03b1| "
+                     f"thin, down to a floor at {ALPHA_FLOOR:g} \u03b1\u2080 (grey band): a "
+                     "straight envelope is an exponential decay or growth, its slope the "
+                     "damping rate; below the floor is the integrator's tolerance, not "
+                     "physics.") + 0.004
+    a3 = fig.add_axes([lay.LEFT + 0.06, 0.14, 0.80, y - 0.175])
+    _path_plot(a3, res)
+    lay.caption(fig, 0.10, "Figure 11.",
+                "The path of the centre of mass in the plane of the initial velocity (depth "
+                "down, 1:1 not enforced). The short bars are the rectilinear depths H: a "
+                "stable body ends near its H, an unstable one turns and stops short.")
+    return fig
+
+
+def _alpha_log(ax, res, alpha0, size=7.5):
+    a0 = abs(math.degrees(alpha0)) or 1.0
+    floor = ALPHA_FLOOR * a0
+    s_end = 0.0
+    top = a0
+    for k, (name, t) in enumerate(res.trajectories.items()):
+        a = np.abs(np.degrees(t.alpha))
+        env = _envelope(a)
+        top = max(top, float(a.max()))
+        below = np.nonzero(env < floor)[0]
+        s_end = max(s_end, float(t.path[below[0]]) if len(below) else float(t.path[-1]))
+        ax.semilogy(t.path, np.maximum(a, floor), lw=0.5, color=f"C{k}", alpha=0.6)
+        ax.semilogy(t.path, np.maximum(env, floor), lw=1.5, color=f"C{k}", label=name)
+    L = float(res.case.spec.length)
+    ax.set_xlim(0, max(min(1.3 * s_end, max(float(t.path[-1])
+                                             for t in res.trajectories.values())), 5 * L))
+    ax.set_ylim(floor * 0.5, top * 2.5)
+    ax.axhspan(floor * 0.5, floor, color="0.85", lw=0)
+    ax.axhline(a0, color="0.4", lw=0.6, ls=":")
+    ax.text(ax.get_xlim()[1], a0, "\u03b1\u2080 ", fontsize=size - 0.5, ha="right",
+            va="bottom", color="0.3")
+    ax.set_xlabel("path s [m]")
+    ax.set_ylabel("|\u03b1| [deg], log scale")
+    ax.legend(fontsize=size - 0.5, frameon=False, loc="upper right")
+    _style(ax, size)
+
+
+# -- page 8: formulas --------------------------------------------------------------------------
+
+FORMULAS = (
+    ("Local interaction model (PHYSICS.md section 2)",
+     "An element with outward normal \u03bd and velocity U = U_c + \u03a9 \u00d7 r is loaded "
+     "iff U\u00b7\u03bd > 0:",
+     [r"$\sigma_n = A_1\,(\mathbf{U}\cdot\boldsymbol{\nu})^2 + C_1,\qquad "
+      r"\sigma_t = 0\ \ |\ \ \tau_0\ \ |\ \ k\,\sigma_n\ \ |\ \ \min(k\,\sigma_n,\ \tau_s)$",
+      r"$\mathbf{t} = -\sigma_n\,\boldsymbol{\nu} - \sigma_t\,\mathbf{U}_t/|\mathbf{U}_t|,"
+      r"\qquad \mathbf{F} = \int_S \mathbf{t}\,dS,\qquad "
+      r"\mathbf{M} = \int_S \mathbf{r}\times\mathbf{t}\,dS$"]),
+    ("Optimum bodies (sections 3, 4)",
+     "Least drag for the base area, every loaded surface at the optimum inclination "
+     "\u03b2*; the fins are planes tangent to a shorter cone of the same half-angle:",
+     [r"$D^* = f(\beta^*, V)\,S,\qquad x^* = \dfrac{x_f}{1-\cos\gamma},\qquad "
+      r"r_{max} = \dfrac{(L - x_f)\tan\beta}{\cos\gamma}$"]),
+    ("Linearized plane motion (section 7)",
+     "In the path coordinate s\u0304 = s/L, z = (\u03b1, q), q = \u03c9L/V: dz/ds\u0304 = A z, "
+     "A the Jacobian of the exact equations of motion (CasADi):",
+     ["MATRIX",
+      r"$\mathrm{stable}\ \Leftrightarrow\ \mathrm{tr}\,A < 0\ \ \mathrm{and}\ \ \det A > 0,\qquad "
+      r"x_{cp} = x_c + M_\alpha/Y_\alpha,\qquad h = \dfrac{M_\alpha}{L\,Y_\alpha}$",
+      r"$\Delta = \dfrac{J\,\det A}{L^3\,|Y_\alpha|} = h + \dfrac{c}{m},\qquad "
+      r"c = \dfrac{(d_0 - Y_\alpha)(M_q + d_0 k^2/L) + Y_q M_\alpha}{Y_\alpha},\qquad "
+      r"m_{cr} = \dfrac{c}{-h}$"]),
+    ("The NLP (section 8)",
+     "Maximize \u0394 over the fin parameters; without \u03b3 \u2264 \u03b3_max, \u0394 has no "
+     "maximum:",
+     [r"$\max_{x_f,\,\gamma}\ \Delta(x_f, \gamma)\quad\mathrm{s.t.}\quad S(x_f,\gamma) = S,"
+      r"\quad x^* < L,\quad \gamma - \arccos(1 - x_f/L) \leq \pi/N,\quad "
+      r"\gamma \leq \gamma_{max}$"]),
+    ("The Cauchy problem (section 6)",
+     "Integrated (LSODA) to rest from a small perturbation; the verdict is the growth or "
+     "decay of |\u03b1| and the loss of depth against the rectilinear depth H:",
+     [r"$m\,\dot{\mathbf{U}}_c + m\,\boldsymbol{\Omega}\times\mathbf{U}_c = \mathbf{F},"
+      r"\qquad I\,\dot{\boldsymbol{\Omega}} + \boldsymbol{\Omega}\times I\boldsymbol{\Omega}"
+      r" = \mathbf{M}$"]),
+)
+
+MATRIX = ((r"$\dfrac{L}{m}(d_0 - Y_\alpha)$", r"$-\left(1 + \dfrac{L\,Y_q}{m}\right)$"),
+          (r"$\dfrac{L^2 M_\alpha}{J}$", r"$\dfrac{L^2 M_q}{J} + \dfrac{L\,d_0}{m}$"))
+
+
+def _formulas_page(doc):
+    fig = doc.page("formulas")
+    y = lay.TOP
+    for title, text, formulas in FORMULAS:
+        y -= lay.heading(fig, y, title)
+        y -= lay.paragraph(fig, y, text) + 0.006
+        for f in formulas:
+            if f == "MATRIX":
+                y -= _matrix(fig, y) + 0.012
+                continue
+            fig.text(lay.LEFT + 0.04, y, f, fontsize=11, va="top")
+            y -= 0.05
+        y -= 0.012
+    lay.paragraph(fig, y, "Symbols: Y_\u03b1, Y_q the lateral force and M_\u03b1, M_q the "
+                  "moment derivatives about the centre of mass, d\u2080 the drag "
+                  "coefficient of the rectilinear motion, J the transverse moment of inertia, "
+                  "k its radius of gyration; all from the same exact load model (CasADi AD).",
+                  color=lay.MUTED)
+    return fig
+
+
+def _matrix(fig, y) -> float:
+    x0 = lay.LEFT + 0.04
+    fig.text(x0, y - 0.035, r"$A\ =$", fontsize=11, va="center")
+    xs = (x0 + 0.09, x0 + 0.30)
+    h = 0.075
+    for i, row in enumerate(MATRIX):
+        for j, cell in enumerate(row):
+            fig.text(xs[j] + 0.09, y - 0.016 - i * 0.039, cell, fontsize=11, va="center",
+                     ha="center")
+    for xb, s in ((x0 + 0.075, 1), (x0 + 0.495, -1)):
+        fig.add_artist(Line2D([xb + s * 0.008, xb, xb, xb + s * 0.008],
+                              [y + 0.002, y + 0.002, y - h, y - h], transform=fig.transFigure,
+                              color="k", lw=0.9))
+    return h
+
+
+# -- page 9: provenance ------------------------------------------------------------------------
+
+def _provenance_page(doc, text, sha):
+    res = doc.res
+    fig = doc.page("provenance")
+    y = lay.TOP
+    cols = [Column("item", 0.18, "left"), Column("value", 0.68, "left")]
+    rows = [["limstab version", doc.version or "(not given)"],
+            ["case file", str(res.case.source)],
+            ["SHA-256 of the case text", sha],
+            ["written", datetime.datetime.now().isoformat(timespec="seconds")]]
+    y -= lay.table(fig, y, cols, rows, size=8.0) + 0.02
+    y -= lay.heading(fig, y, "Case text")
+    lines = text.splitlines() or ["(empty)"]
+    size = 7.6 if len(lines) <= 90 else max(4.5, 7.6 * 90 / len(lines))
+    step = lay.pt(size * 1.3)
+    y0 = y
+    for line in lines:
+        if y < lay.BOTTOM + 0.01:
+            fig.text(lay.LEFT, y, f"... ({len(lines)} lines in all; the SHA-256 is of the "
+                     "whole text)", fontsize=size, va="top", style="italic")
+            break
+        fig.text(lay.LEFT + 0.01, y, line, fontsize=size, family="monospace", va="top")
+        y -= step
+    lay.box(fig, lay.LEFT - 0.002, y, lay.RIGHT - lay.LEFT + 0.004, y0 - y + 0.006,
+            facecolor="0.97", edgecolor="0.8")
+    return fig

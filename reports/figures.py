@@ -1,7 +1,8 @@
 """Figures of results (matplotlib, no physics computed here).
 
 Each function takes result objects (e.g. :class:`models.simulation.Trajectory`) and returns a
-``matplotlib.figure.Figure``; :func:`save_figure` writes it atomically (a temporary file in
+:class:`matplotlib.figure.Figure`, not registered with pyplot and with no backend chosen (a
+script that imports this module can still show figures of its own); :func:`save_figure` writes it atomically (a temporary file in
 the target directory, then a rename), so a failed or interrupted run leaves no half-written
 file.
 """
@@ -11,12 +12,9 @@ from __future__ import annotations
 import math
 import os
 
-import matplotlib
-
-matplotlib.use("Agg")  # files only; no display needed
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from limstab.models.files import atomic_output  # noqa: E402
+import numpy as np
+from limstab.models.files import atomic_output
+from matplotlib.figure import Figure
 
 FORMATS = (".png", ".pdf", ".svg")
 
@@ -30,7 +28,8 @@ def trajectory_figure(traj, title: str = "", depth_H: float | None = None,
     :class:`models.stability.LinearStability`, whose dominant eigenvalue is drawn as the
     predicted envelope ``|alpha0| exp(Re(lambda) s / L)`` over the first part of the path.
     """
-    fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4.4), constrained_layout=True)
+    fig = Figure(figsize=(11, 4.4), layout="constrained")
+    a1, a2 = fig.subplots(1, 2)
     s = traj.path
     a_deg = np.abs(np.degrees(traj.alpha))
     a1.semilogy(s, np.maximum(a_deg, 1e-12), color="C0", lw=1.2, label="|alpha| (simulated)")
@@ -75,8 +74,5 @@ def save_figure(fig, path: str) -> None:
     ext = os.path.splitext(path)[1].lower()
     if ext not in FORMATS:
         raise ValueError(f"figure file {path!r}: the extension must be one of {FORMATS}")
-    try:
-        with atomic_output(path, ext) as tmp:
-            fig.savefig(tmp, dpi=130, format=ext[1:])
-    finally:
-        plt.close(fig)
+    with atomic_output(path, ext) as tmp:
+        fig.savefig(tmp, dpi=130, format=ext[1:])

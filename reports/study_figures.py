@@ -1,16 +1,14 @@
 """Figures of the studies (:mod:`design.studies`); no physics computed here.
 
 Each ``draw_*`` draws on a given matplotlib Axes (so the report can compose a page);
-:func:`studies_figure` puts the three on one figure.
+:func:`studies_figure` puts the three on one :class:`matplotlib.figure.Figure` (no pyplot
+state, no backend chosen).
 """
 
 from __future__ import annotations
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+import numpy as np
+from matplotlib.figure import Figure
 
 
 def draw_mass_sweeps(ax, sweeps, design_mass=None):
@@ -66,7 +64,7 @@ def draw_margin_map(ax, mm):
     ax.set_ylabel("base area S [cm^2]")
     ax.set_title(f"Delta* of the best finned body at each (m, S) (fins {sorted(mm.per_fin_count)}"
                  f"), L = {mm.length:g} m; black line: Delta* = 0; star: the design", fontsize=9)
-    plt.colorbar(cs, ax=ax, label="Delta*")
+    ax.figure.colorbar(cs, ax=ax, label="Delta*")
 
 
 def _not_computed(ax, what, why):
@@ -80,7 +78,8 @@ def studies_figure(mass_sweeps, centre_sweeps, margin_map, design_mass=None,
     """The three studies on one A4 figure; a study that is None gets a panel saying why
     (``failures``: ``"study: <name>"`` -> reason, :func:`design.job.run_studies`)."""
     failures = failures or {}
-    fig, axs = plt.subplots(3, 1, figsize=(8.27, 11.69), constrained_layout=True)
+    fig = Figure(figsize=(8.27, 11.69), layout="constrained")
+    axs = fig.subplots(3, 1)
     for ax, data, draw, name in (
             (axs[0], mass_sweeps, lambda ax, d: draw_mass_sweeps(ax, d, design_mass),
              "Delta against mass"),
