@@ -52,13 +52,29 @@ the perturbation has decayed (by 60 dB) and what remains is the integrator's tol
 
 KEY_FORMATS = {"fins": "d", "fin_vertex": ".5f", "fin_gamma_deg": ".4f", "span": ".5f",
                "base_area": ".5g", "margin": "+.5f", "static_margin": "+.5f",
-               "critical_mass": ".5g", "drag": ".5g", "depth": ".5g", "density": ".5g",
+               "critical_mass": "sig5", "drag": "sig5", "depth": "sig5", "density": "sig5",
                "x_c": ".5f"}
+"""How the summary prints each key number of ``result_json()['best']``: a format spec, or
+``sigN`` (N significant digits in fixed notation, :func:`_sig`)."""
+
+
+def _sig(v: float, n: int = 5) -> str:
+    """``v`` to ``n`` significant digits without an exponent for 1e-3 <= |v| < 1e7 (a table
+    column of 14800, 8111.9, 216040 instead of 2.1604e+05), else ``.{n}g``."""
+    if v == 0 or not 1e-3 <= abs(v) < 1e7:
+        return f"{v:.{n}g}"
+    digits = math.floor(math.log10(abs(v))) + 1
+    return f"{v:.{max(0, n - digits)}f}"
 
 
 def _num(v, spec: str, missing: str = "n/a") -> str:
-    """``format(v, spec)``, or ``missing`` where a failed row has no value."""
-    return missing if v is None else format(v, spec)
+    """``format(v, spec)`` (``sigN``: :func:`_sig`), or ``missing`` where a failed row has
+    no value."""
+    if v is None:
+        return missing
+    if spec.startswith("sig"):
+        return _sig(v, int(spec[3:]))
+    return format(v, spec)
 
 
 def _fmt(v, nd=4):
@@ -73,7 +89,7 @@ def _fmt(v, nd=4):
 
 def _critical_mass_text(b) -> str:
     if b.get("critical_mass") is not None:
-        return format(b["critical_mass"], KEY_FORMATS["critical_mass"])
+        return _num(b["critical_mass"], KEY_FORMATS["critical_mass"])
     if b.get("static_margin") is None:
         return NOT_COMPUTED
     if b["static_margin"] >= 0:
@@ -151,7 +167,7 @@ def summary_rows(res):
         ("base area", "S", v("base_area"), "m\u00b2", "base_area"),
         ("margin of stability", "\u0394", v("margin"), "\u2013", "margin"),
         ("static margin", "h", v("static_margin"), "\u2013", "static_margin"),
-        ("critical mass", "m_cr", _critical_mass_text(b),
+        ("critical mass", "m_cr", _critical_mass_text(b).split(" (")[0],
          "kg" if b.get("critical_mass") is not None else "", "critical_mass"),
         ("drag at the design speed", "D", v("drag"), "N", "drag"),
         ("rectilinear depth", "H", v("depth"), "m", "depth"),
@@ -177,8 +193,8 @@ def _verdict(res):
     head = f"{word.upper()}: the designed {b['fins']}-fin body"
     if sim is not None and sim != lin:
         head += f" (linear analysis: {lin})"
-    lines = [f"linear analysis: \u0394 = {b['margin']:+.5f} ({lin}; \u0394 > 0 with tr A < 0 "
-             f"means small perturbations decay), static margin h = {b['static_margin']:+.5f}",
+    lines = [f"linear analysis: \u0394 = {b['margin']:+.5f}, static margin h = "
+             f"{b['static_margin']:+.5f}: {lin} (\u0394 > 0 with tr A < 0: perturbations decay)",
              (f"simulated from \u03b1\u2080 = {a0:g}\u00b0: {sim}, max |\u03b1| = "
               f"{math.degrees(t.max_alpha):.3g}\u00b0, depth {t.final_depth:.4g} m"
               if t is not None else "simulation: " + NOT_COMPUTED + " "
@@ -222,24 +238,26 @@ def _summary_page(doc):
     cols = [Column("quantity", 0.205, "left"), Column("symbol", 0.06, "center"),
             Column("value", 0.115, "right"), Column("unit", 0.06, "left")]
     rows = [[q, s, v, u] for q, s, v, u, _ in summary_rows(res)]
-    used = lay.table(fig, y - 0.025, cols, rows, size=8.2)
+    cm = _critical_mass_text(res.rows["finned"])
+    used = lay.table(fig, y - 0.025, cols, rows, size=8.2,
+                     notes=[f"critical mass: {cm}"] if "(" in cm else None)
     y_tab_end = y - 0.025 - used
     x0 = 0.57
     fig.text(x0, y, "The designed body", fontsize=10.5, weight="bold", color=lay.INK,
              va="top")
     body = res.best.body
     o = Outline(body)
-    ax = fig.add_axes([x0 - 0.01, y - 0.135, lay.RIGHT - x0 + 0.02, 0.10])
+    ax3 = fig.add_axes([x0, y_tab_end + 0.125, lay.RIGHT - x0, y - 0.035 - y_tab_end - 0.125])
+    draw_3d(ax3, body, resolution=16, radial_scale=2.0)
+    ax = fig.add_axes([x0, y_tab_end + 0.065, lay.RIGHT - x0, 0.05])
     lim = draw_view(ax, body, "side", dimensions=False, x_c=res.rows["finned"].get("x_c"),
-                    lw=1.0, outline=o)
+                    lw=0.9, outline=o)
     _frame(ax, lim)
-    axb = fig.add_axes([x0 + 0.055, y_tab_end + 0.045, 0.25, y - 0.15 - y_tab_end - 0.05])
-    draw_base(axb, body, dimensions=False, outline=o, lw=1.0)
-    lay.caption(fig, y_tab_end + 0.04, "Figure 1.",
-                f"Side view (true proportions, centre of mass marked) and the base seen from "
-                f"behind: {body.fins} fins whose planes touch an inner cone with vertex at "
-                f"x_f; dimensioned drawings on page {doc.number('drawings')}.",
-                x=x0, width=lay.RIGHT - x0, size=7.4)
+    lay.caption(fig, y_tab_end + 0.055, "Figure 1.",
+                f"The designed body, shaded (radial scale \u00d72) and its side view in true "
+                f"proportions with the centre of mass: {body.fins} fins whose planes touch an "
+                f"inner cone with its vertex at x_f. Dimensioned drawings: page "
+                f"{doc.number('drawings')}.", x=x0, width=lay.RIGHT - x0, size=7.4)
     # key figure
     y = y_tab_end - 0.02
     fig.text(lay.LEFT, y, "Key figure: the same small perturbation, designed body against the "
@@ -247,12 +265,13 @@ def _summary_page(doc):
     h = y - 0.028 - 0.135
     a1 = fig.add_axes([lay.LEFT + 0.035, 0.135, 0.40, h])
     a2 = fig.add_axes([lay.LEFT + 0.545, 0.135, 0.32, h])
-    _alpha_linear(a1, res, names=("finned", "cone"))
+    _alpha_linear(a1, res, names=("finned", "cone"), zoom=True)
     _path_plot(a2, res, names=("finned", "cone"))
     lay.caption(fig, 0.095, "Figure 2.",
                 "Left: the angle of attack after a perturbation of "
-                f"{math.degrees(c.simulation.alpha0):g}\u00b0: it dies out within a few body "
-                "lengths for the designed body (stable) and grows for the cone. Right: the "
+                f"{math.degrees(c.simulation.alpha0):g}\u00b0 (the first part of the path): "
+                "it dies out within a few body lengths for the designed body (stable) and "
+                "grows for the cone. Right: the whole "
                 "path of the centre of mass; the stable body keeps its line, the unstable one "
                 "turns away and loses depth. Details on page "
                 f"{doc.number('simulation')}.", size=7.6)
@@ -265,7 +284,7 @@ def _frame(ax, lim, pad=0.02):
     du = umax - umin
     ax.set_xlim(xmin, xmax)
     ax.set_ylim(umin - pad * du, umax + pad * du)
-    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_aspect("equal", adjustable="box")
     ax.set_axis_off()
 
 
@@ -292,7 +311,7 @@ def _inputs_page(doc):
         ["medium", "", m.name, "", "local interaction model, \u03c3_n = A1 (U\u00b7\u03bd)\u00b2 + C1"],
         ["  density coefficient", "A1", f"{m.A1:g}", "kg/m\u00b3", ""],
         ["  strength coefficient", "C1", f"{m.C1:g}", "Pa", ""],
-        ["  friction", "", fric, "", ""],
+        ["  friction", "", m.friction, "", fric[len(m.friction) + 2:]],
         ["design speed", "V", f"{c.velocity:g}", "m/s", ""],
         ["nose half-angle", "\u03b2", f"{math.degrees(c.beta):.4f}", "deg", c.beta_source],
         ["mass", "m", f"{sp.mass:g}", "kg", ""],
@@ -302,7 +321,7 @@ def _inputs_page(doc):
         ["fin counts", "N", ", ".join(map(str, sp.fins)), "", ""],
         ["objective", "", sp.objective, "",
          f"target \u0394 \u2265 {sp.margin_target:g}" if sp.margin_target is not None else ""],
-        ["constraints", "", ", ".join(cons), "", ""],
+        ["constraints", "", "", "", ", ".join(cons)],
         ["perturbation", "\u03b1\u2080", f"{math.degrees(c.simulation.alpha0):g}", "deg",
          "initial angle of attack of the simulations"],
     ]
@@ -313,20 +332,21 @@ def _inputs_page(doc):
 
     y -= lay.heading(fig, y, "Result")
     rows = [
-        ["best fin count", "N", f"{b['fins']}", "",
+        ["best fin count", "N", f"{res.best.fins}", "",
          f"IPOPT: {res.best.status}, {res.best.iterations} iterations"],
-        ["fin vertex", "x_f", _num(b.get("fin_vertex"), ".5f"), "m",
-         f"x_f = {b['fin_vertex']:.5f} m" if b.get("fin_vertex") is not None else ""],
+        ["fin vertex", "x_f", _num(b.get("fin_vertex"), ".5f"), "m", ""],
         ["fin half-angle", "\u03b3", _num(b.get("fin_gamma_deg"), ".4f"), "deg", ""],
         ["span", "", _num(b.get("span"), ".5f"), "m", ""],
-        ["active constraints", "", ", ".join(res.best.active) or "none", "",
-         "" if res.best.active else "interior optimum"],
+        ["active constraints", "", "", "",
+         ", ".join(res.best.active) or "none (interior optimum)"],
         ["margin of stability", "\u0394", _num(b.get("margin"), "+.5f"), "", ""],
         ["static margin", "h", _num(b.get("static_margin"), "+.5f"), "", ""],
-        ["critical mass", "m_cr", _critical_mass_text(b), "", ""],
-        ["density", "\u03c1", _num(b.get("density"), ".5g"), "kg/m\u00b3", "homogeneous body"],
-        ["drag at V", "D", _num(b.get("drag"), ".5g"), "N", ""],
-        ["rectilinear depth", "H", _num(b.get("depth"), ".5g", "none"), "m", ""],
+        ["critical mass", "m_cr", _critical_mass_text(b).split(" (")[0],
+         "kg" if b.get("critical_mass") is not None else "",
+         _critical_mass_text(b).partition(" (")[2].rstrip(")")],
+        ["density", "\u03c1", _num(b.get("density"), "sig5"), "kg/m\u00b3", "homogeneous body"],
+        ["drag at V", "D", _num(b.get("drag"), "sig5"), "N", "at the design speed, \u03b1 = 0"],
+        ["rectilinear depth", "H", _num(b.get("depth"), "sig5", "none"), "m", ""],
     ]
     if b.get("error"):
         rows.append(("analysis", f"{NOT_COMPUTED}: {b['error']}"))
@@ -367,8 +387,12 @@ def _inputs_page(doc):
 
 
 def _study_reason(res, name) -> str:
-    if name is not None and f"study: {name}" in res.failures:
-        return f"({res.failures[f'study: {name}']})"
+    """Why a study (``name``; None: all of them) is missing, in parentheses."""
+    if name is not None:
+        why = res.failures.get(f"study: {name}")
+        if why:
+            return f"({why})"
+        return "(the job did not run the studies)" if not res.studies else "(no reason given)"
     why = [f"{k[7:]}: {v}" for k, v in res.failures.items() if k.startswith("study: ")]
     return f"({'; '.join(why)})" if why else "(the job did not run the studies)"
 
@@ -381,7 +405,7 @@ def _drawings_page(doc):
     fig = doc.page("drawings")
     b = res.rows["finned"]
     y = lay.TOP
-    y -= lay.paragraph(fig, y, f"{body.fins} fins, x_f = {body.fin_vertex:.4f} m, "
+    y -= lay.paragraph(fig, y, f"{body.fins} fins, x_f = {body.fin_vertex:.5f} m, "
                        f"\u03b3 = {math.degrees(body.fin_gamma):.3f}\u00b0, L = "
                        f"{body.length:g} m, span = {body.span:.4f} m, nose half-angle "
                        f"\u03b2 = {math.degrees(body.beta):.4f}\u00b0. Lengths in metres; "
@@ -412,14 +436,14 @@ def _drawings_page(doc):
     hb = y - 0.02 - 0.13
     axb = fig.add_axes([lay.LEFT, 0.13, 0.40, hb])
     draw_base(axb, body, outline=o)
-    ax3 = fig.add_axes([0.47, 0.11, 0.50, hb + 0.03], projection="3d")
+    ax3 = fig.add_axes([0.52, 0.14, lay.RIGHT - 0.52, hb - 0.01])
     radial = 2.0
     ntri = draw_3d(ax3, body, resolution=16, radial_scale=radial)
     lay.caption(fig, 0.115, "Figure 4.",
                 "Left: the base section (grey) with the bow cone's circle (dashed) and the "
                 "span, axis to fin tip. Right: the surface mesh "
                 f"({ntri} triangles), radial scale \u00d7{radial:g} so that the fins show; "
-                "lit from the upper left.", size=7.6)
+                "orthographic, lit from the upper left.", size=7.6)
     return fig
 
 
@@ -440,9 +464,9 @@ def _nlp_page(doc):
                        "is kept.") + 0.008
     cols = [Column("N", 0.04, "right"), Column("IPOPT status", 0.19, "left"),
             Column("x_f\n[m]", 0.085), Column("\u03b3\n[deg]", 0.08),
-            Column("span\n[m]", 0.085), Column("\u0394", 0.085),
-            Column("iterations", 0.08), Column("time\n[s]", 0.06),
-            Column("active constraints", 0.155, "left")]
+            Column("span\n[m]", 0.085), Column("\u0394", 0.09),
+            Column("iter.", 0.06), Column("time\n[s]", 0.065),
+            Column("active constraints", 0.17, "left")]
     rows = []
     for N, r in res.per_fin_count.items():
         if isinstance(r, str):
@@ -489,7 +513,8 @@ def _nlp_page(doc):
     # the objective per fin count
     ok = [(N, r) for N, r in res.per_fin_count.items() if not isinstance(r, str)]
     if ok and y > 0.25:
-        ax = fig.add_axes([lay.LEFT + 0.07, 0.12, 0.5, y - 0.15])
+        h = min(y - 0.15, 0.26)
+        ax = fig.add_axes([lay.LEFT + 0.07, y - 0.02 - h, 0.45, h])
         Ns = [N for N, _ in ok]
         vals = [r.margin for _, r in ok]
         colors = [lay.ACCENT if N == res.best.fins else "0.7" for N in Ns]
@@ -536,10 +561,10 @@ def _comparison_page(doc):
         if r.get("error"):
             rows.append((name, f"{NOT_COMPUTED}: {r['error']}"))
             continue
-        rows.append([name, f"{r['beta_deg']:.4f}", f"{r['drag']:.5g}",
-                     _num(r["depth"], ".5g", "none"), f"{r['static_margin']:+.4f}",
+        rows.append([name, f"{r['beta_deg']:.4f}", _sig(r["drag"]),
+                     _num(r["depth"], "sig5", "none"), f"{r['static_margin']:+.4f}",
                      f"{r['margin']:+.4f}", _fmt(r["critical_mass"], 4),
-                     f"{r['density']:.5g}", f"{r['span']:.4f}",
+                     _sig(r["density"]), f"{r['span']:.4f}",
                      "stable" if r["stable"] else "unstable"])
     y -= lay.table(fig, y, cols, rows) + 0.01
     skirts = [f"{name}: skirt from x_s = {r['skirt_start']:.5f} m at "
@@ -557,12 +582,22 @@ def _comparison_page(doc):
         y -= lay.bullets(fig, y, [f"Note: {n}" for n in res.notes], size=8.0) + 0.01
     ok = {n: r for n, r in res.rows.items() if not r.get("error")}
     if ok and y > 0.3:
-        h = y - 0.06 - 0.16
-        a1 = fig.add_axes([lay.LEFT + 0.14, 0.16, 0.30, h])
-        a2 = fig.add_axes([lay.LEFT + 0.6, 0.16, 0.26, h])
+        h = min(y - 0.06 - 0.16, 0.045 * len(ok) + 0.05)
+        yb = y - 0.03 - h
+        a1 = fig.add_axes([lay.LEFT + 0.14, yb, 0.30, h])
+        a2 = fig.add_axes([lay.LEFT + 0.6, yb, 0.26, h])
         names = list(ok)[::-1]
         a1.barh(names, [ok[n]["drag"] for n in names],
                 color=[lay.ACCENT if n == "finned" else "0.7" for n in names], height=0.55)
+        for i, n in enumerate(names):
+            a1.text(ok[n]["drag"], i, " " + _sig(ok[n]["drag"], 4), va="center", fontsize=7)
+            v = ok[n]["margin"]
+            a2.text(v, i, f" {v:+.4f} " if v >= 0 else f" {v:+.4f} ", va="center",
+                    ha="left" if v >= 0 else "right", fontsize=7)
+        a1.set_xlim(0, 1.25 * max(ok[n]["drag"] for n in names))
+        lo = min(0.0, *(ok[n]["margin"] for n in names))
+        hi = max(0.0, *(ok[n]["margin"] for n in names))
+        a2.set_xlim(lo - 0.45 * (hi - lo) * (lo < 0), hi + 0.45 * (hi - lo))
         a1.set_xlabel("drag D [N] at the design speed")
         a2.barh(range(len(names)), [ok[n]["margin"] for n in names], height=0.55,
                 color=[GOOD if ok[n]["margin"] > 0 else BAD for n in names])
@@ -573,7 +608,7 @@ def _comparison_page(doc):
             _style(ax)
             ax.grid(True, axis="x", color="0.9", lw=0.5)
         a1.tick_params(axis="y", labelsize=7.5)
-        lay.caption(fig, 0.12, "Figure 6.",
+        lay.caption(fig, yb - 0.045, "Figure 6.",
                     "Drag (left) and \u0394 (right, green: stable) of the bodies of the table "
                     "that could be computed. Read the price of stability: the designed body "
                     "reaches \u0394 > 0 at the least drag for its base area, where the cone "
@@ -604,15 +639,15 @@ def _studies_page(doc):
         ("(m, S) map", "map", draw_margin_map, None),
     ]
     top = y - 0.01
-    hpanel = (top - 0.07) / 3
+    hpanel = (top - 0.05) / 3
     for i, (name, key, draw, text) in enumerate(panels):
         yt = top - i * hpanel
         data = st.get(key)
-        ax = fig.add_axes([lay.LEFT + 0.05, yt - hpanel + 0.085, 0.78 if key == "map" else
-                           0.82, hpanel - 0.1])
+        ax = fig.add_axes([lay.LEFT + 0.05, yt - hpanel + 0.105, 0.80 if key == "map" else
+                           0.82, hpanel - 0.13])
         if data is None:
             ax.set_axis_off()
-            why = _study_reason(res, name) if st else _study_reason(res, None)
+            why = _study_reason(res, name)
             ax.text(0.5, 0.5, f"{name}: {NOT_COMPUTED}", ha="center", va="center",
                     fontsize=10, weight="bold", transform=ax.transAxes, color=BAD)
             lay.paragraph(fig, yt - hpanel / 2 - 0.02, why, x=lay.LEFT + 0.1,
@@ -622,37 +657,62 @@ def _studies_page(doc):
         _style(ax)
         if key == "map":
             mm = data
-            text = (f"The best \u0394* at each (m, S), L = {mm.length:g} m: "
+            text = (f"The best \u0394* of a finned body (fins {sorted(mm.per_fin_count)}) at "
+                    f"each (m, S), L = {mm.length:g} m (hatched: no optimum body): "
                     f"{int(np.isfinite(mm.margin).sum())} points with an optimum finned body, "
                     f"Delta* > 0 at {100 * mm.positive_fraction:.0f} % of them. Read the "
                     "black line \u0394* = 0: designs above it and to the left are stable; the "
                     "star is the design.")
-        lay.caption(fig, yt - hpanel + 0.06, f"Figure {7 + i}.", text, size=7.6)
+        lay.caption(fig, yt - hpanel + 0.062, f"Figure {7 + i}.", text, size=7.6)
     return fig
 
 
 # -- page 7: simulation ------------------------------------------------------------------------
 
-def _envelope(a):
-    """The running peak of |alpha| from the right (the upper envelope of the oscillation)."""
-    return np.maximum.accumulate(a[::-1])[::-1]
+def _envelope(s, a):
+    """The upper envelope of an oscillating |alpha|: the least function above it that rises
+    and then falls (the running peak from the start where it grows, from the end where it
+    decays); ``s`` (the path) is not needed by this definition but kept for the callers."""
+    return np.minimum(np.maximum.accumulate(a), np.maximum.accumulate(a[::-1])[::-1])
 
 
-def _alpha_linear(ax, res, names=None, size=7.5):
+def _alpha_linear(ax, res, names=None, size=7.5, zoom=False):
+    """|alpha| [deg] against the path, linear scale; ``zoom``: up to twice the path where the
+    largest |alpha| is reached (at least 20 body lengths)."""
+    s_max, s_end = 0.0, 0.0
+    if not _simulated(ax, res, names):
+        return
     for k, (name, t) in enumerate(res.trajectories.items()):
         if names and name not in names:
             continue
-        ax.plot(t.path, np.abs(np.degrees(t.alpha)), lw=1.0, color=f"C{k}",
-                label=f"{name}: {t.verdict}")
+        a = np.abs(np.degrees(t.alpha))
+        ax.plot(t.path, a, lw=1.0, color=f"C{k}", label=f"{name}: {t.verdict}")
+        s_max = max(s_max, float(t.path[int(np.argmax(a))]))
+        s_end = max(s_end, float(t.path[-1]))
     ax.set_xlabel("path s [m]")
     ax.set_ylabel("angle of attack |\u03b1| [deg]")
     ax.set_ylim(bottom=0)
-    ax.set_xlim(left=0)
+    L = float(res.case.spec.length)
+    ax.set_xlim(0, min(s_end, max(2 * s_max, 20 * L)) if zoom else s_end)
     ax.legend(fontsize=size - 0.5, frameon=False)
     _style(ax, size)
 
 
+def _simulated(ax, res, names) -> bool:
+    """Whether any of ``names`` was simulated; if not, the panel says so, with the reasons."""
+    if any(not names or n in names for n in res.trajectories):
+        return True
+    ax.set_axis_off()
+    why = "; ".join(f"{k[12:]}: {v}" for k, v in res.failures.items()
+                    if k.startswith("simulation: ")) or "no body was simulated"
+    ax.text(0.5, 0.5, f"simulation: {NOT_COMPUTED}\n({why})", ha="center", va="center",
+            fontsize=8, color=BAD, wrap=True, transform=ax.transAxes)
+    return False
+
+
 def _path_plot(ax, res, names=None, size=7.5):
+    if not _simulated(ax, res, names):
+        return
     for k, (name, t) in enumerate(res.trajectories.items()):
         if names and name not in names:
             continue
@@ -662,10 +722,11 @@ def _path_plot(ax, res, names=None, size=7.5):
         if r.get("depth") is not None:
             ax.plot([t.lateral[-1]], [r["depth"]], marker="_", ms=10, color=f"C{k}")
     ax.plot([0], [0], "o", color="k", ms=3)
+    ax.plot([], [], marker="_", ms=10, ls="none", color="0.3", label="rectilinear depth H")
     ax.set_xlabel("lateral offset [m]")
     ax.set_ylabel("depth along the initial velocity [m]")
     ax.invert_yaxis()
-    ax.legend(fontsize=size - 0.5, frameon=False, loc="lower right")
+    ax.legend(fontsize=size - 0.5, frameon=False, loc="lower left")
     _style(ax, size)
 
 
@@ -695,7 +756,7 @@ def _simulation_page(doc):
             rows.append((name[12:], f"not simulated: {why}"))
     for name, r in res.rows.items():
         if name in ("finned", "cone", "skirt (same Delta)") and r.get("error") \
-                and name not in res.trajectories:
+                and name not in res.trajectories and f"simulation: {name}" not in res.failures:
             rows.append((name, f"not simulated: the row is {NOT_COMPUTED}"))
     y -= lay.table(fig, y, cols, rows, notes=[
         "growth: the largest |\u03b1| after the first body length over its value there; decay: "
@@ -713,8 +774,9 @@ def _simulation_page(doc):
     y -= lay.caption(fig, y, "Figure 10.",
                      "Left: |\u03b1| on a linear scale over the whole path: the stable bodies "
                      "lose the perturbation within a few body lengths, an unstable one grows "
-                     "to a large angle (tumbling). Right: the first part of the path on a log "
-                     "scale, the upper envelope of the oscillation thick, the raw |\u03b1| "
+                     "to a large angle (tumbling). Right: the first part of the path, until the "
+                     "stable bodies have lost the perturbation, on a log scale: the upper "
+                     "envelope of the oscillation thick, the raw |\u03b1| "
                      f"thin, down to a floor at {ALPHA_FLOOR:g} \u03b1\u2080 (grey band): a "
                      "straight envelope is an exponential decay or growth, its slope the "
                      "damping rate; below the floor is the integrator's tolerance, not "
@@ -735,15 +797,16 @@ def _alpha_log(ax, res, alpha0, size=7.5):
     top = a0
     for k, (name, t) in enumerate(res.trajectories.items()):
         a = np.abs(np.degrees(t.alpha))
-        env = _envelope(a)
+        env = _envelope(t.path, a)
         top = max(top, float(a.max()))
         below = np.nonzero(env < floor)[0]
-        s_end = max(s_end, float(t.path[below[0]]) if len(below) else float(t.path[-1]))
+        if len(below):  # where the perturbation has died out
+            s_end = max(s_end, float(t.path[below[0]]))
         ax.semilogy(t.path, np.maximum(a, floor), lw=0.5, color=f"C{k}", alpha=0.6)
         ax.semilogy(t.path, np.maximum(env, floor), lw=1.5, color=f"C{k}", label=name)
     L = float(res.case.spec.length)
-    ax.set_xlim(0, max(min(1.3 * s_end, max(float(t.path[-1])
-                                             for t in res.trajectories.values())), 5 * L))
+    s_all = max(float(t.path[-1]) for t in res.trajectories.values())
+    ax.set_xlim(0, min(s_all, max(1.5 * s_end, 8 * L)) if s_end else s_all)
     ax.set_ylim(floor * 0.5, top * 2.5)
     ax.axhspan(floor * 0.5, floor, color="0.85", lw=0)
     ax.axhline(a0, color="0.4", lw=0.6, ls=":")
@@ -809,26 +872,27 @@ def _formulas_page(doc):
                 y -= _matrix(fig, y) + 0.012
                 continue
             fig.text(lay.LEFT + 0.04, y, f, fontsize=11, va="top")
-            y -= 0.05
+            y -= 0.052 if "frac" in f else 0.036
         y -= 0.012
-    lay.paragraph(fig, y, "Symbols: Y_\u03b1, Y_q the lateral force and M_\u03b1, M_q the "
-                  "moment derivatives about the centre of mass, d\u2080 the drag "
-                  "coefficient of the rectilinear motion, J the transverse moment of inertia, "
-                  "k its radius of gyration; all from the same exact load model (CasADi AD).",
-                  color=lay.MUTED)
+    lay.paragraph(fig, y, "Symbols (PHYSICS.md section 7): the drag D = d\u2080 V\u00b2, the "
+                  "body-axis lateral force F_y = V\u00b2 (Y_\u03b1 \u03b1 + Y_q q) and the "
+                  "moment about the centre of mass C, M_z = V\u00b2 (M_\u03b1 \u03b1 + M_q q); "
+                  "J = m k\u00b2 the transverse moment of inertia, k its radius of gyration; "
+                  "c does not depend on m. All derivatives are of the same exact load model "
+                  "(CasADi AD).", color=lay.MUTED)
     return fig
 
 
 def _matrix(fig, y) -> float:
     x0 = lay.LEFT + 0.04
     fig.text(x0, y - 0.035, r"$A\ =$", fontsize=11, va="center")
-    xs = (x0 + 0.09, x0 + 0.30)
+    xs = (x0 + 0.08, x0 + 0.27)
     h = 0.075
     for i, row in enumerate(MATRIX):
         for j, cell in enumerate(row):
             fig.text(xs[j] + 0.09, y - 0.016 - i * 0.039, cell, fontsize=11, va="center",
                      ha="center")
-    for xb, s in ((x0 + 0.075, 1), (x0 + 0.495, -1)):
+    for xb, s in ((x0 + 0.075, 1), (x0 + 0.46, -1)):
         fig.add_artist(Line2D([xb + s * 0.008, xb, xb, xb + s * 0.008],
                               [y + 0.002, y + 0.002, y - h, y - h], transform=fig.transFigure,
                               color="k", lw=0.9))
@@ -836,6 +900,19 @@ def _matrix(fig, y) -> float:
 
 
 # -- page 9: provenance ------------------------------------------------------------------------
+
+def _versions() -> str:
+    import platform
+    from importlib.metadata import PackageNotFoundError, version
+
+    out = [f"Python {platform.python_version()}"]
+    for name in ("casadi", "numpy", "scipy", "matplotlib"):
+        try:
+            out.append(f"{name} {version(name)}")
+        except PackageNotFoundError:  # pragma: no cover - installed with limstab
+            out.append(f"{name} ?")
+    return ", ".join(out)
+
 
 def _provenance_page(doc, text, sha):
     res = doc.res
@@ -845,7 +922,8 @@ def _provenance_page(doc, text, sha):
     rows = [["limstab version", doc.version or "(not given)"],
             ["case file", str(res.case.source)],
             ["SHA-256 of the case text", sha],
-            ["written", datetime.datetime.now().isoformat(timespec="seconds")]]
+            ["written", datetime.datetime.now().isoformat(timespec="seconds")],
+            ["software", _versions()]]
     y -= lay.table(fig, y, cols, rows, size=8.0) + 0.02
     y -= lay.heading(fig, y, "Case text")
     lines = text.splitlines() or ["(empty)"]

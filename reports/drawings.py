@@ -21,7 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from limstab.models.mesh import mesh_layout
-from matplotlib.colors import LightSource
+from matplotlib.collections import PolyCollection
 from matplotlib.patches import Polygon
 
 LINE = "0.1"
@@ -133,7 +133,7 @@ def draw_view(ax, body, view: str = "side", dimensions: bool = True, x_c: float 
             zorder=4)  # centre line
     xmin, xmax, umin, umax = -0.03 * L, 1.03 * L, float(lo.min()), float(hi.max())
     if x_c is not None:
-        _centre_of_mass(ax, x_c, 0.28 * R)
+        _centre_of_mass(ax, x_c, 0.13 * R)
     if not dimensions:
         return xmin, xmax, umin, umax
     b = body
@@ -192,8 +192,8 @@ def dim_v(ax, x, y0, y1, x_from, text, font):
     ax.annotate("", xy=(x, y0), xytext=(x, y1),
                 arrowprops=dict(arrowstyle="<|-|>", color=DIM, lw=0.6, mutation_scale=6,
                                 shrinkA=0, shrinkB=0), zorder=5)
-    ax.text(x, 0.5 * (y0 + y1), " " + text, ha="left", va="center", fontsize=font,
-            color=DIM, rotation=90, rotation_mode="anchor", zorder=6)
+    ax.annotate(text, (x, 0.5 * (y0 + y1)), xytext=(4, 0), textcoords="offset points",
+                ha="left", va="center", fontsize=font, color=DIM, rotation=90, zorder=6)
 
 
 def draw_base(ax, body, dimensions: bool = True, outline: Outline | None = None,
@@ -217,14 +217,15 @@ def draw_base(ax, body, dimensions: bool = True, outline: Outline | None = None,
     lim = 1.25 * R
     if dimensions:
         if o.finned:
-            p = o.G.phik[int(np.argmax(np.sin(o.G.phik + 0.3)))]
+            # the fin nearest to 45 deg (upper right): the span from the axis to its tip
+            p = o.G.phik[int(np.argmax(np.cos(o.G.phik - math.pi / 4)))]
             tip = np.array([math.cos(p), math.sin(p)]) * float(body.span)
             ax.annotate("", xy=tip, xytext=(0, 0),
                         arrowprops=dict(arrowstyle="-|>", color=DIM, lw=0.6, mutation_scale=6,
                                         shrinkA=0, shrinkB=0), zorder=5)
-            ax.text(*(0.55 * tip), f"span {body.span:.4f} m", fontsize=font, color=DIM,
-                    rotation=math.degrees(p) if abs(math.cos(p)) > 0.2 else 90,
-                    rotation_mode="anchor", ha="center", va="bottom", zorder=6)
+            ax.annotate(f"span {body.span:.4f} m", tip, xytext=(4, 2),
+                        textcoords="offset points", fontsize=font, color=DIM, ha="left",
+                        va="bottom", zorder=6)
         y0, y1 = sec[:, 0].min(), sec[:, 0].max()
         yb = sec[:, 1].min() - 0.25 * R
         dim_h(ax, y0, y1, yb, sec[np.argmin(sec[:, 0]), 1], f"base width {y1 - y0:.4f} m",
@@ -237,32 +238,44 @@ def draw_base(ax, body, dimensions: bool = True, outline: Outline | None = None,
     ax.set_axis_off()
 
 
-def draw_3d(ax3, body, resolution: int = 16, radial_scale: float = 1.0,
+def draw_3d(ax, body, resolution: int = 16, radial_scale: float = 1.0,
             azim: float = -58.0, elev: float = 22.0):
     """A shaded 3-D view of the body's surface mesh (``body.mesh(resolution)``: about 900
-    triangles for a finned body at 16), lit from the upper left; no axes.
-    ``radial_scale`` stretches y and z (stated in the caption when not 1)."""
-    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
-
+    triangles for a finned body at 16) on a plain 2-D ``ax``: an orthographic projection
+    seen from azimuth ``azim`` and elevation ``elev`` [deg] (as in mplot3d), the faces turned
+    away culled and the rest painted far to near, lit from the upper left of the viewer;
+    no axes. ``radial_scale`` stretches y and z (say so in the caption when it is not 1).
+    Returns the number of triangles of the mesh."""
     mesh = body.mesh(resolution)
     V = np.array(mesh.vertices, dtype=float)
     V[:, 1:] *= radial_scale
     tri = V[mesh.faces]
     nrm = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
     nrm /= np.maximum(np.linalg.norm(nrm, axis=1, keepdims=True), 1e-300)
-    ls = LightSource(azdeg=315, altdeg=40)
-    light = np.array(ls.direction)[[1, 0, 2]] * np.array([1.0, -1.0, 1.0])
-    shade = 0.35 + 0.65 * np.clip(nrm @ light, 0.0, 1.0)
-    rgb = np.array([0.55, 0.62, 0.70])
-    colors = np.clip(shade[:, None] * rgb[None, :] + 0.12, 0.0, 1.0)
-    coll = Poly3DCollection(tri, facecolors=colors, edgecolors=colors, linewidths=0.2)
-    ax3.add_collection3d(coll)
-    r = float(np.max(np.abs(V[:, 1:])))
-    L = float(body.length)
-    ax3.set_xlim(0, L)
-    ax3.set_ylim(-r, r)
-    ax3.set_zlim(-r, r)
-    ax3.set_box_aspect((L, 2 * r, 2 * r), zoom=1.25)
-    ax3.view_init(elev=elev, azim=azim)
-    ax3.set_axis_off()
+    a, e = math.radians(azim), math.radians(elev)
+    eye = np.array([math.cos(e) * math.cos(a), math.cos(e) * math.sin(a), math.sin(e)])
+    right = np.cross([0.0, 0.0, 1.0], eye)
+    right /= np.linalg.norm(right)
+    up = np.cross(eye, right)
+    light = eye + 0.8 * up - 0.5 * right
+    light /= np.linalg.norm(light)
+    front = nrm @ eye > 1e-9
+    depth = tri.mean(axis=1) @ eye
+    order = np.argsort(depth[front])  # far first
+    t = tri[front][order]
+    n = nrm[front][order]
+    uv = np.stack([t @ right, t @ up], axis=-1)
+    lam = np.clip(n @ light, 0.0, 1.0)
+    shade = 0.40 + 0.60 * lam  # ambient + diffuse
+    rgb = np.array([0.60, 0.67, 0.76])
+    colors = np.clip(shade[:, None] * rgb[None, :] + 0.22 * lam[:, None] ** 12, 0.0, 1.0)
+    ax.add_collection(PolyCollection(uv, facecolors=colors, edgecolors=colors,
+                                     linewidths=0.25, antialiaseds=True))
+    pts = uv.reshape(-1, 2)
+    lo, hi = pts.min(axis=0), pts.max(axis=0)
+    pad = 0.04 * (hi - lo).max()
+    ax.set_xlim(lo[0] - pad, hi[0] + pad)
+    ax.set_ylim(lo[1] - pad, hi[1] + pad)
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_axis_off()
     return len(mesh.faces)

@@ -9,6 +9,15 @@ from __future__ import annotations
 
 import numpy as np
 from matplotlib.figure import Figure
+from matplotlib.ticker import FuncFormatter, LogLocator
+
+PLAIN = FuncFormatter(lambda v, _: f"{v:g}")  # 1, 2, 5, 10 on a log axis, not 10^0
+
+
+def _plain_log_x(ax):
+    ax.xaxis.set_major_locator(LogLocator(subs=(1.0, 2.0, 5.0)))
+    ax.xaxis.set_major_formatter(PLAIN)
+    ax.xaxis.set_minor_formatter(FuncFormatter(lambda v, _: ""))
 
 
 def draw_mass_sweeps(ax, sweeps, design_mass=None):
@@ -22,9 +31,10 @@ def draw_mass_sweeps(ax, sweeps, design_mass=None):
     if design_mass is not None:
         ax.axvline(design_mass, color="k", ls=":", lw=0.9, label=f"design m = {design_mass:g} kg")
     ax.axhline(0.0, color="0.5", lw=0.8)
+    _plain_log_x(ax)
     ax.set_xlabel("mass m [kg] (homogeneous, fixed shape)")
-    ax.set_ylabel("Delta")
-    ax.set_title("Delta against mass: heavier is less stable (claim 2)", fontsize=9)
+    ax.set_ylabel(r"$\Delta$")
+    ax.set_title(r"$\Delta$ against mass: heavier is less stable (claim 2)", fontsize=9)
     ax.legend(fontsize=7)
 
 
@@ -37,8 +47,9 @@ def draw_centre_sweeps(ax, sweeps):
         ax.axvline(sw.x_cp, color=f"C{k}", ls="--", lw=0.8)
     ax.axhline(0.0, color="0.5", lw=0.8)
     ax.set_xlabel("centre of mass x_c [m] from the vertex (dot: homogeneous; dashed: x_cp)")
-    ax.set_ylabel("Delta")
-    ax.set_title("Delta against the centre of mass: forward is better (claim 2)", fontsize=9)
+    ax.set_ylabel(r"$\Delta$")
+    ax.set_title(r"$\Delta$ against the centre of mass: forward is better (claim 2)",
+                 fontsize=9)
     ax.legend(fontsize=7)
 
 
@@ -60,11 +71,14 @@ def draw_margin_map(ax, mm):
     if mm.design_point is not None:
         ax.plot([mm.design_point[0]], [mm.design_point[1] * 1e4], "k*", ms=9)
     ax.set_xscale("log")
+    _plain_log_x(ax)
     ax.set_xlabel("mass m [kg]")
-    ax.set_ylabel("base area S [cm^2]")
-    ax.set_title(f"Delta* of the best finned body at each (m, S) (fins {sorted(mm.per_fin_count)}"
-                 f"), L = {mm.length:g} m; black line: Delta* = 0; star: the design", fontsize=9)
-    ax.figure.colorbar(cs, ax=ax, label="Delta*")
+    ax.set_ylabel(r"base area S [cm$^2$]")
+    ax.set_title(r"$\Delta^*$ of the best finned body at each (m, S); black line: "
+                 r"$\Delta^* = 0$; star: the design", fontsize=9)
+    cb = ax.figure.colorbar(cs, ax=ax, pad=0.02, fraction=0.05)
+    cb.set_label(r"$\Delta^*$", fontsize=8)
+    cb.ax.tick_params(labelsize=7)
 
 
 def _not_computed(ax, what, why):

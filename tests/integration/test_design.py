@@ -64,7 +64,7 @@ def test_default_design_json(design_run):
 def test_report_pages_and_text(design_run):
     _, res, _, report = design_run
     reader = pypdf.PdfReader(str(report))
-    assert len(reader.pages) == 8
+    assert len(reader.pages) == 9  # studies included; the summary, then eight more
     text = "\n".join(p.extract_text() for p in reader.pages)
     for phrase in ("Summary", "Drawings of the designed body", "The NLP, per fin count",
                    "Comparison", "Simulated motion", "Key formulas", "SHA-256",
@@ -74,6 +74,52 @@ def test_report_pages_and_text(design_run):
     assert f"{b['margin']:+.5f}" in text
     assert f"x_f = {b['fin_vertex']:.5f} m" in text
     assert "[design]" in text  # the case file is in the report
+
+
+# the summary's rows (page 1) and the key of result_json()["best"] each value comes from
+SUMMARY_ROWS = {"fin count": "fins", "fin vertex (inner cone)": "fin_vertex",
+                "fin half-angle": "fin_gamma_deg", "span (largest radius)": "span",
+                "base area": "base_area", "margin of stability": "margin",
+                "static margin": "static_margin", "critical mass": "critical_mass",
+                "drag at the design speed": "drag", "rectilinear depth": "depth",
+                "density (homogeneous)": "density", "centre of mass": "x_c"}
+
+
+def _printed_tolerance(num: str) -> float:
+    """Half a unit in the last printed digit of ``num`` (e.g. "+0.07926" -> 5e-6)."""
+    mant, _, exp = num.lower().partition("e")
+    decimals = len(mant.split(".")[1]) if "." in mant else 0
+    return 0.5 * 10.0 ** (-decimals) * 10.0 ** int(exp or 0)
+
+
+def test_report_summary_key_numbers(design_run):
+    """Page 1 holds the key numbers as text (a table row: quantity, symbol, value, unit);
+    each equals the JSON's number to the printed precision, and the verdict is the
+    simulation's."""
+    _, res, _, report = design_run
+    reader = pypdf.PdfReader(str(report))
+    page = reader.pages[0].extract_text()
+    lines = page.splitlines()
+    best = res["best"]
+    assert "page 1 of 9" in page and "Contents: 1 Summary" in page
+    for n, p in enumerate(reader.pages, 1):
+        assert f"page {n} of 9" in p.extract_text()
+    for label, key in SUMMARY_ROWS.items():
+        row = [ln for ln in lines if ln.startswith(label + " ")]
+        assert len(row) == 1, (label, lines)
+        tokens = row[0][len(label):].split()
+        value = best[key]
+        if value is None:  # m_cr of a body with h >= 0: "none" and the reason below
+            assert tokens[1] == "none", row
+            assert "critical mass: none (h ≥ 0: no mass limit)" in page
+            continue
+        printed = tokens[1]
+        assert abs(float(printed) - value) <= _printed_tolerance(printed) * (1 + 1e-9), \
+            (label, printed, value)
+    verdict = res["simulations"]["finned"]["verdict"]
+    assert f"simulated verdict {verdict}" in page
+    assert f"{verdict.upper()}: the designed {best['fins']}-fin body" in page
+    assert f"Δ = {best['margin']:+.5f}" in page
 
 
 def test_bad_report_path_writes_nothing(capsys, tmp_path):

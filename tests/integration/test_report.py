@@ -1,0 +1,113 @@
+"""The PDF design report without a design run: a DesignResult put together by hand (the report
+computes nothing physical, so any consistent numbers do), with failed comparison rows, a
+failed simulation and no studies. The report must still be written (atomically), say "not
+computed" with each reason, number its pages and keep the summary's numbers as text. The
+report of the real design job, and its key numbers against the JSON, are in test_design.py.
+Also: the report modules leave pyplot and the backend alone."""
+
+import math
+import os
+import subprocess
+import sys
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+from limstab.design.case import load_design_case
+from limstab.design.job import ROW_KEYS, DesignResult, failed_row
+from limstab.design.nlp import FinDesign
+from limstab.models.bodies import FinnedBody
+from limstab.reports.design_report import SECTIONS, write_design_report
+
+pypdf = pytest.importorskip("pypdf")
+
+CONE_WHY = "IPOPT failed: Restoration_Failed (injected by the test)"
+SIM_WHY = "the integrator stopped: step size too small (injected)"
+MAP_WHY = "(m, S) map: a non-finite margin (injected by the test)"
+
+
+def _trajectory(decay: float, verdict: str):
+    s = np.linspace(0.0, 60.0, 3000)
+    alpha = math.radians(0.5) * np.exp(decay * s) * np.cos(3.0 * s)
+    return SimpleNamespace(
+        path=s, t=s / 500.0, alpha=alpha, depth=0.999 * s, lateral=0.01 * s,
+        speed=np.linspace(600.0, 0.5, len(s)), q=0 * s, verdict=verdict,
+        final_depth=float(0.999 * s[-1]), max_alpha=float(np.max(np.abs(alpha))),
+        growth=0.2, decay=1e-6, judged_path=58.0, final_speed=0.5, v_min=40.0)
+
+
+def _result(finned_fails=False):
+    case = load_design_case()
+    body = FinnedBody(1.0, case.beta, 4, 0.6, math.radians(80.0))
+    best = FinDesign(fins=4, body=body, objective="margin", objective_value=0.0512345,
+                     margin=0.0512345, status="Solve_Succeeded", iterations=17,
+                     active=("fin_gamma_max",), violation=0.0, solve_time=0.25, starts=3,
+                     start_status=("Solve_Succeeded",) * 3,
+                     sensitivities={"d_objective_d_mass": -0.0061, "d_objective_d_length": 0.1,
+                                    "d_objective_d_base_area": 9.5})
+    geometry = {"fins": 4, "fin_vertex": 0.6, "fin_gamma_deg": 80.0, "span": body.span}
+    if finned_fails:
+        finned = failed_row("finned", "mass properties: a non-finite volume (injected)",
+                            **geometry)
+    else:
+        finned = {**dict.fromkeys(ROW_KEYS), "kind": "finned", "beta_deg": 1.6918,
+                  "drag": 12345.6, "depth": 123.456, "static_margin": -0.0123456,
+                  "margin": 0.0512345, "critical_mass": 41.2345, "stable": True,
+                  "base_area": 0.0045, "density": 8123.46, "x_c": 0.781234, "error": None,
+                  **geometry}
+    rows = {"finned": finned, "cone": failed_row("cone", CONE_WHY),
+            "skirt (best Delta)": failed_row("skirt", "IPOPT failed: Infeasible (injected)")}
+    trajs = {} if finned_fails else {"finned": _trajectory(-1.5, "stable")}
+    failures = {"simulation: cone": SIM_WHY, "study: (m, S) map": MAP_WHY}
+    return DesignResult(case=case, best=best, per_fin_count={3: "infeasible (injected)", 4: best},
+                        rows=rows, bodies={"finned": body}, trajectories=trajs,
+                        notes=(f"cone: not computed: {CONE_WHY}",), studies=None,
+                        failures=failures)
+
+
+def _text(path):
+    return [p.extract_text() for p in pypdf.PdfReader(str(path)).pages]
+
+
+def test_report_of_a_result_with_failures(tmp_path):
+    path = tmp_path / "r.pdf"
+    assert write_design_report(_result(), str(path), "9.9") == str(path)
+    assert os.listdir(tmp_path) == ["r.pdf"]  # atomic: no temporary file left
+    pages = _text(path)
+    assert len(pages) == len(SECTIONS)
+    for n, page in enumerate(pages, 1):
+        assert f"page {n} of {len(SECTIONS)}" in page
+    text = "\n".join(pages)
+    for _, title in SECTIONS:
+        assert title in text, title
+    assert f"cone not computed: {CONE_WHY}" in " ".join(text.split())
+    assert "not simulated: " + SIM_WHY in " ".join(text.split())
+    assert MAP_WHY in text and "Delta against mass: not computed" in text
+    summary = pages[0]
+    for s in ("+0.05123", "-0.01235", "41.234", "12346", "123.46", "0.0045", "8123.5",
+              "0.78123", "0.60000", "80.0000", "STABLE: the designed 4-fin body"):
+        assert s in summary, s
+    assert "Contents: 1 Summary" in summary
+
+
+def test_report_when_the_designed_body_has_no_analysis(tmp_path):
+    path = tmp_path / "r.pdf"
+    write_design_report(_result(finned_fails=True), str(path))
+    pages = _text(path)
+    summary = " ".join(pages[0].split())
+    assert "NOT COMPUTED" in summary
+    assert "a non-finite volume (injected)" in summary
+    assert "margin of stability Δ not computed" in summary
+    assert "simulated verdict not computed" in summary
+
+
+def test_report_modules_leave_pyplot_and_the_backend_alone():
+    code = ("import sys, matplotlib\n"
+            "import limstab.reports.design_report, limstab.reports.figures\n"
+            "import limstab.reports.study_figures, limstab.reports.drawings\n"
+            "assert 'matplotlib.pyplot' not in sys.modules, 'pyplot imported'\n"
+            "assert matplotlib.rcParams._get_backend_or_none() is None, 'backend forced'\n")
+    env = {k: v for k, v in os.environ.items() if k != "MPLBACKEND"}
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env,
+                       check=False, timeout=300)
+    assert r.returncode == 0, r.stderr
