@@ -770,7 +770,7 @@ def _simulation_page(doc):
     a2 = fig.add_axes([lay.LEFT + 0.53, y - h + 0.03, 0.33, h - 0.06])
     _alpha_linear(a1, res)
     _alpha_log(a2, res, c.simulation.alpha0)
-    y -= h
+    y -= h + 0.012
     y -= lay.caption(fig, y, "Figure 10.",
                      "Left: |\u03b1| on a linear scale over the whole path: the stable bodies "
                      "lose the perturbation within a few body lengths, an unstable one grows "

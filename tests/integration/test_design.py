@@ -105,7 +105,8 @@ def test_report_summary_key_numbers(design_run):
     for n, p in enumerate(reader.pages, 1):
         assert f"page {n} of 9" in p.extract_text()
     for label, key in SUMMARY_ROWS.items():
-        row = [ln for ln in lines if ln.startswith(label + " ")]
+        row = [ln for ln in lines if ln.startswith(label + " ")
+               and len(ln[len(label):].split()) >= 2]  # symbol and value (not a legend)
         assert len(row) == 1, (label, lines)
         tokens = row[0][len(label):].split()
         value = best[key]
