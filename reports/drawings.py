@@ -276,6 +276,6 @@ def draw_3d(ax, body, resolution: int = 16, radial_scale: float = 1.0,
     pad = 0.04 * (hi - lo).max()
     ax.set_xlim(lo[0] - pad, hi[0] + pad)
     ax.set_ylim(lo[1] - pad, hi[1] + pad)
-    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_aspect("equal", adjustable="box")
     ax.set_axis_off()
     return len(mesh.faces)
