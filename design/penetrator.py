@@ -211,9 +211,10 @@ class Penetrator:
     def draw(self, filename: str | None = None):
         """Side, top and base views of the body with its main dimensions, and a 3-D view;
         saved to ``filename`` (.png, .pdf, .svg) if given. Returns the matplotlib Figure."""
-        from limstab.reports.figures import body_figure, save_figure
+        from limstab.reports.drawings import body_figure
+        from limstab.reports.figures import save_figure
 
-        fig = body_figure(self.body)
+        fig = body_figure(self.body, x_c=self.mass_properties.x_c)
         if filename is not None:
             save_figure(fig, filename)
         return fig

@@ -427,8 +427,9 @@ def _skirt_layout(body, n):
                 perimeter=P, junction_index=m1)
 
 
-class _FinGeometry:
-    """Section geometry of a finned body (module docstring), numeric."""
+class FinSections:
+    """Section geometry of a finned body (module docstring), numeric: ``d(x) = gamma - eta(x)``,
+    the fin azimuths ``phik`` [rad], ``xstar`` [m]; the drawings read it too."""
 
     def __init__(self, body):
         self.L = float(body.length)
@@ -457,7 +458,7 @@ class _FinGeometry:
 
 
 def _finned_layout(body, n):
-    G = _FinGeometry(body)
+    G = FinSections(body)
     L, t, N = G.L, G.t, G.N
     rho_L = L * t
     jl, jr, tip = G.junction_tip(L, 0)
@@ -484,7 +485,7 @@ def _finned_layout(body, n):
                 perimeter=P, geometry=G)
 
 
-def _finned_contour(G: _FinGeometry, x: float, n_f: int, n_a: int) -> np.ndarray:
+def _finned_contour(G: FinSections, x: float, n_f: int, n_a: int) -> np.ndarray:
     """The (M, 3) contour of the finned body at station x (module docstring)."""
     N = G.N
     B = 2 * n_f + n_a

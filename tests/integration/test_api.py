@@ -1,0 +1,130 @@
+"""The public API (limstab.design.Penetrator, DesignCase.create, DesignSpec, to_dict) against
+the functions it puts together and against closed forms.
+
+Routes: the drag of an optimum body is f(beta, V) S (theory section 3, closed form); the
+depth of a frictionless cone is m/(2 a S) ln(1 + a V0^2/C1); the stability is the worst-plane
+analysis of limstab.models; a simulation's dict is the `limstab simulate --json` object.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+
+import pytest
+from limstab.design import DesignCase, DesignSpec, Penetrator, load_case
+from limstab.design.analysis import simulate_case
+from limstab.models import (
+    Cone,
+    FinnedBody,
+    InputError,
+    Medium,
+    SkirtCone,
+    drag_optimum_angle,
+    preset,
+    resistance,
+    worst_plane,
+)
+from limstab.models.serialize import json_ready
+
+CLAY = preset("clay")
+BETA = drag_optimum_angle(600.0, CLAY)
+BODIES = {
+    "cone": Cone(1.0, BETA),
+    "finned": FinnedBody(1.0, BETA, 4, 0.5, math.radians(80.0)),
+    "two_fins": FinnedBody(1.0, BETA, 2, 0.4, math.radians(75.0)),
+    "skirt": SkirtCone(1.0, BETA, 0.6, 3.0 * Cone(1.0, BETA).base_area),
+}
+
+
+@pytest.mark.parametrize("name", ["cone", "finned", "two_fins"])
+def test_drag_is_f_S_for_optimum_bodies(name):
+    pen = Penetrator.of(BODIES[name], CLAY, mass=9.0)
+    f = float(resistance(BETA, 600.0, CLAY))
+    assert pen.drag(600.0) == pytest.approx(f * BODIES[name].base_area, rel=1e-9)
+
+
+def test_depth_of_a_frictionless_cone():
+    med = Medium(A1=2000.0, C1=1.0e6, friction="none")
+    cone = Cone(1.0, math.radians(8.0))
+    a = med.A1 * math.sin(cone.beta) ** 2
+    H = 7.0 / (2 * a * cone.base_area) * math.log1p(a * 400.0**2 / med.C1)
+    assert Penetrator.of(cone, med, mass=7.0).depth(400.0) == pytest.approx(H, rel=1e-12)
+
+
+@pytest.mark.parametrize("name", sorted(BODIES))
+def test_stability_is_the_worst_plane(name):
+    body = BODIES[name]
+    pen = Penetrator.of(body, CLAY, density=7850.0, x_c=0.6)
+    ref = worst_plane(body, CLAY, body.mass_properties(density=7850.0, x_c=0.6), 600.0)
+    lin = pen.stability(600.0)
+    assert (lin.chi, lin.margin) == (ref.chi, ref.margin)
+    d = lin.to_dict()
+    assert set(d) == set(lin.FIELDS)
+    assert d["margin"] == lin.margin and d["eigenvalues"][0] == [
+        lin.eigenvalues[0].real, lin.eigenvalues[0].imag]
+    assert pen.stability(600.0, chi=0.0).chi == 0.0
+
+
+def test_speed_range_and_summary():
+    pen = Penetrator.of(BODIES["finned"], CLAY, mass=9.0)
+    sr = pen.speed_range(600.0, n=16)
+    assert sr.v_max == 600.0 and len(sr.to_dict()["margins"]) == 16
+    s = pen.summary(600.0)
+    assert s["depth"] == pytest.approx(pen.depth(600.0)) and s["margin"] == pen.stability(
+        600.0).margin
+    json.dumps(json_ready(s), allow_nan=False)
+
+
+def test_info_prints_the_key_numbers(capsys):
+    Penetrator.of(BODIES["cone"], CLAY, mass=5.0).info(600.0)
+    out = capsys.readouterr().out
+    for key in ("static_margin", "margin", "critical_mass", "depth", "drag"):
+        assert key in out
+
+
+def test_simulation_is_the_simulate_command(tmp_path):
+    case = load_case()
+    result, traj, lin, H = simulate_case(case)
+    sim = case.simulation
+    run = Penetrator.from_case(case).simulate(case.motion.velocity, sim.alpha0, sim.omega0,
+                                             v_stop=sim.v_stop, v_min=sim.v_min)
+    d = run.to_dict()
+    assert set(d) == set(result)
+    assert d["depth"] == result["depth"] and d["verdict"] == result["verdict"]
+    assert run.agrees == result["agrees"]
+    fig = run.plot(str(tmp_path / "a.png"))
+    assert fig is not None and (tmp_path / "a.png").stat().st_size > 1000
+
+
+@pytest.mark.parametrize("name", sorted(BODIES))
+def test_draw_every_family(tmp_path, name):
+    Penetrator.of(BODIES[name], CLAY, mass=9.0).draw(str(tmp_path / "b.png"))
+    assert (tmp_path / "b.png").stat().st_size > 5000
+
+
+def test_bad_input_names_the_parameter():
+    with pytest.raises(InputError, match="mass"):
+        Penetrator.of(BODIES["cone"], CLAY, mass=-1.0)
+    with pytest.raises(InputError, match="medium"):
+        Penetrator.of(BODIES["cone"], "clay", mass=1.0)
+    with pytest.raises(InputError, match="design.base_area"):
+        DesignSpec(mass=9.0, length=1.0, base_area=0.0)
+    with pytest.raises(InputError, match="design.fins"):
+        DesignSpec(mass=9.0, length=1.0, base_area=0.005, fins=(1,))
+    with pytest.raises(InputError, match="design.speed_min"):
+        DesignSpec(mass=9.0, length=1.0, base_area=0.005, objective="margin_worst")
+
+
+def test_design_case_create_derives_what_it_can():
+    spec = DesignSpec(mass=9.0, length=1.0, base_area=0.005)
+    c = DesignCase.create(CLAY, 600.0, spec)
+    assert (c.beta, c.beta_source, c.criterion) == (BETA, "optimum (drag)", "drag")
+    c = DesignCase.create(CLAY, 600.0, spec, beta=math.radians(2.0))
+    assert (c.beta, c.beta_source, c.criterion) == (math.radians(2.0), "given", None)
+    with pytest.raises(InputError, match="body.criterion"):
+        DesignCase.create(CLAY, 600.0, spec, beta=0.03, criterion="drag")
+    with pytest.raises(InputError, match="motion.velocity"):
+        DesignCase.create(CLAY, -1.0, spec)
+    with pytest.raises(InputError, match="spec"):
+        DesignCase.create(CLAY, 600.0, {"mass": 9.0})
