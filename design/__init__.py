@@ -11,7 +11,7 @@ imported on first use.
 (3, 4, 6)
 """
 
-from importlib import import_module
+from limstab.models.exports import lazy_exports
 
 _EXPORTS = {
     "Penetrator": "penetrator", "Simulation": "penetrator",
@@ -23,15 +23,4 @@ _EXPORTS = {
     "margin_vs_mass": "studies", "margin_vs_centre": "studies", "margin_map": "studies",
 }
 __all__ = sorted(_EXPORTS)
-
-
-def __getattr__(name):
-    if name not in _EXPORTS:
-        raise AttributeError(f"module 'limstab.design' has no attribute {name!r}")
-    value = getattr(import_module(f".{_EXPORTS[name]}", __name__), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__():
-    return sorted(set(globals()) | set(__all__))
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS, globals())

@@ -39,7 +39,7 @@ FAILURES = (InputError, NumericalError)
 """What a comparison row, a study or a simulation may fail with without stopping the job: the
 row is marked with the reason (``error``) and the job goes on (a bug still raises)."""
 ROW_KEYS = ("kind", "beta_deg", "drag", "depth", "static_margin", "margin", "critical_mass",
-            "stable", "base_area", "density", "x_c", "span")
+            "stable", "base_area", "density", "x_c", "span", "dominant_eigenvalue")
 """Keys of every comparison row (:func:`body_summary`), with ``error`` (None, or why the row
 could not be computed)."""
 
@@ -96,6 +96,8 @@ def body_summary(body, case) -> dict:
            "critical_mass": lin.critical_mass, "stable": bool(lin.stable),
            "base_area": body.base_area, "density": mp.density, "x_c": mp.x_c,
            "span": float(getattr(body, "span", body.length * math.tan(body.beta))),
+           "dominant_eigenvalue": [float(lin.eigenvalues[0].real),
+                                   float(lin.eigenvalues[0].imag)],
            "error": None}
     out.update(_geometry_keys(body))
     return out

@@ -13,7 +13,7 @@ reports. The names below are the curated public API; they are imported on first 
 0.75
 """
 
-from importlib import import_module
+from .exports import lazy_exports
 
 _EXPORTS = {
     "Medium": "medium", "preset": "medium", "PRESETS": "medium", "FRICTION_MODELS": "medium",
@@ -31,15 +31,4 @@ _EXPORTS = {
     "InputError": "errors", "NumericalError": "errors",
 }
 __all__ = sorted(_EXPORTS)
-
-
-def __getattr__(name):
-    if name not in _EXPORTS:
-        raise AttributeError(f"module 'limstab.models' has no attribute {name!r}")
-    value = getattr(import_module(f".{_EXPORTS[name]}", __name__), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__():
-    return sorted(set(globals()) | set(__all__))
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS, globals())

@@ -45,7 +45,7 @@ from .medium import InputError, Medium, check_finite
 from .motion import compile_key, linear_system
 from .serialize import record
 
-__all__ = ["LinearStability", "linear_stability", "stability_margin", "linear_system_function",
+__all__ = ["LinearStability", "linear_stability", "stability_margin", "static_margin", "linear_system_function",
            "mapped_margins", "analysis_planes", "worst_plane",
            "high_speed_medium", "margin_vs_speed", "default_v_min", "SpeedRange", "speed_range"]
 
@@ -94,7 +94,7 @@ class LinearStability:
 
     @property
     def static_margin(self) -> float:
-        return self.M_a / (self.length * self.Y_a)
+        return float(static_margin(self.M_a, self.length, self.Y_a))
 
     @property
     def margin(self) -> float:
@@ -151,6 +151,12 @@ class LinearStability:
                 f"{'stable' if self.stable else 'unstable'}")
 
 
+def static_margin(M_a, length, Y_a):
+    """The static margin ``h = M_a / (L Y_a)`` [-] (theory section 7; positive: C ahead of
+    the centre of pressure): ``M_a`` [kg] and ``Y_a`` [kg/m] per ``V^2``, ``L`` [m]."""
+    return M_a / (length * Y_a)
+
+
 def stability_margin(J, det_A, length, Y_a):
     """The margin of stability of motion ``Delta = J det(A) / (L^3 |Y_a|)`` [-] (theory
     section 7): ``J`` [kg m^2] about the plane's normal, ``det A`` per unit ``sbar^2``, ``L``
@@ -198,7 +204,7 @@ def mapped_margins(body, medium: Medium, V, chi: float, x_c, mass, J,
     coef = np.array(coef)
     Ya, Ma = coef[1], coef[3]
     L = float(body.length)
-    return stability_margin(Js, det, L, Ya), Ma / (L * Ya), A[0, :, 0] + A[1, :, 1]
+    return stability_margin(Js, det, L, Ya), static_margin(Ma, L, Ya), A[0, :, 0] + A[1, :, 1]
 
 
 def linear_stability(body, medium: Medium, mass_props, V: float, chi: float = 0.0,

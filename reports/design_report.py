@@ -768,7 +768,8 @@ def _simulation_page(doc):
                      "to a large angle (tumbling). Right: the first part of the path, until the "
                      "stable bodies have lost the perturbation, on a log scale: the upper "
                      "envelope of the oscillation thick, the raw |\u03b1| "
-                     f"thin, down to a floor at {ALPHA_FLOOR:g} \u03b1\u2080 (grey band): a "
+                     "thin, the linear prediction |\u03b1\u2080| exp(Re \u03bb s/L) of the "
+                     f"dominant eigenvalue dashed, down to a floor at {ALPHA_FLOOR:g} \u03b1\u2080 (grey band): a "
                      "straight envelope is an exponential decay or growth, its slope the "
                      "damping rate; below the floor is the integrator's tolerance, not "
                      "physics.") + 0.004
@@ -795,6 +796,13 @@ def _alpha_log(ax, res, alpha0, size=7.5):
             s_end = max(s_end, float(t.path[below[0]]))
         ax.semilogy(t.path, np.maximum(a, floor), lw=0.5, color=f"C{k}", alpha=0.6)
         ax.semilogy(t.path, np.maximum(env, floor), lw=1.5, color=f"C{k}", label=name)
+        lam = (res.rows.get(name) or {}).get("dominant_eigenvalue")
+        if lam is not None:  # the linear prediction: |alpha0| exp(Re(lambda) s / L)
+            s = t.path
+            pred = a0 * np.exp(lam[0] * s / float(res.case.spec.length))
+            ax.semilogy(s, np.maximum(pred, floor), lw=1.0, ls="--", color=f"C{k}")
+    if any((res.rows.get(n) or {}).get("dominant_eigenvalue") for n in res.trajectories):
+        ax.plot([], [], ls="--", color="0.3", lw=1.0, label="linear theory")
     L = float(res.case.spec.length)
     s_all = max(float(t.path[-1]) for t in res.trajectories.values())
     ax.set_xlim(0, min(s_all, max(1.5 * s_end, 8 * L)) if s_end else s_all)
