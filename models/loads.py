@@ -100,11 +100,11 @@ DEFAULT_RESOLUTION = Resolution()
 
 # -- kernels ------------------------------------------------------------------------------------
 
-def _state_symbols():
+def state_symbols():
     return (ca.SX.sym("U_c", 3), ca.SX.sym("Omega", 3), ca.SX.sym("x_c"), ca.SX.sym("mp", 5))
 
 
-def _gauss_pieces(pieces, n, f):
+def gauss_pieces(pieces, n, f):
     """Sum of the n-point Gauss rules of ``f`` over the intervals ``pieces`` [(l, h), ...]."""
     xs, ws = gauss01(n)
     acc = 0
@@ -127,7 +127,7 @@ def ring_kernel(friction: str, n: int, split: int = 2) -> ca.Function:
     if key in _KERNELS:
         return _KERNELS[key]
     g = ca.SX.sym("g", 6)
-    Uc, Om, xc, mp = _state_symbols()
+    Uc, Om, xc, mp = state_symbols()
     x, r, nx, nr, plo, phi_hi = (g[i] for i in range(6))
 
     def at(phi):
@@ -173,7 +173,7 @@ def ring_kernel(friction: str, n: int, split: int = 2) -> ca.Function:
                 lo_c = ca.fmax(psi + shift + a_k, plo)
                 hi_c = ca.fmax(ca.fmin(psi + shift + b_k, phi_hi), lo_c)
                 pieces.append((lo_c, hi_c))
-            out = out + _gauss_pieces(pieces, npts, f)
+            out = out + gauss_pieces(pieces, npts, f)
     fn = ca.Function(f"ring_{friction}_{n}_{split}", [g, Uc, Om, xc, mp], [out])
     _KERNELS[key] = fn
     return fn
@@ -189,7 +189,7 @@ def strip_kernel(friction: str, n: int) -> ca.Function:
     if key in _KERNELS:
         return _KERNELS[key]
     g = ca.SX.sym("g", 11)
-    Uc, Om, xc, mp = _state_symbols()
+    Uc, Om, xc, mp = state_symbols()
     Q, e2, nu, slo, shi = g[0:3], g[3:6], g[6:9], g[9], g[10]
 
     def at(s):
@@ -223,7 +223,7 @@ def strip_kernel(friction: str, n: int) -> ca.Function:
         t, m, _ = at(s)
         return ca.vertcat(t, m)
 
-    out = _gauss_pieces(pieces, n, f)
+    out = gauss_pieces(pieces, n, f)
     fn = ca.Function(f"strip_{friction}_{n}", [g, Uc, Om, xc, mp], [out])
     _KERNELS[key] = fn
     return fn
@@ -235,11 +235,11 @@ BISECTIONS = 48
 """Halvings of the bisection for a strip's contact stations (relative precision 2^-48)."""
 
 
-def _quadratic_roots(A, B, C):
+def quadratic_roots(A, B, C):
     """The real roots ``(r1, r2)`` of ``A x^2 + B x + C`` as expressions, continuous in the
     coefficients: where the roots turn complex both are the vertex ``-B / 2A`` (where they
     merged); a root that runs to infinity is clipped by the caller to an end of [0, 1], and
-    both ends are the same break (:func:`_pieces`). Cancellation-free form
+    both ends are the same break (:func:`axial_rule`). Cancellation-free form
     ``q = -(B + sign(B) sqrt(D))/2``, ``r = q/A, C/q``."""
     scale = ca.fabs(A) + ca.fabs(B) + ca.fabs(C) + 1e-300
     D = B**2 - 4 * A * C
@@ -256,7 +256,7 @@ def _quadratic_roots(A, B, C):
     return r1, r2
 
 
-def _bisect(g, lo, hi):
+def bisect_root(g, lo, hi):
     """A root of the expression-valued ``g`` on ``[lo, hi]`` by :data:`BISECTIONS` halvings,
     in units of the range, ``(u - lo)/(hi - lo)``; 1.0 (an end: no break) where ``g`` has
     the same sign at both ends."""
@@ -270,7 +270,7 @@ def _bisect(g, lo, hi):
     return ca.if_else(change, (a + b) / 2, 1.0)
 
 
-def _sorted(values):
+def sorted_network(values):
     """The expressions sorted ascending (a min/max network: continuous in the values)."""
     v = list(values)
     for i in range(len(v)):
@@ -279,7 +279,7 @@ def _sorted(values):
     return v
 
 
-def _pieces(res: Resolution, stations):
+def axial_rule(res: Resolution, stations):
     """Nodes and weights (expressions) on [0, 1]: ``panels`` equal panels, each further cut
     at the contact ``stations`` (clipped to [0, 1]; None: no contact split), each piece with
     an ``n_axial``-point smoothstep-Gauss rule. The breaks are sorted by a min/max network,
@@ -292,7 +292,7 @@ def _pieces(res: Resolution, stations):
         return list(sig), list(wts)
     u, w = smooth_gauss01(res.n_axial)
     fixed = [k / res.panels for k in range(1, res.panels)]
-    edges = [0.0, *_sorted([ca.fmin(ca.fmax(r, 0.0), 1.0) for r in stations] + fixed), 1.0]
+    edges = [0.0, *sorted_network([ca.fmin(ca.fmax(r, 0.0), 1.0) for r in stations] + fixed), 1.0]
     nodes, weights = [], []
     for a, b in zip(edges[:-1], edges[1:]):
         nodes += [a + (b - a) * float(x) for x in u]
@@ -300,7 +300,7 @@ def _pieces(res: Resolution, stations):
     return nodes, weights
 
 
-def _un(P, nu, state):
+def normal_velocity(P, nu, state):
     Uc, Om, xc = state[0], state[1], state[2]
     U, _ = point_velocity(P, Uc, Om, xc)
     return ca.dot(U, nu)
@@ -318,16 +318,16 @@ def _ring_stations(patch: RevolutionPatch, res: Resolution, state):
 
             def un(phi, x=x, r=r):
                 c, s = math.cos(phi), math.sin(phi)
-                return _un(ca.vertcat(x, r * c, r * s), ca.vertcat(patch.nx, patch.nr * c,
+                return normal_velocity(ca.vertcat(x, r * c, r * s), ca.vertcat(patch.nx, patch.nr * c,
                                                                     patch.nr * s), state)
 
             u0, u90, u180 = un(0.0), un(math.pi / 2), un(math.pi)
             coef.append(((u0 + u180) / 2, (u0 - u180) / 2, u90 - (u0 + u180) / 2))
         (a0, b0, d0), (a_1, b_1, d_1) = coef
         a1, b1, d1 = a_1 - a0, b_1 - b0, d_1 - d0
-        breaks = _quadratic_roots(a1**2 - b1**2 - d1**2, 2 * (a0 * a1 - b0 * b1 - d0 * d1),
+        breaks = quadratic_roots(a1**2 - b1**2 - d1**2, 2 * (a0 * a1 - b0 * b1 - d0 * d1),
                                   a0**2 - b0**2 - d0**2)
-    sig, wts = _pieces(res, breaks)
+    sig, wts = axial_rule(res, breaks)
     length = ca.fabs(patch.nr * dx - patch.nx * dr)  # meridian length (normal is unit)
     cols, ws = [], []
     for s, w in zip(sig, wts):
@@ -346,15 +346,15 @@ def _strip_stations(patch: PlanePatch, res: Resolution, state):
     du = patch.u1 - patch.u0
     breaks = None
     if res.contact_split:
-        c00 = _un(O + patch.u0 * e1, nu, state)  # U.nu = c00 + cu (u - u0) + cs s
-        cu = (_un(O + patch.u1 * e1, nu, state) - c00) / du
-        cs = _un(O + patch.u0 * e1 + e2, nu, state) - c00
+        c00 = normal_velocity(O + patch.u0 * e1, nu, state)  # U.nu = c00 + cu (u - u0) + cs s
+        cu = (normal_velocity(O + patch.u1 * e1, nu, state) - c00) / du
+        cs = normal_velocity(O + patch.u0 * e1 + e2, nu, state) - c00
 
         def edge(s_of):
             return lambda u: c00 + cu * (u - patch.u0) + cs * s_of(u)
 
-        breaks = [_bisect(edge(f), patch.u0, patch.u1) for f in (patch.s_lo, patch.s_hi)]
-    sig, wts = _pieces(res, breaks)
+        breaks = [bisect_root(edge(f), patch.u0, patch.u1) for f in (patch.s_lo, patch.s_hi)]
+    sig, wts = axial_rule(res, breaks)
     cols, ws = [], []
     for s, w in zip(sig, wts):
         u = patch.u0 + s * du
@@ -392,7 +392,7 @@ def stations_function(body, res: Resolution, base: bool = False) -> ca.Function:
     return fn
 
 
-def _group_loads(st, friction, res, p, Uc, Om, xc, mp):
+def group_loads(st, friction, res, p, Uc, Om, xc, mp):
     rings, rw, strips, sw = st(p, Uc, Om, xc)
     total = ca.MX.zeros(6, 1)
     if st.size2_out(0):
@@ -419,13 +419,13 @@ def loads_function(body, friction: str, res: Resolution = DEFAULT_RESOLUTION,
         return _KERNELS[key]
     Uc, Om = ca.MX.sym("U_c", 3), ca.MX.sym("Omega", 3)
     p, xc, mp = ca.MX.sym("p", len(body.PARAM_NAMES)), ca.MX.sym("x_c"), ca.MX.sym("mp", 5)
-    total = _group_loads(stations_function(body, res, False), friction, res, p, Uc, Om, xc, mp)
+    total = group_loads(stations_function(body, res, False), friction, res, p, Uc, Om, xc, mp)
     if include_base:
         # The base (normal +e_x) is loaded only where U_x = U_cx + Oy z - Oz y > 0, which needs
         # U_cx + |(Oy, Oz)| r_max > 0: otherwise it is skipped at run time (short-circuit).
         bsym = [ca.MX.sym(n, *v.shape) for n, v in (("p", p), ("U_c", Uc), ("Omega", Om),
                                                        ("x_c", xc), ("mp", mp))]
-        base = _group_loads(stations_function(body, res, True), friction, res, *bsym)
+        base = group_loads(stations_function(body, res, True), friction, res, *bsym)
         base_fn = ca.Function("base_loads", bsym, [base])
         r_max = ca.mmax(stations_function(body, res, True)(p, Uc, Om, xc)[0][1, :])
         loaded = Uc[0] + ca.norm_2(Om[1:3]) * r_max > 0

@@ -156,18 +156,14 @@ def mesh_loads_function(mesh: TriMesh, friction: str, jit: bool = False,
     return f
 
 
-def mesh_loads_numpy(mesh: TriMesh, Uc, Omega, x_c, mp, friction: str,
-                     contact: str = "auto") -> tuple[np.ndarray, np.ndarray]:
-    """The mesh loads by vectorized numpy: ``(F [N], M [N m])`` about ``(x_c, 0, 0)``.
-
-    Same formulas and conventions as :func:`mesh_loads_function` (module docstring), written
-    component-wise on the (3, m) element arrays (about 1.3 ms per 20 000 triangles).
-    """
-    _check(friction, contact)
+def tractions_numpy(c, nu, Uc, Omega, x_c, mp, friction: str):
+    """The traction ``t`` (3, m) [Pa], the arm ``R = c - C`` (3, m) [m] and ``un`` (m,) [m/s]
+    at the points ``c`` (3, m) with unit normals ``nu`` (3, m): the formulas of the module
+    docstring, vectorized numpy (contact is the caller's)."""
     U0 = np.asarray(Uc, dtype=float).reshape(3)
     w0, w1, w2 = np.asarray(Omega, dtype=float).reshape(3)
     A1, C1, k, tau0, tau_s = np.asarray(mp, dtype=float).reshape(5)
-    (cx, cy, cz), (nx, ny, nz), area = mesh.element_arrays
+    (cx, cy, cz), (nx, ny, nz) = c, nu
     rx, ry, rz = cx - float(x_c), cy, cz
     ux = U0[0] + (w1 * rz - w2 * ry)
     uy = U0[1] + (w2 * rx - w0 * rz)
@@ -185,11 +181,101 @@ def mesh_loads_numpy(mesh: TriMesh, Uc, Omega, x_c, mp, friction: str,
             st = np.minimum(k * sn, tau_s)
         q = st / np.sqrt(utx * utx + uty * uty + utz * utz + EPS_UT**2)
         tx, ty, tz = tx - q * utx, ty - q * uty, tz - q * utz
-    w = np.where(un > 0, area, 0.0) if contact == "auto" else area
-    tx, ty, tz = tx * w, ty * w, tz * w
+    return np.array([tx, ty, tz]), np.array([rx, ry, rz]), un
+
+
+def _sum_loads(t, R, w):
+    """``(F, M)`` of the tractions ``t`` (3, m) with arms ``R`` and weights ``w`` [m^2]."""
+    tx, ty, tz = t * w
+    rx, ry, rz = R
     F = np.array([tx.sum(), ty.sum(), tz.sum()])
     M = np.array([(ry * tz - rz * ty).sum(), (rz * tx - rx * tz).sum(),
                   (rx * ty - ry * tx).sum()])
+    return F, M
+
+
+def mesh_loads_numpy(mesh: TriMesh, Uc, Omega, x_c, mp, friction: str,
+                     contact: str = "auto") -> tuple[np.ndarray, np.ndarray]:
+    """The mesh loads by vectorized numpy: ``(F [N], M [N m])`` about ``(x_c, 0, 0)``.
+
+    Same formulas and conventions as :func:`mesh_loads_function` (module docstring), written
+    component-wise on the (3, m) element arrays (about 1.3 ms per 20 000 triangles).
+    """
+    _check(friction, contact)
+    c, nu, area = mesh.element_arrays
+    t, R, un = tractions_numpy(c, nu, Uc, Omega, x_c, mp, friction)
+    return _sum_loads(t, R, np.where(un > 0, area, 0.0) if contact == "auto" else area)
+
+
+def clip_polygons(P, count, value):
+    """Sutherland-Hodgman clipping of planar polygons by ``value >= 0``, ``value`` affine on
+    each polygon (its values at the vertices are linearly interpolated): ``P`` (m, K, 3)
+    vertices, ``count`` (m,) of them used, ``value(P)`` -> (m, K). Returns ``(P', count')``
+    with at most K + 1 vertices each (a convex polygon gains at most one)."""
+    m, K, _ = P.shape
+    v = value(P)
+    out = np.zeros((m, K + 1, 3))
+    n_out = np.zeros(m, dtype=int)
+    rows = np.arange(m)
+    for i in range(K):
+        j = np.where(i + 1 < count, i + 1, 0)
+        active = i < count
+        a, b = P[:, i], P[rows, j]
+        va, vb = v[:, i], v[rows, j]
+        keep = active & (va >= 0)
+        out[rows[keep], n_out[keep]] = a[keep]
+        n_out += keep
+        cross = active & ((va >= 0) != (vb >= 0))
+        tt = np.where(cross, va / np.where(cross, va - vb, 1.0), 0.0)
+        x = a + (b - a) * tt[:, None]
+        out[rows[cross], n_out[cross]] = x[cross]
+        n_out += cross
+    return out, n_out
+
+
+def mesh_loads_clipped_numpy(mesh: TriMesh, Uc, Omega, x_c, mp, friction: str, g, h0: float,
+                             z_lo: float, z_hi: float) -> tuple[np.ndarray, np.ndarray]:
+    """The loads of the part of the faceted surface inside the layer ``z_lo <= Z < z_hi``
+    (``Z = h0 + g.P``, theory section 10) and in contact, by exact polygon clipping of each
+    triangle against the two interface planes and the contact line (``U.nu`` is affine on a
+    flat triangle), then the midpoint rule on the pieces (fan triangles): the second route to
+    :mod:`limstab.models.layered_loads`, second order in the element size."""
+    _check(friction, "auto")
+    V = np.asarray(mesh.vertices, float)[np.asarray(mesh.faces)]  # (m, 3, 3)
+    _, nu, _ = mesh.element_arrays  # (3, m)
+    g = np.asarray(g, float)
+    U0, Om = np.asarray(Uc, float), np.asarray(Omega, float)
+    C = np.array([float(x_c), 0.0, 0.0])
+    nuT = nu.T
+
+    def un(P):
+        U = U0 + np.cross(Om, P - C)
+        return np.einsum("mkj,mj->mk", U, nuT)
+
+    P, n = V, np.full(len(V), 3)
+    for value in (un, lambda P: h0 + P @ g - z_lo, lambda P: z_hi - (h0 + P @ g)):
+        P, n = clip_polygons(P, n, value)
+    Fs, Ms = np.zeros(3), np.zeros(3)
+    for i in range(1, P.shape[1] - 1):  # fan triangles (v0, vi, vi+1)
+        ok = i + 1 < n
+        if not ok.any():
+            continue
+        a, b, c = P[ok, 0], P[ok, i], P[ok, i + 1]
+        area = 0.5 * np.linalg.norm(np.cross(b - a, c - a), axis=1)
+        t, R, _ = tractions_numpy(((a + b + c) / 3).T, nu[:, ok], Uc, Omega, x_c, mp, friction)
+        F, M = _sum_loads(t, R, area)
+        Fs, Ms = Fs + F, Ms + M
+    return Fs, Ms
+
+
+def mesh_target_loads(mesh: TriMesh, target, x_c, U_c, Omega, g, h0: float):
+    """``(F [N], M [N m])`` on a mesh in a layered target (:class:`limstab.models.target.
+    Target`): :func:`mesh_loads_clipped_numpy` summed over the non-void layers."""
+    F, M = np.zeros(3), np.zeros(3)
+    for _, medium, z_lo, z_hi in target.loaded_layers():
+        Fk, Mk = mesh_loads_clipped_numpy(mesh, U_c, Omega, x_c, medium.params(),
+                                          medium.friction, g, h0, z_lo, z_hi)
+        F, M = F + Fk, M + Mk
     return F, M
 
 

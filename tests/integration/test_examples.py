@@ -36,7 +36,7 @@ def test_fin_sweep(tmp_path):
     for line in out.splitlines():
         assert line.startswith("N = "), line
         vals = [float("nan") if v == "infeasible" else float(v)
-                for v in line.split("=")[1].split("(")[0].replace(",", " ").split()]
+                for v in line.split("Delta* =")[1].split("(")[0].replace(",", " ").split()]
         feasible = [v for v in vals if v == v]
         assert len(feasible) >= 4, line
         # IPOPT's tolerance on the objective: 1e-8 relative; the starts differ with gamma_max

@@ -130,7 +130,10 @@ def test_rectilinear_loads_drag_f_S_and_no_lateral_load(case_dict):
     assert np.abs(M).max() <= 1e-9 * scale * body.length, M
     if _is_optimum_body(body):
         f = float(optimum.resistance(body.beta, V, case.medium))
-        assert F[0] == pytest.approx(f * body.base_area, rel=1e-9)
+        # the default resolution's axial Gauss error: up to 1.1e-9 for the thinnest fins
+        # (gamma = 89.9 deg, beta = 1 deg, N = 2: the fin sections are far from polynomial
+        # in x; 1.9e-13 at panels = 4, n_axial = 16), below 1e-10 elsewhere
+        assert F[0] == pytest.approx(f * body.base_area, rel=5e-9)
 
 
 def _mesh_resolution(body) -> int:

@@ -1,0 +1,406 @@
+"""Exact LIM loads of a body crossing the free surface of a layered target (theory section 10).
+
+An element is loaded iff it lies in a non-void layer and moves into the medium, ``U.nu > 0``;
+its stresses are those of its layer. The depth of a body point ``P`` (body axes, origin at
+the vertex) is affine in ``P``: ``Z = h0 + g.P``, with ``g`` the target normal ``e_Z`` in
+body axes and ``h0`` the vertex depth [m]. The loads of the layer ``z_lo <= Z < z_hi`` are
+the patch integrals of :mod:`limstab.models.loads` over the part of the surface inside it:
+
+* On a ring ``U.nu = a + b cos(phi) + d sin(phi)`` and ``Z = A + B cos(phi) + D sin(phi)``:
+  the loaded set is the intersection of three arcs (``U.nu > 0``, ``Z >= z_lo``,
+  ``Z < z_hi``) with the patch's azimuth window. Every arc end (closed forms) and the
+  window's ends are sorted (a min/max network, continuous in the state); between two
+  consecutive breaks each condition has one sign, taken at the piece's midpoint, and the
+  piece is integrated by Gauss-Legendre or skipped. For mixed friction the switch arc's ends
+  are breaks too.
+* On a plane strip ``U.nu`` and ``Z`` are affine in the strip coordinate: the loaded part is
+  an intersection of intervals (closed form), with the mixed-model split point.
+* Along the meridian (rings) and along ``u`` (strips) the range is cut at the contact
+  stations of :mod:`limstab.models.loads` and, for each interface, where it becomes tangent
+  to a ring (closed form: ``A(s) +- |(B, D)|(s) = z`` is linear in the meridian coordinate),
+  where it crosses a strip's edge (bisection), and where it crosses the contact boundary
+  (bisection on rings; closed form on strips, two lines): the integrals have kinks there.
+
+A layer that the body's bounding cylinder does not touch contributes nothing, and one that
+contains the whole cylinder contributes the unclipped loads of
+:func:`limstab.models.loads.loads_function`; only a layer with an interface through the
+body evaluates the clipped integrals (a short-circuit ``if_else``: the immersed part of a
+penetration costs what the Cauchy problem costs).
+"""
+
+from __future__ import annotations
+
+import math
+
+import casadi as ca
+import numpy as np
+
+from .bodies.base import PlanePatch, RevolutionPatch
+from .loads import (
+    DEFAULT_RESOLUTION,
+    U_SWEEP,
+    Resolution,
+    axial_rule,
+    bisect_root,
+    gauss_pieces,
+    loads_function,
+    normal_velocity,
+    quadratic_roots,
+    sorted_network,
+    state_symbols,
+)
+from .medium import FRICTION_MODELS, InputError
+from .safe_math import safe_acos
+from .stress import switch_velocity, traction
+
+__all__ = ["ring_kernel_clipped", "strip_kernel_clipped", "slab_stations_function",
+           "slab_loads_function", "target_loads_function", "target_loads", "body_depth_range"]
+
+TWO_PI = 2 * math.pi
+_EPS = 1e-12  # m/s and m: regularization of the sinusoids' amplitudes
+_KERNELS: dict = {}
+
+
+def _slab_symbols():
+    """``g`` (3, the target normal in body axes), ``h0`` [m] (vertex depth), ``z_lo``,
+    ``z_hi`` [m] (the layer)."""
+    return ca.SX.sym("g", 3), ca.SX.sym("h0"), ca.SX.sym("z_lo"), ca.SX.sym("z_hi")
+
+
+def _window(e, lo, hi):
+    """The representative of the angle ``e`` in ``[lo, lo + 2 pi)``, clamped to ``hi``."""
+    return ca.fmin(e - TWO_PI * ca.floor((e - lo) / TWO_PI), hi)
+
+
+def ring_kernel_clipped(friction: str, n: int, split: int = 2) -> ca.Function:
+    """Kernel: ``int t dphi`` and ``int R x t dphi`` over the part of one ring in contact and
+    inside the layer ``z_lo <= Z < z_hi`` (module docstring).
+
+    Inputs ``q = [x, r, nx, nr, phi_lo, phi_hi]``, the state ``(U_c, Omega, x_c, mp)`` and the
+    slab ``(g, h0, z_lo, z_hi)``; output 6 (force then moment densities per unit ``r dl``).
+    """
+    key = ("ring", friction, n, split)
+    if key in _KERNELS:
+        return _KERNELS[key]
+    q = ca.SX.sym("q", 6)
+    Uc, Om, xc, mp = state_symbols()
+    g, h0, z_lo, z_hi = _slab_symbols()
+    x, r, nx, nr, plo, phi_hi = (q[i] for i in range(6))
+
+    def at(phi):
+        c, s = ca.cos(phi), ca.sin(phi)
+        return traction(ca.vertcat(x, r * c, r * s), ca.vertcat(nx, nr * c, nr * s),
+                        Uc, Om, xc, mp, friction)
+
+    u0, u90, u180 = at(0.0)[2], at(math.pi / 2)[2], at(math.pi)[2]
+    a, b, d = (u0 + u180) / 2, (u0 - u180) / 2, u90 - (u0 + u180) / 2
+    A, B, D = h0 + g[0] * x, r * g[1], r * g[2]
+    centre = (plo + phi_hi) / 2
+
+    def arc(level, c0, cb, cd):
+        """Ends of the arc where ``c0 + cb cos + cd sin >= level`` (centre psi, half-width)."""
+        amp = ca.sqrt(cb**2 + cd**2 + _EPS**2)
+        partial = ca.logic_and(level - c0 < amp, level - c0 > -amp)
+        psi = ca.if_else(partial, ca.atan2(cd, cb), centre)  # atan2 is singular at (0, 0)
+        th = safe_acos((level - c0) / amp)
+        return [_window(psi - th, plo, phi_hi), _window(psi + th, plo, phi_hi)]
+
+    breaks = [*arc(0.0, a, b, d), *arc(z_lo, A, B, D), *arc(z_hi, A, B, D)]
+    if friction == "mixed":
+        breaks += arc(switch_velocity(mp), a, b, d)
+    breaks += [plo + (phi_hi - plo) * k / split for k in range(1, split)]
+    edges = [plo, *sorted_network(ca.fmax(e, plo) for e in breaks), phi_hi]
+
+    def f(phi):
+        t, m, _ = at(phi)
+        return ca.vertcat(t, m)
+
+    out = 0
+    for lo, hi in zip(edges[:-1], edges[1:]):
+        m = (lo + hi) / 2
+        cm, sm = ca.cos(m), ca.sin(m)
+        un, Z = a + b * cm + d * sm, A + B * cm + D * sm
+        inside = ca.logic_and(un > 0, ca.logic_and(Z >= z_lo, Z < z_hi))
+        out = out + ca.if_else(inside, gauss_pieces([(lo, hi)], n, f), ca.DM.zeros(6, 1))
+    fn = ca.Function(f"ring_clipped_{friction}_{n}_{split}", [q, Uc, Om, xc, mp, g, h0, z_lo,
+                                                              z_hi], [out])
+    _KERNELS[key] = fn
+    return fn
+
+
+def strip_kernel_clipped(friction: str, n: int) -> ca.Function:
+    """Kernel: ``int t ds`` and ``int R x t ds`` over the part of one plane strip in contact
+    and inside the layer. Inputs ``q = [Q(3), e2(3), nu(3), s_lo, s_hi]``, the state, the
+    slab; output 6."""
+    key = ("strip", friction, n)
+    if key in _KERNELS:
+        return _KERNELS[key]
+    q = ca.SX.sym("q", 11)
+    Uc, Om, xc, mp = state_symbols()
+    g, h0, z_lo, z_hi = _slab_symbols()
+    Q, e2, nu, slo, shi = q[0:3], q[3:6], q[6:9], q[9], q[10]
+
+    def at(s):
+        return traction(Q + s * e2, nu, Uc, Om, xc, mp, friction)
+
+    c0 = at(0.0)[2]
+    c1 = at(1.0)[2] - c0  # U.nu = c0 + c1 s
+    s_mid = (slo + shi) / 2
+    c_mid = c0 + c1 * s_mid
+    # contact interval, as loads.strip_kernel (a face nearly uniform in U.nu is swept)
+    c_min = U_SWEEP / ca.fmax(shi - slo, 1e-12)
+    c1e = ca.if_else(ca.fabs(c1) < c_min, c_min, c1)
+    rising = c1e > 0
+    root = s_mid - c_mid / c1e
+    lo = ca.if_else(rising, ca.fmax(slo, root), slo)
+    hi = ca.if_else(rising, shi, ca.fmin(shi, root))
+    # layer interval: Z = zq + zs s in [z_lo, z_hi)
+    zq, zs = h0 + ca.dot(g, Q), ca.dot(g, e2)
+    z_mid = zq + zs * s_mid
+    flat = ca.fabs(zs) * (shi - slo) < _EPS
+    zse = ca.if_else(flat, 1.0, zs)
+    up = zse > 0
+    r_lo, r_hi = (z_lo - zq) / zse, (z_hi - zq) / zse
+    in_flat = ca.logic_and(z_mid >= z_lo, z_mid < z_hi)
+    sl = ca.if_else(flat, ca.if_else(in_flat, slo, shi), ca.if_else(up, r_lo, r_hi))
+    sh = ca.if_else(flat, shi, ca.if_else(up, r_hi, r_lo))
+    lo = ca.fmax(lo, sl)
+    hi = ca.fmax(ca.fmin(hi, sh), lo)
+    if friction == "mixed":
+        ssw = s_mid + (switch_velocity(mp) - c_mid) / c1e
+        mid = ca.fmin(ca.fmax(ssw, lo), hi)
+        pieces = [(lo, mid), (mid, hi)]
+    else:
+        pieces = [(lo, hi)]
+
+    def f(s):
+        t, m, _ = at(s)
+        return ca.vertcat(t, m)
+
+    fn = ca.Function(f"strip_clipped_{friction}_{n}", [q, Uc, Om, xc, mp, g, h0, z_lo, z_hi],
+                     [gauss_pieces(pieces, n, f)])
+    _KERNELS[key] = fn
+    return fn
+
+
+# -- stations ---------------------------------------------------------------------------------
+
+def _linear_root(c0, c1):
+    """The root of ``c0 + c1 s`` (2.0, beyond the range: no break, where ``c1 = 0``)."""
+    ok = ca.fabs(c1) > 1e-300
+    return ca.if_else(ok, -c0 / ca.if_else(ok, c1, 1.0), 2.0)
+
+
+def _ring_breaks(patch: RevolutionPatch, state, slab):
+    """Meridian breaks in [0, 1] of a ring patch: the contact stations
+    (:mod:`limstab.models.loads`) and, for each interface, the tangency stations and the
+    crossings of the contact boundary (module docstring)."""
+    g, h0, z_lo, z_hi = slab
+    dx, dr = patch.x1 - patch.x0, patch.r1 - patch.r0
+    gyz = ca.sqrt(g[1] ** 2 + g[2] ** 2 + _EPS**2)
+
+    def coef(sg):
+        x, r = patch.x0 + sg * dx, patch.r0 + sg * dr
+
+        def un(phi):
+            c, s = math.cos(phi), math.sin(phi)
+            return normal_velocity(ca.vertcat(x, r * c, r * s),
+                                   ca.vertcat(patch.nx, patch.nr * c, patch.nr * s), state)
+
+        u0, u90, u180 = un(0.0), un(math.pi / 2), un(math.pi)
+        return (u0 + u180) / 2, (u0 - u180) / 2, u90 - (u0 + u180) / 2
+
+    (a0, b0, d0), (a_1, b_1, d_1) = coef(0.0), coef(1.0)
+    a1, b1, d1 = a_1 - a0, b_1 - b0, d_1 - d0
+    breaks = list(quadratic_roots(a1**2 - b1**2 - d1**2, 2 * (a0 * a1 - b0 * b1 - d0 * d1),
+                                  a0**2 - b0**2 - d0**2))
+    A0, A1 = h0 + g[0] * patch.x0, g[0] * dx
+    R0, R1 = gyz * patch.r0, gyz * dr  # amplitude of Z on the ring, affine in s
+    psig = ca.atan2(g[2], g[1])
+    for z in (z_lo, z_hi):
+        breaks += [_linear_root(A0 + R0 - z, A1 + R1), _linear_root(A0 - R0 - z, A1 - R1)]
+        for sign in (1.0, -1.0):
+            def G(s, z=z, sign=sign):
+                amp = R0 + R1 * s + _EPS
+                th = safe_acos((z - A0 - A1 * s) / amp)
+                phi = psig + sign * th
+                return (a0 + a1 * s) + (b0 + b1 * s) * ca.cos(phi) + (d0 + d1 * s) * ca.sin(phi)
+            breaks.append(bisect_root(G, 0.0, 1.0))
+    if not isinstance(patch.phi_lo(0.5), float):  # a sector with moving edges (finned body)
+        for edge in (patch.phi_lo, patch.phi_hi):
+            def on_edge(s, edge=edge):
+                x, r, phi = patch.x0 + s * dx, patch.r0 + s * dr, edge(s)
+                c, sn = ca.cos(phi), ca.sin(phi)
+                P = ca.vertcat(x, r * c, r * sn)
+                return P, ca.vertcat(patch.nx, patch.nr * c, patch.nr * sn)
+            # where the contact boundary or an interface crosses the edge
+            breaks.append(bisect_root(lambda s, e=on_edge: normal_velocity(*e(s), state), 0, 1))
+            for z in (z_lo, z_hi):
+                breaks.append(bisect_root(
+                    lambda s, e=on_edge, z=z: h0 + ca.dot(g, e(s)[0]) - z, 0.0, 1.0))
+    return breaks
+
+
+def _strip_breaks(patch: PlanePatch, state, slab):
+    """``u`` breaks in [0, 1] of a plane patch: where the contact line crosses an edge, where
+    each interface crosses an edge, and where it crosses the contact line."""
+    g, h0, z_lo, z_hi = slab
+    O, e1, e2, nu = (ca.vertcat(*v) for v in (patch.origin, patch.e1, patch.e2, patch.nu))
+    du = patch.u1 - patch.u0
+    c00 = normal_velocity(O + patch.u0 * e1, nu, state)  # U.nu = c00 + cu (u - u0) + cs s
+    cu = (normal_velocity(O + patch.u1 * e1, nu, state) - c00) / du
+    cs = normal_velocity(O + patch.u0 * e1 + e2, nu, state) - c00
+    z00 = h0 + ca.dot(g, O + patch.u0 * e1)  # Z = z00 + zu (u - u0) + zs s
+    zu, zs = ca.dot(g, e1), ca.dot(g, e2)
+
+    def line(k0, ku, ks, s_of):
+        return lambda u: k0 + ku * (u - patch.u0) + ks * s_of(u)
+
+    breaks = [bisect_root(line(c00, cu, cs, f), patch.u0, patch.u1)
+              for f in (patch.s_lo, patch.s_hi)]
+    for z in (z_lo, z_hi):
+        breaks += [bisect_root(line(z00 - z, zu, zs, f), patch.u0, patch.u1)
+                   for f in (patch.s_lo, patch.s_hi)]
+        # the two lines c00 + cu v + cs s = 0 and z00 - z + zu v + zs s = 0, v = u - u0
+        det = cu * zs - cs * zu
+        ok = ca.fabs(det) > 1e-300
+        v = (cs * (z00 - z) - zs * c00) / ca.if_else(ok, det, 1.0)
+        breaks.append(ca.if_else(ok, v / du, 2.0))
+    return breaks
+
+
+def slab_stations_function(body, res: Resolution, base: bool = False) -> ca.Function:
+    """``(p, U_c, Omega, x_c, g, h0, z_lo, z_hi) -> (ring columns, ring weights, strip
+    columns, strip weights)`` of the lateral surface or the base, each patch's range cut at
+    the contact and interface stations of the state and the layer."""
+    key = ("stations", type(body), body.structure(), res, base)
+    if key in _KERNELS:
+        return _KERNELS[key]
+    p = ca.SX.sym("p", len(body.PARAM_NAMES))
+    state = (ca.SX.sym("U_c", 3), ca.SX.sym("Omega", 3), ca.SX.sym("x_c"))
+    slab = _slab_symbols()
+    lateral = body.family_patches(p, include_base=False)
+    patches = body.family_patches(p, include_base=True)[len(lateral):] if base else lateral
+    rings, rw, strips, sw = [], [], [], []
+    for patch in patches:
+        if isinstance(patch, RevolutionPatch):
+            sig, wts = axial_rule(res, _ring_breaks(patch, state, slab))
+            dx, dr = patch.x1 - patch.x0, patch.r1 - patch.r0
+            length = ca.fabs(patch.nr * dx - patch.nx * dr)
+            for s, w in zip(sig, wts):
+                x, r = patch.x0 + s * dx, patch.r0 + s * dr
+                rings.append(ca.vertcat(x, r, patch.nx, patch.nr, patch.phi_lo(s),
+                                        patch.phi_hi(s)))
+                rw.append(w * length * r)
+        else:
+            sig, wts = axial_rule(res, _strip_breaks(patch, state, slab))
+            O, e1, e2, nu = (ca.vertcat(*v) for v in (patch.origin, patch.e1, patch.e2,
+                                                      patch.nu))
+            area = ca.norm_2(ca.cross(e1, e2))
+            du = patch.u1 - patch.u0
+            for s, w in zip(sig, wts):
+                u = patch.u0 + s * du
+                strips.append(ca.vertcat(O + u * e1, e2, nu, patch.s_lo(u), patch.s_hi(u)))
+                sw.append(w * du * area)
+    outs = ([ca.horzcat(*rings), ca.vertcat(*rw)] if rings
+            else [ca.DM.zeros(6, 0), ca.DM.zeros(0, 1)])
+    outs += ([ca.horzcat(*strips), ca.vertcat(*sw)] if strips
+             else [ca.DM.zeros(11, 0), ca.DM.zeros(0, 1)])
+    fn = ca.Function(f"{body.kind}_slab_stations", [p, *state, *slab], outs,
+                     ["p", "U_c", "Omega", "x_c", "g", "h0", "z_lo", "z_hi"],
+                     ["rings", "ring_w", "strips", "strip_w"])
+    _KERNELS[key] = fn
+    return fn
+
+
+def _clipped_group(st, friction, res, p, Uc, Om, xc, mp, slab):
+    rings, rw, strips, sw = st(p, Uc, Om, xc, *slab)
+    total = ca.MX.zeros(6, 1)
+    if st.size2_out(0):
+        k = ring_kernel_clipped(friction, res.n_azimuth, res.azimuth_split)
+        total += ca.mtimes(k.map(st.size2_out(0))(rings, Uc, Om, xc, mp, *slab), rw)
+    if st.size2_out(2):
+        k = strip_kernel_clipped(friction, res.n_azimuth)
+        total += ca.mtimes(k.map(st.size2_out(2))(strips, Uc, Om, xc, mp, *slab), sw)
+    return total
+
+
+def body_depth_range(body_radius, L, g, h0):
+    """``(Z_min, Z_max)`` [m] of the body's bounding cylinder (axis from the vertex to
+    ``x = L``, radius ``body_radius``) at the attitude ``g`` and vertex depth ``h0``."""
+    lateral = body_radius * ca.sqrt(g[1] ** 2 + g[2] ** 2)
+    ends = ca.vertcat(h0, h0 + g[0] * L)
+    return ca.mmin(ends) - lateral, ca.mmax(ends) + lateral
+
+
+def slab_loads_function(body, friction: str, res: Resolution = DEFAULT_RESOLUTION) -> ca.Function:
+    """The loads of one layer, ``(U_c, Omega, p, x_c, mp, g, h0, z_lo, z_hi) -> (F, M)``
+    [N, N m], body axes, M about C: nothing if the body's bounding cylinder misses the layer,
+    the unclipped loads if it lies inside, the clipped integrals otherwise (module
+    docstring)."""
+    if friction not in FRICTION_MODELS:
+        raise InputError(f"medium.friction = {friction!r} is unknown; allowed: {FRICTION_MODELS}")
+    key = ("slab_loads", type(body), body.structure(), friction, res)
+    if key in _KERNELS:
+        return _KERNELS[key]
+    Uc, Om, xc, mp = ca.MX.sym("U_c", 3), ca.MX.sym("Omega", 3), ca.MX.sym("x_c"), ca.MX.sym("mp", 5)
+    p = ca.MX.sym("p", len(body.PARAM_NAMES))
+    g, h0, z_lo, z_hi = ca.MX.sym("g", 3), ca.MX.sym("h0"), ca.MX.sym("z_lo"), ca.MX.sym("z_hi")
+    slab = (g, h0, z_lo, z_hi)
+    args = [Uc, Om, p, xc, mp, g, h0, z_lo, z_hi]
+    sym = [ca.MX.sym(a.name(), *a.shape) for a in args]
+    sUc, sOm, sp, sxc, smp, *sslab = sym
+    clipped = _clipped_group(slab_stations_function(body, res, False), friction, res,
+                             sp, sUc, sOm, sxc, smp, sslab)
+    clipped += _clipped_group(slab_stations_function(body, res, True), friction, res,
+                              sp, sUc, sOm, sxc, smp, sslab)
+    clipped_fn = ca.Function("clipped_loads", sym, [clipped])
+    full = loads_function(body, friction, res)
+    full_fn = ca.Function("full_loads", sym, [ca.vertcat(*full(sUc, sOm, sp, sxc, smp))])
+    # the bounding cylinder: radius of the base rings (the body's largest radius)
+    r_max = ca.mmax(slab_stations_function(body, res, True)(p, Uc, Om, xc, *slab)[0][1, :])
+    zmin, zmax = body_depth_range(r_max, p[1], g, h0)
+    inside = ca.logic_and(zmin >= z_lo, zmax < z_hi)
+    missed = ca.logic_or(zmax < z_lo, zmin >= z_hi)
+    out = ca.if_else(missed, ca.MX.zeros(6, 1),
+                     ca.if_else(inside, full_fn(*args), clipped_fn(*args), True), True)
+    fn = ca.Function(f"{body.kind}_slab_loads_{friction}", args, [out[0:3], out[3:6]],
+                     ["U_c", "Omega", "p", "x_c", "mp", "g", "h0", "z_lo", "z_hi"], ["F", "M"])
+    _KERNELS[key] = fn
+    return fn
+
+
+def target_loads_function(body, structure: tuple, res: Resolution = DEFAULT_RESOLUTION):
+    """The loads of a layered target whose non-void layers have the friction models
+    ``structure`` (:meth:`limstab.models.target.Target.structure`):
+    ``(U_c, Omega, p, x_c, MP (5 x K), g, h0, Z (2 x K: tops and bottoms)) -> (F, M)``."""
+    key = ("target_loads", type(body), body.structure(), tuple(structure), res)
+    if key in _KERNELS:
+        return _KERNELS[key]
+    K = len(structure)
+    Uc, Om, xc = ca.MX.sym("U_c", 3), ca.MX.sym("Omega", 3), ca.MX.sym("x_c")
+    p = ca.MX.sym("p", len(body.PARAM_NAMES))
+    MP, g, h0, Z = ca.MX.sym("MP", 5, K), ca.MX.sym("g", 3), ca.MX.sym("h0"), ca.MX.sym("Z", 2, K)
+    F, M = ca.MX.zeros(3, 1), ca.MX.zeros(3, 1)
+    for k, friction in enumerate(structure):
+        Fk, Mk = slab_loads_function(body, friction, res)(Uc, Om, p, xc, MP[:, k], g, h0,
+                                                          Z[0, k], Z[1, k])
+        F, M = F + Fk, M + Mk
+    fn = ca.Function(f"{body.kind}_target_loads_{K}", [Uc, Om, p, xc, MP, g, h0, Z], [F, M],
+                     ["U_c", "Omega", "p", "x_c", "MP", "g", "h0", "Z"], ["F", "M"])
+    _KERNELS[key] = fn
+    return fn
+
+
+def target_loads(body, target, x_c: float, U_c, Omega, g, h0: float,
+                 res: Resolution = DEFAULT_RESOLUTION):
+    """Numeric force [N] and moment about C [N m] (body axes) on ``body`` in ``target``
+    (:class:`limstab.models.target.Target`) at the state ``U_c`` [m/s], ``Omega`` [rad/s],
+    with the target normal ``g`` in body axes (unit) and the vertex depth ``h0`` [m]."""
+    layers = target.loaded_layers()
+    fn = target_loads_function(body, target.structure(), res)
+    MP = np.column_stack([m.params() for _, m, _, _ in layers])
+    Z = np.array([[zt for *_, zt, _ in layers], [zb for *_, zb in layers]], dtype=float)
+    F, M = fn(np.asarray(U_c, float), np.asarray(Omega, float), body.params(), x_c, MP,
+              np.asarray(g, float), float(h0), Z)
+    return np.array(F).ravel(), np.array(M).ravel()

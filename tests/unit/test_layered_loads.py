@@ -1,0 +1,159 @@
+"""Loads across a free surface and layer interfaces (models/layered_loads.py, theory section 10)
+against independent routes.
+
+* Normal impact of an optimum body: every loaded element resists with f_j(beta, V) per unit
+  projected area, so F_x = sum_j f_j [A(clamp(Z_v - z_j)) - A(clamp(Z_v - z_{j+1}))], with
+  A(x) the body's cross-section area at station x (closed form). The patch rings are fully in
+  or out; what is left is the axial Gauss error of the fin sections (2e-11 measured): 1e-9.
+* Partial immersion at an oblique attitude, with a pitch and yaw rate: the patch route against
+  the triangle mesh clipped exactly at the interfaces and at the contact line
+  (models/mesh_loads.py). The mesh route converges at second order (measured: the ratio of
+  its errors at 64 and 128 is 3.9-4.1); its Richardson extrapolation agrees with the patches to
+  the next-order term, below 2e-5 of |F| here (measured 7.5e-6 at worst).
+* The default resolution against a fine one: below 1e-6 of |F| (measured 3.7e-7 at worst).
+* A body inside a void gap carries no load; a clipped evaluation of a fully immersed body is
+  the unclipped loads; a cone's loads at roll psi and -psi are mirror images; the loads are
+  continuous as an interface passes through the body.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from limstab.models import Cone, FinnedBody, SkirtCone, patch_loads, preset, resistance
+from limstab.models.bodies.finned import fin_area
+from limstab.models.errors import InputError
+from limstab.models.layered_loads import target_loads
+from limstab.models.loads import Resolution
+from limstab.models.mesh import body_mesh
+from limstab.models.mesh_loads import mesh_target_loads
+from limstab.models.target import Layer, Target, half_space
+
+CLAY, CONCRETE, SOFT = preset("clay"), preset("concrete"), preset("soft_clay")
+BETA = math.radians(8.0)
+BODIES = {
+    "cone": Cone(1.0, BETA),
+    "finned": FinnedBody(1.0, BETA, 4, 0.4, math.radians(70.0)),
+    "pyramid": FinnedBody(1.0, BETA, 4, 0.0, math.pi / 4),
+    "skirt": SkirtCone(1.0, BETA, 0.6, 2.0 * Cone(1.0, BETA).base_area),
+}
+LAYERED = Target((Layer(CLAY, 0.25), Layer(None, 0.1), Layer(CONCRETE)))
+FINE = Resolution(panels=6, n_axial=16, n_azimuth=16, azimuth_split=4)
+
+
+def _section_area(body, x):
+    """Cross-section area [m^2] at station x of a cone or finned body (closed form)."""
+    x = min(max(x, 0.0), body.length)
+    if x == 0.0:
+        return 0.0
+    A = math.pi * (x * math.tan(body.beta)) ** 2
+    if getattr(body, "fins", 0):
+        A += body.fins * float(fin_area(x, body.beta, body.fin_vertex, body.fin_gamma))
+    return A
+
+
+def _oblique_state():
+    V, a = 300.0, math.radians(3.0)
+    Uc = -V * np.array([math.cos(a), math.sin(a), 0.2 * math.sin(a)])
+    th = math.radians(35.0)
+    g = np.array([-math.cos(th), math.sin(th) * math.cos(0.4), math.sin(th) * math.sin(0.4)])
+    return Uc, np.array([0.0, 5.0, 20.0]), g
+
+
+@pytest.mark.parametrize("name", ["cone", "finned", "pyramid"])
+@pytest.mark.parametrize("Zv", [0.15, 0.3, 0.62, 1.4])
+def test_normal_impact_closed_form(name, Zv):
+    body, V = BODIES[name], 400.0
+    target = Target((Layer(SOFT, 0.2), Layer(CLAY, 0.3), Layer(CONCRETE)))
+    z = target.interfaces
+    F, M = target_loads(body, target, 0.7, [-V, 0.0, 0.0], np.zeros(3), [-1.0, 0.0, 0.0], Zv)
+    D = 0.0
+    for j, layer in enumerate(target.layers):
+        f = float(resistance(body.beta, V, layer.medium))
+        D += f * (_section_area(body, Zv - z[j]) - _section_area(body, Zv - min(z[j + 1], 1e9)))
+    assert F[0] == pytest.approx(D, rel=1e-9)  # the axial Gauss error of fin sections: 2e-11
+    assert np.abs(F[1:]).max() < 1e-9 * D and np.abs(M).max() < 1e-9 * D
+
+
+@pytest.mark.parametrize("name", sorted(BODIES))
+@pytest.mark.parametrize("h0", [0.2, 0.5, 0.9])
+def test_patches_against_the_clipped_mesh(name, h0):
+    body = BODIES[name]
+    Uc, Om, g = _oblique_state()
+    F, M = target_loads(body, LAYERED, 0.7, Uc, Om, g, h0)
+    scale = np.linalg.norm(F)
+    assert scale > 0
+    m64, m128 = (mesh_target_loads(body_mesh(body, n), LAYERED, 0.7, Uc, Om, g, h0)
+                 for n in (64, 128))
+    e64, e128 = (np.linalg.norm(m[0] - F) for m in (m64, m128))
+    assert 3.0 < e64 / e128 < 5.0  # second order
+    rich_F = (4 * m128[0] - m64[0]) / 3
+    rich_M = (4 * m128[1] - m64[1]) / 3
+    assert np.linalg.norm(rich_F - F) < 2e-5 * scale
+    assert np.linalg.norm(rich_M - M) < 2e-5 * scale * body.length
+    Ff, Mf = target_loads(body, LAYERED, 0.7, Uc, Om, g, h0, res=FINE)
+    assert np.linalg.norm(F - Ff) < 1e-6 * scale and np.linalg.norm(M - Mf) < 1e-6 * scale
+
+
+def test_void_gap_and_above_the_surface():
+    body = BODIES["finned"]
+    Uc, Om, g = _oblique_state()
+    gap = Target((Layer(CLAY, 1.0), Layer(None, 5.0), Layer(CONCRETE)))
+    for h0 in (3.0, -2.0):  # inside the gap; above the free surface
+        F, M = target_loads(body, gap, 0.7, Uc, Om, g, h0)
+        assert np.all(F == 0) and np.all(M == 0)
+
+
+def test_clipped_evaluation_of_an_immersed_body_is_the_full_loads():
+    """The layer's bottom lies inside the bounding cylinder but below the whole cone (the
+    cylinder is conservative at the vertex): the clipped integrals run, and give the loads."""
+    cone = BODIES["cone"]
+    Uc, Om, _ = _oblique_state()
+    th = math.radians(20.0)
+    g = np.array([-math.cos(th), math.sin(th), 0.0])  # vertex first, tilted
+    h0 = 5.0
+    R = cone.base_radius
+    zmax_body = h0  # the vertex is the deepest point (the tilt is above beta)
+    z_hi = zmax_body + 0.5 * R * math.sin(th)
+    target = Target((Layer(None, 1.0), Layer(CLAY, z_hi - 1.0), Layer(CONCRETE)))
+    F, M = target_loads(cone, target, 0.7, Uc, Om, g, h0)
+    F0, M0 = patch_loads(cone, CLAY, 0.7, Uc, Om)
+    assert np.linalg.norm(F - F0) < 1e-9 * np.linalg.norm(F0)
+    assert np.linalg.norm(M - M0) < 1e-9 * np.linalg.norm(F0)
+
+
+def test_mirror_symmetry_of_a_cone():
+    cone = BODIES["cone"]
+    Uc, Om, g = _oblique_state()
+    flip = np.array([1.0, 1.0, -1.0])
+    F, M = target_loads(cone, LAYERED, 0.7, Uc, Om, g, 0.5)
+    Fm, Mm = target_loads(cone, LAYERED, 0.7, Uc * flip, -Om * flip, g * flip, 0.5)
+    # mirror z -> -z: a polar vector flips z, an axial vector keeps z and flips x, y
+    assert Fm == pytest.approx(F * flip, rel=1e-12, abs=1e-9 * np.linalg.norm(F))
+    assert Mm == pytest.approx(-M * flip, rel=1e-12, abs=1e-9 * np.linalg.norm(F))
+
+
+def test_continuous_across_an_interface():
+    body = BODIES["finned"]
+    Uc, Om, g = _oblique_state()
+    h = np.linspace(0.55, 0.65, 41)  # the clay bottom and the gap pass the fins
+    F = np.array([target_loads(body, LAYERED, 0.7, Uc, Om, g, hk)[0] for hk in h])
+    jumps = np.abs(np.diff(F, axis=0)).max(axis=0)
+    slope = np.abs(np.diff(F, axis=0)).mean(axis=0)
+    assert np.all(jumps < 10 * slope + 1e-9 * np.abs(F).max())
+
+
+def test_bad_targets_are_rejected():
+    with pytest.raises(InputError, match="at least one"):
+        Target(())
+    with pytest.raises(InputError, match="thickness"):
+        Layer(CLAY, -1.0)
+    with pytest.raises(InputError, match="only the last"):
+        Target((Layer(CLAY), Layer(CONCRETE)))
+    with pytest.raises(InputError, match="every layer is void"):
+        Target((Layer(None, 1.0),))
+    with pytest.raises(InputError, match="medium"):
+        Layer("clay", 1.0)
+    assert half_space(CLAY).medium_at(3.0) is CLAY and half_space(CLAY).medium_at(-1) is None
