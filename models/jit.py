@@ -7,6 +7,7 @@ interpreter exit), never to the working directory.
 from __future__ import annotations
 
 import atexit
+import contextlib
 import os
 import shutil
 import tempfile
@@ -83,6 +84,14 @@ def _compile_to(src: str, lib: str, opt: str, compiler: str) -> bool:
         return False
 
 
+_TOO_BIG: set = set()
+
+
+def _code_too_big(fn) -> bool:
+    """True if :func:`_code_library` just declined ``fn`` for its size."""
+    return id(fn) in _TOO_BIG
+
+
 def _code_library(fn, opt: str, compiler: str) -> str | None:
     """The cached library of ``fn``'s generated C code (compiled if no library has this
     code yet), keyed by a hash of the code, the CasADi version and the flags; None if no
@@ -93,6 +102,9 @@ def _code_library(fn, opt: str, compiler: str) -> str | None:
 
     with tempfile.TemporaryDirectory(prefix="limstab_gen_") as tmp:
         src = _generate(fn, tmp)
+        if os.path.getsize(src) > MAX_CODE_BYTES:
+            _TOO_BIG.add(id(fn))
+            return None
         with open(src) as fh:
             code = fh.read()
         digest = hashlib.sha256((code + ca.__version__ + opt + " ".join(COMPILE_FLAGS[1:])
@@ -153,6 +165,11 @@ def source_digest() -> str:
 _SOURCE: list = []
 
 
+MAX_CODE_BYTES = 20_000_000
+"""Generated C code larger than this stays in CasADi's virtual machine: gcc needed minutes and
+5 GB for the 49 MB Jacobian of a finned body's layered loads."""
+
+
 def compiled_by_key(key: tuple, build, compiler: str = "gcc", opt: str = "-O3"):
     """The compiled library of the Function that ``build()`` returns, looked up by ``key``
     without building the graph when the library is cached.
@@ -174,6 +191,10 @@ def compiled_by_key(key: tuple, build, compiler: str = "gcc", opt: str = "-O3"):
     if ("key", digest) in _LOADED:
         return _LOADED[("key", digest)]
     lib = os.path.join(cache_dir(), f"{name}_k{digest}.so")
+    too_big = lib[:-3] + ".vm"  # a marker: this Function's code exceeds MAX_CODE_BYTES
+    if os.path.exists(too_big):
+        _LOADED[("key", digest)] = fn = build()
+        return fn
     if not os.path.exists(lib):
         # a miss (new key, or the models source changed): build the graph and reuse the
         # library of identical generated code if there is one; compile only new code
@@ -182,8 +203,13 @@ def compiled_by_key(key: tuple, build, compiler: str = "gcc", opt: str = "-O3"):
             raise ValueError(f"compiled_by_key: the Function is named {fn.name()!r}, "
                              f"the key says {name!r}")
         code_lib = _code_library(fn, opt, compiler)
-        if code_lib is None:
-            _LOADED[("key", digest)] = fn  # no compiler: the virtual machine, remembered
+        if code_lib is None:  # no compiler, or too much code: the virtual machine
+            _LOADED[("key", digest)] = fn
+            if _code_too_big(fn):
+                _TOO_BIG.discard(id(fn))
+                with contextlib.suppress(OSError):
+                    os.makedirs(cache_dir(), exist_ok=True)
+                    open(too_big, "w").close()
             return fn
         try:
             part = f"{lib}.{os.getpid()}.part"

@@ -49,16 +49,21 @@ from .loads import (
     sorted_network,
     state_symbols,
 )
-from .medium import FRICTION_MODELS, InputError
+from .medium import FRICTION_MODELS, GENERAL, InputError
 from .safe_math import safe_acos
 from .stress import switch_velocity, traction
+from .target import DEEP
 
 __all__ = ["ring_kernel_clipped", "strip_kernel_clipped", "slab_stations_function",
-           "slab_loads_function", "target_loads_function", "target_loads", "body_depth_range"]
+           "slab_loads_function", "target_loads_function", "target_loads", "target_arrays",
+           "body_depth_range", "MAX_LAYERS"]
 
 TWO_PI = 2 * math.pi
 _EPS = 1e-12  # m/s and m: regularization of the sinusoids' amplitudes
 _KERNELS: dict = {}
+SLAB_BISECTIONS = 24
+"""Halvings of the bisections for the interface stations: a kink located to 6e-8 of its
+range (a kink misplaced by d inside a Gauss piece costs about d^2 of the piece's integral)."""
 
 
 def _slab_symbols():
@@ -106,7 +111,7 @@ def ring_kernel_clipped(friction: str, n: int, split: int = 2) -> ca.Function:
         return [_window(psi - th, plo, phi_hi), _window(psi + th, plo, phi_hi)]
 
     breaks = [*arc(0.0, a, b, d), *arc(z_lo, A, B, D), *arc(z_hi, A, B, D)]
-    if friction == "mixed":
+    if friction in ("mixed", GENERAL):
         breaks += arc(switch_velocity(mp), a, b, d)
     breaks += [plo + (phi_hi - plo) * k / split for k in range(1, split)]
     edges = [plo, *sorted_network(ca.fmax(e, plo) for e in breaks), phi_hi]
@@ -166,7 +171,7 @@ def strip_kernel_clipped(friction: str, n: int) -> ca.Function:
     sh = ca.if_else(flat, shi, ca.if_else(up, r_hi, r_lo))
     lo = ca.fmax(lo, sl)
     hi = ca.fmax(ca.fmin(hi, sh), lo)
-    if friction == "mixed":
+    if friction in ("mixed", GENERAL):
         ssw = s_mid + (switch_velocity(mp) - c_mid) / c1e
         mid = ca.fmin(ca.fmax(ssw, lo), hi)
         pieces = [(lo, mid), (mid, hi)]
@@ -225,7 +230,7 @@ def _ring_breaks(patch: RevolutionPatch, state, slab):
                 th = safe_acos((z - A0 - A1 * s) / amp)
                 phi = psig + sign * th
                 return (a0 + a1 * s) + (b0 + b1 * s) * ca.cos(phi) + (d0 + d1 * s) * ca.sin(phi)
-            breaks.append(bisect_root(G, 0.0, 1.0))
+            breaks.append(bisect_root(G, 0.0, 1.0, SLAB_BISECTIONS))
     if not isinstance(patch.phi_lo(0.5), float):  # a sector with moving edges (finned body)
         for edge in (patch.phi_lo, patch.phi_hi):
             def on_edge(s, edge=edge):
@@ -234,10 +239,11 @@ def _ring_breaks(patch: RevolutionPatch, state, slab):
                 P = ca.vertcat(x, r * c, r * sn)
                 return P, ca.vertcat(patch.nx, patch.nr * c, patch.nr * sn)
             # where the contact boundary or an interface crosses the edge
-            breaks.append(bisect_root(lambda s, e=on_edge: normal_velocity(*e(s), state), 0, 1))
+            breaks.append(bisect_root(lambda s, e=on_edge: normal_velocity(*e(s), state), 0, 1,
+                                      SLAB_BISECTIONS))
             for z in (z_lo, z_hi):
                 breaks.append(bisect_root(
-                    lambda s, e=on_edge, z=z: h0 + ca.dot(g, e(s)[0]) - z, 0.0, 1.0))
+                    lambda s, e=on_edge, z=z: h0 + ca.dot(g, e(s)[0]) - z, 0.0, 1.0, SLAB_BISECTIONS))
     return breaks
 
 
@@ -259,7 +265,7 @@ def _strip_breaks(patch: PlanePatch, state, slab):
     breaks = [bisect_root(line(c00, cu, cs, f), patch.u0, patch.u1)
               for f in (patch.s_lo, patch.s_hi)]
     for z in (z_lo, z_hi):
-        breaks += [bisect_root(line(z00 - z, zu, zs, f), patch.u0, patch.u1)
+        breaks += [bisect_root(line(z00 - z, zu, zs, f), patch.u0, patch.u1, SLAB_BISECTIONS)
                    for f in (patch.s_lo, patch.s_hi)]
         # the two lines c00 + cu v + cs s = 0 and z00 - z + zu v + zs s = 0, v = u - u0
         det = cu * zs - cs * zu
@@ -338,7 +344,7 @@ def slab_loads_function(body, friction: str, res: Resolution = DEFAULT_RESOLUTIO
     [N, N m], body axes, M about C: nothing if the body's bounding cylinder misses the layer,
     the unclipped loads if it lies inside, the clipped integrals otherwise (module
     docstring)."""
-    if friction not in FRICTION_MODELS:
+    if friction not in (*FRICTION_MODELS, GENERAL):
         raise InputError(f"medium.friction = {friction!r} is unknown; allowed: {FRICTION_MODELS}")
     key = ("slab_loads", type(body), body.structure(), friction, res)
     if key in _KERNELS:
@@ -346,7 +352,6 @@ def slab_loads_function(body, friction: str, res: Resolution = DEFAULT_RESOLUTIO
     Uc, Om, xc, mp = ca.MX.sym("U_c", 3), ca.MX.sym("Omega", 3), ca.MX.sym("x_c"), ca.MX.sym("mp", 5)
     p = ca.MX.sym("p", len(body.PARAM_NAMES))
     g, h0, z_lo, z_hi = ca.MX.sym("g", 3), ca.MX.sym("h0"), ca.MX.sym("z_lo"), ca.MX.sym("z_hi")
-    slab = (g, h0, z_lo, z_hi)
     args = [Uc, Om, p, xc, mp, g, h0, z_lo, z_hi]
     sym = [ca.MX.sym(a.name(), *a.shape) for a in args]
     sUc, sOm, sp, sxc, smp, *sslab = sym
@@ -357,8 +362,8 @@ def slab_loads_function(body, friction: str, res: Resolution = DEFAULT_RESOLUTIO
     clipped_fn = ca.Function("clipped_loads", sym, [clipped])
     full = loads_function(body, friction, res)
     full_fn = ca.Function("full_loads", sym, [ca.vertcat(*full(sUc, sOm, sp, sxc, smp))])
-    # the bounding cylinder: radius of the base rings (the body's largest radius)
-    r_max = ca.mmax(slab_stations_function(body, res, True)(p, Uc, Om, xc, *slab)[0][1, :])
+    # the bounding cylinder: the body's largest radius
+    r_max = body.family_max_radius(p)
     zmin, zmax = body_depth_range(r_max, p[1], g, h0)
     inside = ca.logic_and(zmin >= z_lo, zmax < z_hi)
     missed = ca.logic_or(zmax < z_lo, zmin >= z_hi)
@@ -370,23 +375,42 @@ def slab_loads_function(body, friction: str, res: Resolution = DEFAULT_RESOLUTIO
     return fn
 
 
-def target_loads_function(body, structure: tuple, res: Resolution = DEFAULT_RESOLUTION):
-    """The loads of a layered target whose non-void layers have the friction models
-    ``structure`` (:meth:`limstab.models.target.Target.structure`):
-    ``(U_c, Omega, p, x_c, MP (5 x K), g, h0, Z (2 x K: tops and bottoms)) -> (F, M)``."""
-    key = ("target_loads", type(body), body.structure(), tuple(structure), res)
+MAX_LAYERS = 6
+"""The most non-void layers a target may have: the load graph has this many slots (unused ones
+lie far below the body and cost nothing), so one compiled graph serves every target."""
+
+
+def target_arrays(target) -> tuple[np.ndarray, np.ndarray]:
+    """``(MP (5 x MAX_LAYERS), Z (2 x MAX_LAYERS))``: the :data:`GENERAL` friction parameters
+    and the top and bottom depths [m] of the target's non-void layers, the unused slots
+    at ``2 DEEP``."""
+    layers = target.loaded_layers()
+    if len(layers) > MAX_LAYERS:
+        raise InputError(f"target: {len(layers)} layers with a medium; at most {MAX_LAYERS}")
+    MP = np.tile(np.array([[1.0], [0.0], [0.0], [0.0], [1e30]]), (1, MAX_LAYERS))
+    Z = np.full((2, MAX_LAYERS), 2 * DEEP)
+    for k, (_, medium, z_lo, z_hi) in enumerate(layers):
+        MP[:, k] = medium.general_params()
+        Z[:, k] = (z_lo, z_hi)
+    return MP, Z
+
+
+def target_loads_function(body, res: Resolution = DEFAULT_RESOLUTION) -> ca.Function:
+    """The loads of a layered target: ``(U_c, Omega, p, x_c, MP, g, h0, Z) -> (F, M)``, with
+    ``MP`` and ``Z`` of :func:`target_arrays` (one graph per body family and resolution)."""
+    key = ("target_loads", type(body), body.structure(), res)
     if key in _KERNELS:
         return _KERNELS[key]
-    K = len(structure)
+    K = MAX_LAYERS
     Uc, Om, xc = ca.MX.sym("U_c", 3), ca.MX.sym("Omega", 3), ca.MX.sym("x_c")
     p = ca.MX.sym("p", len(body.PARAM_NAMES))
     MP, g, h0, Z = ca.MX.sym("MP", 5, K), ca.MX.sym("g", 3), ca.MX.sym("h0"), ca.MX.sym("Z", 2, K)
+    layer = slab_loads_function(body, GENERAL, res)
     F, M = ca.MX.zeros(3, 1), ca.MX.zeros(3, 1)
-    for k, friction in enumerate(structure):
-        Fk, Mk = slab_loads_function(body, friction, res)(Uc, Om, p, xc, MP[:, k], g, h0,
-                                                          Z[0, k], Z[1, k])
+    for k in range(K):
+        Fk, Mk = layer(Uc, Om, p, xc, MP[:, k], g, h0, Z[0, k], Z[1, k])
         F, M = F + Fk, M + Mk
-    fn = ca.Function(f"{body.kind}_target_loads_{K}", [Uc, Om, p, xc, MP, g, h0, Z], [F, M],
+    fn = ca.Function(f"{body.kind}_target_loads", [Uc, Om, p, xc, MP, g, h0, Z], [F, M],
                      ["U_c", "Omega", "p", "x_c", "MP", "g", "h0", "Z"], ["F", "M"])
     _KERNELS[key] = fn
     return fn
@@ -397,10 +421,8 @@ def target_loads(body, target, x_c: float, U_c, Omega, g, h0: float,
     """Numeric force [N] and moment about C [N m] (body axes) on ``body`` in ``target``
     (:class:`limstab.models.target.Target`) at the state ``U_c`` [m/s], ``Omega`` [rad/s],
     with the target normal ``g`` in body axes (unit) and the vertex depth ``h0`` [m]."""
-    layers = target.loaded_layers()
-    fn = target_loads_function(body, target.structure(), res)
-    MP = np.column_stack([m.params() for _, m, _, _ in layers])
-    Z = np.array([[zt for *_, zt, _ in layers], [zb for *_, zb in layers]], dtype=float)
-    F, M = fn(np.asarray(U_c, float), np.asarray(Omega, float), body.params(), x_c, MP,
-              np.asarray(g, float), float(h0), Z)
+    MP, Z = target_arrays(target)
+    F, M = target_loads_function(body, res)(np.asarray(U_c, float), np.asarray(Omega, float),
+                                            body.params(), x_c, MP, np.asarray(g, float),
+                                            float(h0), Z)
     return np.array(F).ravel(), np.array(M).ravel()

@@ -49,7 +49,7 @@ import numpy as np
 
 from .bodies.base import PlanePatch, RevolutionPatch
 from .jit import jit_options
-from .medium import FRICTION_MODELS, InputError, Medium
+from .medium import FRICTION_MODELS, GENERAL, InputError, Medium
 from .quadrature import composite01, gauss01, smooth_gauss01
 from .safe_math import safe_acos
 from .stress import planar_state, point_velocity, switch_velocity, traction  # noqa: F401
@@ -146,7 +146,7 @@ def ring_kernel(friction: str, n: int, split: int = 2) -> ca.Function:
     psi = psi - TWO_PI * ca.floor((psi - centre + math.pi) / TWO_PI)
     th0 = safe_acos(-a / rho)
     partial = ca.logic_and(a < rho, a > -rho)
-    if friction == "mixed":
+    if friction in ("mixed", GENERAL):  # a kink where k sigma_n meets tau_s
         usw = switch_velocity(mp)
         ths = safe_acos((usw - a) / rho)
         partial = ca.logic_or(partial, ca.logic_and(usw - a < rho, usw - a > -rho))
@@ -212,7 +212,7 @@ def strip_kernel(friction: str, n: int) -> ca.Function:
     lo = ca.if_else(rising, ca.fmax(slo, root), slo)
     hi = ca.if_else(rising, shi, ca.fmin(shi, root))
     hi = ca.fmax(hi, lo)  # empty where the root lies outside [s_lo, s_hi]
-    if friction == "mixed":
+    if friction in ("mixed", GENERAL):  # a kink where k sigma_n meets tau_s
         ssw = s_mid + (switch_velocity(mp) - c_mid) / c1e
         mid = ca.fmin(ca.fmax(ssw, lo), hi)
         pieces = [(lo, mid), (mid, hi)]
@@ -256,14 +256,14 @@ def quadratic_roots(A, B, C):
     return r1, r2
 
 
-def bisect_root(g, lo, hi):
-    """A root of the expression-valued ``g`` on ``[lo, hi]`` by :data:`BISECTIONS` halvings,
+def bisect_root(g, lo, hi, halvings: int = BISECTIONS):
+    """A root of the expression-valued ``g`` on ``[lo, hi]`` by ``halvings`` halvings,
     in units of the range, ``(u - lo)/(hi - lo)``; 1.0 (an end: no break) where ``g`` has
     the same sign at both ends."""
     g_lo, g_hi = g(lo), g(hi)
     change = g_lo * g_hi < 0
     a, b = 0.0, 1.0
-    for _ in range(BISECTIONS):
+    for _ in range(halvings):
         m = (a + b) / 2
         left = g(lo + (hi - lo) * m) * g_lo <= 0  # the sign changes in [a, m]
         a, b = ca.if_else(left, a, m), ca.if_else(left, m, b)
@@ -412,7 +412,7 @@ def loads_function(body, friction: str, res: Resolution = DEFAULT_RESOLUTION,
     M[3] N m)``, body axes, M about C = (x_c, 0, 0). ``body`` only supplies the family and its
     structure (e.g. the fin count); its numbers enter through ``p``.
     """
-    if friction not in FRICTION_MODELS:
+    if friction not in (*FRICTION_MODELS, GENERAL):
         raise InputError(f"medium.friction = {friction!r} is unknown; allowed: {FRICTION_MODELS}")
     key = ("loads", type(body), body.structure(), friction, res, include_base, jit)
     if key in _KERNELS:

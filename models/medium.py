@@ -31,6 +31,12 @@ import numpy as np
 from .errors import InputError  # noqa: F401  (re-exported: models.medium.InputError)
 
 FRICTION_MODELS = ("none", "constant", "coulomb", "mixed")
+GENERAL = "general"
+"""The friction law ``sigma_tau = min(tau0 + k sigma_n, tau_s)`` that is each model of
+:data:`FRICTION_MODELS` for the parameters of :meth:`Medium.general_params` (one compiled
+load graph serves layers of any models: the layered targets of theory section 10)."""
+NO_CAP = 1e30
+"""Pa: the cap ``tau_s`` of a friction law without one."""
 
 
 def check_finite(name: str, value, lo=None, hi=None, lo_open=False, hi_open=False) -> float:
@@ -109,6 +115,16 @@ class Medium:
         ts = self.tau_s if math.isfinite(self.tau_s) else 1e30
         return np.array([self.A1, self.C1, self.k, self.tau0, ts], dtype=float)
 
+    def general_params(self) -> np.ndarray:
+        """``[A1, C1, k, tau0, tau_s]`` for the :data:`GENERAL` law that is this medium's model:
+        ``k`` only for Coulomb and mixed friction, ``tau0`` only for constant friction,
+        ``tau_s`` only for mixed (:data:`NO_CAP` otherwise)."""
+        f = self.friction
+        k = self.k if f in ("coulomb", "mixed") else 0.0
+        tau0 = self.tau0 if f == "constant" else 0.0
+        ts = self.tau_s if f == "mixed" and math.isfinite(self.tau_s) else NO_CAP
+        return np.array([self.A1, self.C1, k, tau0, ts], dtype=float)
+
     def with_(self, **kw) -> Medium:
         """A copy with some fields changed (validated)."""
         return replace(self, **kw)
@@ -163,6 +179,8 @@ def tangential_stress(sigma_n, friction: str, k, tau0, tau_s, smooth: float = 0.
             m = ca.fmin(a, tau_s)
             return m - smooth * ca.log(ca.exp(-(a - m) / smooth) + ca.exp(-(tau_s - m) / smooth))
         return ca.fmin(a, tau_s)
+    if friction == GENERAL:
+        return ca.fmin(tau0 + k * sigma_n, tau_s)
     raise InputError(f"medium.friction = {friction!r} is unknown; allowed: {FRICTION_MODELS}")
 
 

@@ -29,6 +29,7 @@ linearized). :func:`linear_system` takes their CasADi Jacobian at ``alpha = q = 
 from __future__ import annotations
 
 import casadi as ca
+import numpy as np
 
 from .loads import DEFAULT_RESOLUTION, Resolution, loads_function
 
@@ -107,6 +108,15 @@ def quat_rotation(qt):
     return R / n2
 
 
+def quat_matrix(qt):
+    """The rotation matrix (body to inertial) of the quaternion ``(w, x, y, z)``, numpy (any
+    norm: it is normalized)."""
+    w, x, y, z = np.asarray(qt, float) / np.linalg.norm(qt)
+    return np.array([[w * w + x * x - y * y - z * z, 2 * (x * y - w * z), 2 * (x * z + w * y)],
+                     [2 * (x * y + w * z), w * w - x * x + y * y - z * z, 2 * (y * z - w * x)],
+                     [2 * (x * z - w * y), 2 * (y * z + w * x), w * w - x * x - y * y + z * z]])
+
+
 def spatial_rhs(body, friction: str, res: Resolution = DEFAULT_RESOLUTION,
                 jit: bool = False, mesh=None) -> ca.Function:
     """``(X[13], p, x_c, mp, m, I[3x3]) -> dX/dt[13]`` of spatial motion (module docstring).
@@ -124,17 +134,81 @@ def spatial_rhs(body, friction: str, res: Resolution = DEFAULT_RESOLUTION,
         m, I = ca.MX.sym("m"), ca.MX.sym("I", 3, 3)
         qt, U, Om = X[3:7], X[7:10], X[10:13]
         F, M = loads(U, Om, p, xc, mp)
-        w, x, y, z = qt[0], qt[1], qt[2], qt[3]
-        ox, oy, oz = Om[0], Om[1], Om[2]
-        dq = 0.5 * ca.vertcat(-x * ox - y * oy - z * oz, w * ox + y * oz - z * oy,
-                              w * oy + z * ox - x * oz, w * oz + x * oy - y * ox)
-        dq += (1 - ca.dot(qt, qt)) * qt
+        dq = _quaternion_rate(qt, Om)
         dU = F / m - ca.cross(Om, U)
         dOm = ca.solve(I, M - ca.cross(Om, ca.mtimes(I, Om)))
         dX = ca.vertcat(ca.mtimes(quat_rotation(qt), U), dq, dU, dOm)
         _CACHE[key] = ca.Function("spatial_rhs", [X, p, xc, mp, m, I], [dX],
                                   ["X", "p", "x_c", "mp", "m", "I"], ["dX"])
     return _CACHE[key]
+
+
+def impact_planar_rhs(body, res: Resolution = DEFAULT_RESOLUTION) -> ca.Function:
+    """``(X[6], p, x_c, MP, Z, m, J) -> dX/dt[6]``: planar motion through a layered target
+    (theory section 10), the target's ``X-Z`` plane being the body's ``x-y`` plane.
+
+    ``X = (X_C, Z_C, theta, u, v, omega)``: the position of C along the surface and its depth
+    [m], the angle of ``e_x`` from ``e_X`` toward ``e_Z`` [rad], the body-axis velocity of C and
+    the pitch rate (about ``e_z = -e_Y``). The target normal in body axes is
+    ``g = (sin theta, cos theta, 0)`` and the vertex depth ``h0 = Z_C - x_c sin theta``;
+    ``MP`` and ``Z`` are the non-void layers' medium parameters and depths
+    (:func:`limstab.models.layered_loads.target_arrays`). The equations are those of
+    :func:`planar_rhs`.
+    """
+    from .layered_loads import MAX_LAYERS, target_loads_function
+
+    key = ("impact_planar", type(body), body.structure(), res)
+    if key not in _CACHE:
+        K = MAX_LAYERS
+        loads = target_loads_function(body, res)
+        X = ca.MX.sym("X", 6)
+        p, xc, _ = _syms(body)
+        MP, Z = ca.MX.sym("MP", 5, K), ca.MX.sym("Z", 2, K)
+        m, J = ca.MX.sym("m"), ca.MX.sym("J")
+        th, u, v, w = X[2], X[3], X[4], X[5]
+        c, s = ca.cos(th), ca.sin(th)
+        g = ca.vertcat(s, c, 0)
+        F, M = loads(ca.vertcat(u, v, 0), ca.vertcat(0, 0, w), p, xc, MP, g, X[1] - xc * s, Z)
+        dX = ca.vertcat(u * c - v * s, u * s + v * c, w,
+                        F[0] / m + w * v, F[1] / m - w * u, M[2] / J)
+        _CACHE[key] = ca.Function("impact_planar_rhs", [X, p, xc, MP, Z, m, J], [dX],
+                                  ["X", "p", "x_c", "MP", "Z", "m", "J"], ["dX"])
+    return _CACHE[key]
+
+
+def impact_spatial_rhs(body, res: Resolution = DEFAULT_RESOLUTION) -> ca.Function:
+    """``(X[13], p, x_c, MP, Z, m, I) -> dX/dt[13]``: spatial motion through a layered target.
+    ``X`` as in :func:`spatial_rhs`, with ``r`` the position of C in the target frame
+    ``(e_X, e_Y, e_Z)``; the target normal in body axes is ``g = R(quat)' e_Z`` and the
+    vertex depth ``h0 = Z_C - x_c g_x``."""
+    from .layered_loads import MAX_LAYERS, target_loads_function
+
+    key = ("impact_spatial", type(body), body.structure(), res)
+    if key not in _CACHE:
+        K = MAX_LAYERS
+        loads = target_loads_function(body, res)
+        X = ca.MX.sym("X", 13)
+        p, xc, _ = _syms(body)
+        MP, Z = ca.MX.sym("MP", 5, K), ca.MX.sym("Z", 2, K)
+        m, I = ca.MX.sym("m"), ca.MX.sym("I", 3, 3)
+        qt, U, Om = X[3:7], X[7:10], X[10:13]
+        R = quat_rotation(qt)
+        g = R[2, :].T  # e_Z in body axes: the third row of body-to-inertial
+        F, M = loads(U, Om, p, xc, MP, g, X[2] - xc * g[0], Z)
+        dX = ca.vertcat(ca.mtimes(R, U), _quaternion_rate(qt, Om), F / m - ca.cross(Om, U),
+                        ca.solve(I, M - ca.cross(Om, ca.mtimes(I, Om))))
+        _CACHE[key] = ca.Function("impact_spatial_rhs", [X, p, xc, MP, Z, m, I], [dX],
+                                  ["X", "p", "x_c", "MP", "Z", "m", "I"], ["dX"])
+    return _CACHE[key]
+
+
+def _quaternion_rate(qt, Om):
+    """``dquat/dt = quat * (0, Omega) / 2`` with the drift correction (module docstring)."""
+    w, x, y, z = qt[0], qt[1], qt[2], qt[3]
+    ox, oy, oz = Om[0], Om[1], Om[2]
+    dq = 0.5 * ca.vertcat(-x * ox - y * oy - z * oz, w * ox + y * oz - z * oy,
+                          w * oy + z * ox - x * oz, w * oz + x * oy - y * ox)
+    return dq + (1 - ca.dot(qt, qt)) * qt
 
 
 def plane_axes(chi):

@@ -51,7 +51,7 @@ from .errors import InputError, NumericalError
 from .jit import compiled_by_key
 from .loads import DEFAULT_RESOLUTION, Resolution
 from .medium import check_finite
-from .motion import compile_key, planar_rhs, rhs_jacobian, spatial_rhs
+from .motion import compile_key, planar_rhs, quat_matrix, rhs_jacobian, spatial_rhs
 from .stability import default_v_min
 
 __all__ = ["Trajectory", "simulate", "VERDICTS", "VerdictRules", "RULES", "Verdict",
@@ -179,13 +179,6 @@ class Trajectory:
                 "reason": self.reason, "rhs_evaluations": self.n_rhs,
                 "jacobian_evaluations": self.n_jac,
                 "wall_time": self.wall_time}
-
-
-def _rotation(qt):
-    w, x, y, z = qt / np.linalg.norm(qt)
-    return np.array([[w * w + x * x - y * y - z * z, 2 * (x * y - w * z), 2 * (x * z + w * y)],
-                     [2 * (x * y + w * z), w * w - x * x + y * y - z * z, 2 * (y * z - w * x)],
-                     [2 * (x * z - w * y), 2 * (y * z + w * x), w * w - x * x - y * y + z * z]])
 
 
 def simulate(body, medium, mass_props, V0: float, alpha0: float = 0.0, omega0: float = 0.0,
@@ -412,8 +405,8 @@ def kinematics(run: Integration, X0, L: float, n_out: int = 4000) -> Kinematics:
         speed = np.linalg.norm(U, axis=1)
         alpha = np.arctan2(np.linalg.norm(U[:, 1:], axis=1), -U[:, 0])
         qq = np.linalg.norm(X[:, 11:13], axis=1) * L / speed
-        inertial_v0 = _rotation(X0[3:7]) @ X0[7:10]
-        vel_i = np.array([_rotation(X[i, 3:7]) @ U[i] for i in range(len(t))])
+        inertial_v0 = quat_matrix(X0[3:7]) @ X0[7:10]
+        vel_i = np.array([quat_matrix(X[i, 3:7]) @ U[i] for i in range(len(t))])
     e_d = inertial_v0 / np.linalg.norm(inertial_v0)
     depth = pos @ e_d
     lateral = np.linalg.norm(pos - np.outer(depth, e_d), axis=1)

@@ -67,6 +67,10 @@ class Cone(BodyBase):
     def family_base_area(self, p):
         return cone_base_area(p[0], p[1])
 
+    def family_max_radius(self, p):
+        """The largest radius [m]: the base's, ``L tan beta``."""
+        return p[1] * ca.tan(p[0])
+
     def family_moments(self, p):
         beta, L = p[0], p[1]
         return solid_of_revolution_moments(0, L, 0, L * ca.tan(beta))

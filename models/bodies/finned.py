@@ -192,10 +192,16 @@ class FinnedBody(BodyBase):
     @property
     def span(self) -> float:
         """Largest radius of the body [m]: the fin tip at the base, ``r_f(L)/cos gamma``."""
-        t = math.tan(self.beta)
-        if self.fins == 0:
-            return self.length * t
-        return max(self.length * t, (self.length - self.fin_vertex) * t / math.cos(self.fin_gamma))
+        return float(self.family_max_radius(self.params()))
+
+    def family_max_radius(self, p):
+        """The largest radius [m]: the fin tip at the base, ``(L - x_f) tan beta / cos gamma``,
+        or the cone's ``L tan beta`` (no fins)."""
+        beta, L, xf, gamma = p[0], p[1], p[2], p[3]
+        R = L * ca.tan(beta)
+        if not self.fins:
+            return R
+        return ca.fmax(R, (L - xf) * ca.tan(beta) / ca.cos(gamma))
 
     # -- symbolic geometry -------------------------------------------------------------------
     def family_base_area(self, p):

@@ -61,6 +61,10 @@ class SkirtCone(BodyBase):
     def family_base_area(self, p):
         return p[3] + 0 * p[0]
 
+    def family_max_radius(self, p):
+        """The largest radius [m]: the base's, ``sqrt(S / pi)``."""
+        return ca.sqrt(p[3] / math.pi)
+
     def family_moments(self, p):
         beta, L, xs, S = p[0], p[1], p[2], p[3]
         rs = xs * ca.tan(beta)

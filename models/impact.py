@@ -1,0 +1,473 @@
+"""The impact problem: oblique entry through the free surface of a layered target, to rest,
+ricochet, perforation or capsizing (theory section 10).
+
+Target frame: origin at the impact point, ``e_Z`` into the target, ``e_X`` along the surface
+in the plane of obliquity, ``e_Y = e_Z x e_X``. Impact state (:class:`Impact`): speed ``V0``,
+obliquity ``theta`` (velocity of C from ``e_Z``: ``u = sin(theta) e_X + cos(theta) e_Z``),
+angle of attack ``alpha0`` in the attack plane at ``psi`` about ``u``: the nose direction
+``n0 = cos(alpha0) u + sin(alpha0) (cos(psi) e1 + sin(psi) e_Y)``, ``e1 = cos(theta) e_X -
+sin(theta) e_Z`` (``psi = 0``, ``alpha0 > 0``: nose pitched toward the free surface); body axes
+``e_x = -n0`` (vertex first), ``e_y`` the unit vector normal to ``n0`` nearest to ``e1``,
+``e_z = e_x x e_y``; pitch rate ``omega0`` about ``e_z``. The body starts with its deepest
+point on the surface. Planar motion (3 DOF, :func:`limstab.models.motion.impact_planar_rhs`)
+keeps the target's ``X-Z`` plane as the body's ``x-y`` plane (``psi = 0``); spatial motion (6
+DOF) is general.
+
+Integration as in :mod:`limstab.models.simulation` (LSODA on the compiled right-hand side and
+its CasADi Jacobian), with events located on the dense output: the stop (``V < v_stop``),
+capsizing (``alpha > 90 deg``), ricochet (the deepest body point back above ``Z = 0``: the body
+has left through the free surface; without gravity it flies on), perforation (the shallowest
+point beyond the back face of the last non-void layer), full immersion, and every crossing of
+an interface by the deepest or the shallowest body point. The extreme points are the vertex
+and the base and skirt-junction sections of the body's mesh (a linear function on the body
+takes its extremes there), within ``R (1 - cos(pi/n))`` of the true ones for round sections.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from .errors import InputError, NumericalError
+from .jit import compiled_by_key
+from .layered_loads import target_arrays
+from .loads import DEFAULT_RESOLUTION, Resolution
+from .medium import check_finite
+from .motion import compile_key, impact_planar_rhs, impact_spatial_rhs, quat_matrix, rhs_jacobian
+from .serialize import record
+from .stability import worst_plane
+
+__all__ = ["Impact", "LayerPassage", "Penetration", "penetrate", "OUTCOMES", "G0",
+           "impact_frame"]
+
+OUTCOMES = ("stopped", "ricochet", "perforated", "capsized")
+G0 = 9.80665
+"""m/s^2: one g, the unit of the reported accelerations."""
+EXTREME_RESOLUTION = 64
+"""Mesh resolution of the body's extreme points (events)."""
+
+
+class ImpactIntegrationError(NumericalError):
+    """The integrator failed on a valid impact (exit code 3)."""
+
+
+@dataclass(frozen=True)
+class Impact:
+    """The impact state: ``velocity`` V0 [m/s] > 0, ``obliquity`` theta [rad] in [0, pi/2),
+    ``alpha`` alpha0 [rad] in (-pi/2, pi/2), ``attack_plane`` psi [rad], ``omega`` omega0
+    [rad/s], ``roll`` [rad] added to a finned body's fin phase (module docstring)."""
+
+    velocity: float
+    obliquity: float = 0.0
+    alpha: float = 0.0
+    attack_plane: float = 0.0
+    omega: float = 0.0
+    roll: float = 0.0
+
+    def __post_init__(self):
+        check_finite("impact.velocity", self.velocity, 0.0, None, lo_open=True)
+        check_finite("impact.obliquity_deg", math.degrees(self.obliquity), 0.0, 90.0,
+                     hi_open=True)
+        check_finite("impact.alpha_deg", math.degrees(self.alpha), -90.0, 90.0, True, True)
+        check_finite("impact.attack_plane_deg", math.degrees(self.attack_plane))
+        check_finite("impact.omega", self.omega)
+        check_finite("impact.roll_deg", math.degrees(self.roll))
+
+    @property
+    def planar(self) -> bool:
+        """True if the motion stays in the ``X-Z`` plane (``psi = 0`` or ``pi``, no roll)."""
+        return math.sin(self.attack_plane) == 0.0 and self.roll == 0.0
+
+
+def impact_frame(impact: Impact) -> np.ndarray:
+    """The body axes at impact as the columns of the body-to-target rotation (module
+    docstring)."""
+    th, a, psi = impact.obliquity, impact.alpha, impact.attack_plane
+    u = np.array([math.sin(th), 0.0, math.cos(th)])
+    e1 = np.array([math.cos(th), 0.0, -math.sin(th)])
+    n0 = math.cos(a) * u + math.sin(a) * (math.cos(psi) * e1 + math.sin(psi) * np.array([0, 1.0, 0]))
+    ex = -n0
+    ey = e1 - (e1 @ n0) * n0
+    ey /= np.linalg.norm(ey)
+    return np.column_stack([ex, ey, np.cross(ex, ey)])
+
+
+@dataclass(frozen=True)
+class LayerPassage:
+    """One layer's passage: ``index``, ``medium`` (name, or ``"void"``), ``top``/``bottom``
+    depths [m] (``bottom`` None for a half-space), entry and exit times [s] and speeds [m/s]
+    (None where the body did not reach or did not leave the layer), and the linear criteria
+    of theory section 7 at the entry speed (None for a void layer or one not reached)."""
+
+    index: int
+    medium: str
+    top: float
+    bottom: float | None
+    entry_time: float | None = None
+    entry_speed: float | None = None
+    exit_time: float | None = None
+    exit_speed: float | None = None
+    margin: float | None = None
+    static_margin: float | None = None
+    linear_stable: bool | None = None
+
+    def to_dict(self) -> dict:
+        return record(self, ("index", "medium", "top", "bottom", "entry_time", "entry_speed",
+                             "exit_time", "exit_speed", "margin", "static_margin",
+                             "linear_stable"))
+
+
+@dataclass(frozen=True)
+class Penetration:
+    """An impact's motion and outcome. Arrays over the output times: ``t`` [s], ``position``
+    (n x 3) of C in the target frame [m], ``velocity`` (n x 3) [m/s], ``speed``, ``alpha``
+    [rad] (total angle of attack), ``vertex_depth`` [m]; at the integrator's steps ``t_steps``
+    [s]: ``axial_g`` and ``lateral_g``, the acceleration of C along the axis (positive
+    decelerating) and across it, in g. Scalars:
+    ``outcome`` (:data:`OUTCOMES`), ``layers`` (:class:`LayerPassage` each), the state at full
+    immersion (``t_full``, ``alpha_full``, ``q_full``; None if never), ``axis_angle`` [rad]
+    of the final axis from ``e_Z``, ``reason``, counts and wall time [s]."""
+
+    dof: int
+    impact: Impact
+    t: np.ndarray = field(repr=False)
+    position: np.ndarray = field(repr=False)
+    velocity: np.ndarray = field(repr=False)
+    speed: np.ndarray = field(repr=False)
+    alpha: np.ndarray = field(repr=False)
+    t_steps: np.ndarray = field(repr=False)
+    axial_g: np.ndarray = field(repr=False)
+    lateral_g: np.ndarray = field(repr=False)
+    vertex_depth: np.ndarray = field(repr=False)
+    outcome: str
+    layers: tuple
+    t_full: float | None
+    alpha_full: float | None
+    q_full: float | None
+    axis_angle: float
+    reason: str
+    n_rhs: int
+    wall_time: float
+
+    @property
+    def final_speed(self) -> float:
+        return float(self.speed[-1])
+
+    @property
+    def residual_speed(self) -> float:
+        """The exit speed [m/s] for ``ricochet`` and ``perforated``, else 0."""
+        return self.final_speed if self.outcome in ("ricochet", "perforated") else 0.0
+
+    @property
+    def path(self) -> np.ndarray:
+        """Arc length of C [m] over the output times."""
+        return np.r_[0.0, np.cumsum(np.linalg.norm(np.diff(self.position, axis=0), axis=1))]
+
+    def summary(self) -> dict:
+        """The JSON object of ``limstab penetrate --json`` (SI, angles also in deg)."""
+        X, Y, Z = self.position[-1]
+        def deg(v):
+            return (None if v is None else math.degrees(v))
+        return {"outcome": self.outcome, "dof": self.dof, "depth": float(Z),
+                "vertex_depth": float(self.vertex_depth[-1]), "lateral": float(math.hypot(X, Y)),
+                "path": float(self.path[-1]), "time": float(self.t[-1]),
+                "final_speed": self.final_speed, "residual_speed": self.residual_speed,
+                "max_alpha_deg": math.degrees(float(np.max(np.abs(self.alpha)))),
+                "alpha_full_immersion_deg": deg(self.alpha_full),
+                "q_full_immersion": self.q_full, "time_full_immersion": self.t_full,
+                "final_axis_angle_deg": math.degrees(self.axis_angle),
+                "peak_deceleration_g": float(np.max(self.axial_g)),
+                "peak_lateral_g": float(np.max(self.lateral_g)),
+                "layers": [layer.to_dict() for layer in self.layers],
+                "reason": self.reason, "rhs_evaluations": self.n_rhs,
+                "wall_time": self.wall_time}
+
+    to_dict = summary
+
+
+def _extreme_rings(body) -> np.ndarray:
+    """``(x, r)`` [m] of the circles whose extreme points, with :func:`_extreme_points`, give
+    the body's exact depth range: the cone's (or the skirt's) base circle and the skirt's
+    junction (inside the body, and on its boundary wherever a round section is)."""
+    if hasattr(body, "skirt_start"):
+        xs = float(body.skirt_start)
+        return np.array([[xs, xs * math.tan(body.beta)], [float(body.length), body.span]])
+    return np.array([[float(body.length), float(body.length) * math.tan(body.beta)]])
+
+
+def _extreme_points(body) -> np.ndarray:
+    """Body points (n x 3, body axes) among which every linear function on the body takes
+    its extremes, up to the round parts (:func:`_extreme_rings`): the vertex, and the mesh
+    vertices of the base (and skirt-junction) section (fin tips exactly)."""
+    V = np.asarray(body.mesh(EXTREME_RESOLUTION).vertices, float)
+    stations = [0.0, float(body.length)] + ([float(body.skirt_start)]
+                                            if hasattr(body, "skirt_start") else [])
+    keep = np.zeros(len(V), bool)
+    for x in stations:
+        keep |= np.abs(V[:, 0] - x) < 1e-9 * body.length
+    return V[keep]
+
+
+def penetrate(body, target, mass_props, impact: Impact, dof: int = 3,
+              v_stop: float | None = None, max_path: float | None = None,
+              rtol: float = 1e-8, atol: float = 1e-9, res: Resolution = DEFAULT_RESOLUTION,
+              n_out: int = 2000, jit: bool = True) -> Penetration:
+    """Integrate the impact of ``body`` (mass properties ``mass_props``) on ``target``
+    (:class:`limstab.models.target.Target`) from ``impact`` until it stops, ricochets,
+    perforates or capsizes (module docstring). ``dof`` 3 (planar; needs ``impact.planar``) or
+    6; ``v_stop`` [m/s] (default ``max(0.2, 1e-3 V0)``); ``max_path`` [m] (default 1e4 L)."""
+    if dof not in (3, 6):
+        raise InputError(f"penetrate.dof = {dof!r} must be 3 or 6")
+    if dof == 3 and not impact.planar:
+        raise InputError(f"impact.attack_plane_deg = {math.degrees(impact.attack_plane):g} or "
+                         f"impact.roll_deg = {math.degrees(impact.roll):g}: an attack out of the "
+                         "plane of obliquity or a fin roll needs dof = 6")
+    if impact.roll:
+        if not hasattr(body, "fin_phase"):
+            raise InputError("impact.roll_deg: only a finned body has a fin roll")
+        body = replace(body, fin_phase=body.fin_phase + impact.roll)
+    V0 = impact.velocity
+    L = float(body.length)
+    v_stop = max(0.2, 1e-3 * V0) if v_stop is None else check_finite(
+        "penetrate.v_stop", v_stop, 0.0, V0, lo_open=True, hi_open=True)
+    max_path = 1e4 * L if max_path is None else check_finite("penetrate.max_path", max_path,
+                                                             0.0, None, lo_open=True)
+    layers = target.loaded_layers()
+    MP, Zs = target_arrays(target)
+    xc = float(mass_props.x_c)
+    Rb = impact_frame(impact)
+    pts = _extreme_points(body) - np.array([xc, 0.0, 0.0])  # from C, body axes
+    rings = _extreme_rings(body) - np.array([xc, 0.0])
+    # C with the vertex at the origin, then the body lifted so that its deepest point is on
+    # the surface and shifted so that the point lies at the origin
+    C0 = xc * Rb[:, 0]
+    world = C0 + pts @ Rb.T
+    k = int(np.argmax(world[:, 2]))
+    gz = Rb[2]  # e_Z in body axes
+    ring_max = C0[2] + rings[:, 0] * gz[0] + rings[:, 1] * math.hypot(gz[1], gz[2])
+    C0 = C0 - world[k] * [1.0, 1.0, 0.0] - max(world[k, 2], float(ring_max.max())) * \
+        np.array([0.0, 0.0, 1.0])
+    U0 = Rb.T @ (V0 * np.array([math.sin(impact.obliquity), 0.0, math.cos(impact.obliquity)]))
+    if dof == 3:
+        theta = math.atan2(Rb[2, 0], Rb[0, 0])
+        X0 = np.array([C0[0], C0[2], theta, U0[0], U0[1], impact.omega])
+        scale = np.array([L, L, 1.0, V0, V0, V0 / L])
+        build, inertia = impact_planar_rhs, float(mass_props.J)
+    else:
+        q0 = _quaternion(Rb)
+        X0 = np.r_[C0, q0, U0, 0.0, 0.0, impact.omega]
+        scale = np.r_[np.full(3, L), np.ones(4), np.full(3, V0), np.full(3, V0 / L)]
+        build, inertia = impact_spatial_rhs, np.asarray(mass_props.inertia, float)
+    args = (body.params(), xc, MP, Zs, mass_props.mass, inertia)
+    name = build.__name__
+    if jit:
+        # -O0: the layered graph is large (gcc -O1 took minutes for a finned body)
+        f = compiled_by_key(compile_key(name, body, "layered", res),
+                            lambda: build(body, res), opt="-O0")
+        fjac = compiled_by_key(compile_key(f"{name}_jac", body, "layered", res),
+                               lambda: rhs_jacobian(build(body, res)), opt="-O0")
+    else:
+        f = build(body, res)
+        fjac = rhs_jacobian(f)
+    T = L / V0
+    count = [0]
+
+    def state(Y):
+        return Y * scale
+
+    def attitude(X):
+        """Rotation body -> target of the state."""
+        if dof == 3:
+            c, s = math.cos(X[2]), math.sin(X[2])
+            return np.array([[c, -s, 0.0], [0.0, 0.0, -1.0], [s, c, 0.0]])
+        return quat_matrix(X[3:7])
+
+    def depth_of_c(X):
+        return X[1] if dof == 3 else X[2]
+
+    def extremes(X):
+        """The least and the greatest depth [m] of a body point."""
+        g = attitude(X)[2]
+        z = depth_of_c(X) + pts @ g
+        zr = depth_of_c(X) + rings[:, 0] * g[0]
+        half = rings[:, 1] * math.hypot(g[1], g[2])
+        return float(min(z.min(), (zr - half).min())), float(max(z.max(), (zr + half).max()))
+
+    vel = slice(3, 5) if dof == 3 else slice(7, 10)
+
+    def speed_of(X):
+        return float(np.linalg.norm(X[vel]))
+
+    def alpha_of(X):
+        U = X[vel]
+        return math.atan2(float(np.linalg.norm(U[1:])), -float(U[0]))
+
+    def rhs(tau, Y):
+        count[0] += 1
+        return np.array(f(state(Y), *args)).ravel() * (T / scale)
+
+    def jac(tau, Y):
+        return np.array(fjac(state(Y), *args)) * (T / scale)[:, None] * scale[None, :]
+
+    # interfaces below the surface (the surface itself: the start, the full-immersion and
+    # ricochet events; an event that is zero at the start cannot be located)
+    z_if = [float(z) for z in target.interfaces[1:] if math.isfinite(z)]
+    z_back = layers[-1][3] if target.finite else None
+
+    def ev(fun, terminal, direction):
+        def e(tau, Y):
+            return fun(state(Y))
+        e.terminal, e.direction = terminal, direction
+        return e
+
+    events = [ev(lambda X: speed_of(X) - v_stop, True, -1),
+              ev(lambda X: alpha_of(X) - math.pi / 2, True, 1),
+              ev(lambda X: extremes(X)[1] + 1e-12 * L, True, -1),   # ricochet
+              ev(lambda X: extremes(X)[0], False, 1)]               # full immersion
+    if z_back is not None:
+        events.append(ev(lambda X: extremes(X)[0] - z_back, True, 1))  # perforation
+    crossings = []  # (depth, 0 shallowest / 1 deepest point, +1 down / -1 up)
+    for z in z_if:
+        for which in (0, 1):
+            for direction in (1, -1):
+                crossings.append((z, which, direction))
+                events.append(ev(lambda X, z=z, w=which: extremes(X)[w] - z, False, direction))
+    n_fixed = len(events) - len(crossings)
+    t0 = time.perf_counter()
+    try:
+        sol = solve_ivp(rhs, (0.0, max_path / L * V0 / v_stop), X0 / scale, method="LSODA",
+                        rtol=rtol, atol=atol, jac=jac, events=events, dense_output=True)
+    except (ArithmeticError, RuntimeError, ValueError) as e:
+        raise ImpactIntegrationError(f"penetrate: LSODA failed ({e}) at V0 = {V0:g} m/s; a "
+                                     "smaller angle of attack or another dof may help") from e
+    if sol.status < 0:
+        raise ImpactIntegrationError(f"penetrate: LSODA stopped at t = {sol.t[-1] * T:.4g} s: "
+                                     f"{sol.message}")
+    wall = time.perf_counter() - t0
+    tau = np.unique(np.r_[np.linspace(0.0, sol.t[-1], n_out), sol.t])
+    X = sol.sol(tau).T * scale
+    t = tau * T
+    # accelerations at the integrator's own steps (one mapped call of the right-hand side;
+    # the steps are dense where the loads change), interpolated to the output grid
+    Xs = sol.y.T * scale
+    dXs = np.array(f.map(len(sol.t))(Xs.T, *args)).T
+    if dof == 3:
+        acc_s = np.c_[dXs[:, 3] - Xs[:, 5] * Xs[:, 4], dXs[:, 4] + Xs[:, 5] * Xs[:, 3]]
+    else:
+        acc_s = dXs[:, 7:10] + np.cross(Xs[:, 10:13], Xs[:, 7:10])
+    axial_s = acc_s[:, 0] / G0
+    lateral_s = np.linalg.norm(acc_s[:, 1:], axis=1) / G0
+    if dof == 3:
+        th = X[:, 2]
+        pos = np.c_[X[:, 0], np.zeros(len(t)), X[:, 1]]
+        u, v = X[:, 3], X[:, 4]
+        velocity = np.c_[u * np.cos(th) - v * np.sin(th), np.zeros(len(t)),
+                         u * np.sin(th) + v * np.cos(th)]
+        axis_z = np.sin(th)
+        g_x = np.sin(th)
+    else:
+        pos = X[:, 0:3]
+        U = X[:, 7:10]
+        Rs = [quat_matrix(x[3:7]) for x in X]
+        velocity = np.array([R @ Ui for R, Ui in zip(Rs, U)])
+        axis_z = np.array([R[2, 0] for R in Rs])
+        g_x = axis_z
+    speed = np.linalg.norm(velocity, axis=1)
+    Uv = X[:, vel]
+    alpha = np.arctan2(np.linalg.norm(Uv[:, 1:], axis=1), -Uv[:, 0])
+    vertex_depth = pos[:, 2] - xc * g_x
+    # outcome
+    te = sol.t_events
+    if len(te[1]):
+        outcome, reason = "capsized", "|alpha| exceeded 90 deg"
+    elif len(te[2]):
+        outcome, reason = "ricochet", "the body left the target through the free surface"
+    elif z_back is not None and len(te[4]):
+        outcome, reason = "perforated", f"the body passed the back face at {z_back:g} m"
+    elif len(te[0]):
+        outcome, reason = "stopped", f"the speed fell below v_stop = {v_stop:g} m/s"
+    else:
+        outcome, reason = "stopped", f"the path limit {max_path:g} m was reached"
+    # full immersion
+    t_full = alpha_full = q_full = None
+    if len(te[3]):
+        Xf = sol.sol(te[3][0]) * scale
+        t_full, alpha_full = float(te[3][0] * T), alpha_of(Xf)
+        w_f = Xf[5] if dof == 3 else float(np.linalg.norm(Xf[11:13]))
+        q_full = float(w_f * L / speed_of(Xf))
+    passages = _passages(target, crossings, te[n_fixed:], sol, scale, T, speed_of, outcome,
+                         body, mass_props, V0)
+    return Penetration(dof=dof, impact=impact, t=t, position=pos, velocity=velocity,
+                       speed=speed, alpha=alpha, t_steps=sol.t * T, axial_g=axial_s,
+                       lateral_g=lateral_s,
+                       vertex_depth=vertex_depth, outcome=outcome, layers=passages,
+                       t_full=t_full, alpha_full=alpha_full, q_full=q_full,
+                       axis_angle=float(math.acos(np.clip(-axis_z[-1], -1.0, 1.0))),
+                       reason=reason, n_rhs=count[0], wall_time=wall)
+
+
+def _passages(target, crossings, times, sol, scale, T, speed_of, outcome, body, mass_props,
+              V0) -> tuple:
+    """Each layer's entry and exit from the recorded interface crossings: a layer is entered
+    when the deepest point crosses its top downward and left when the shallowest point crosses
+    its bottom downward, or the deepest its top upward (a ricochet)."""
+    z = target.interfaces
+
+    def crossing(zv, which, direction):
+        """(time [s], speed [m/s]) of each crossing of depth zv by the point ``which``."""
+        for (zc, w, d), ts in zip(crossings, times):
+            if (zc, w, d) == (zv, which, direction):
+                return [(float(tk * T), speed_of(sol.sol(tk) * scale)) for tk in ts]
+        return []
+
+    out = []
+    for i, layer in enumerate(target.layers):
+        top, bottom = float(z[i]), float(z[i + 1])
+        entry = (0.0, V0) if i == 0 else (crossing(top, 1, 1) or [None])[0]
+        exits = crossing(bottom, 0, 1) if math.isfinite(bottom) else []
+        exits = sorted(exits + crossing(top, 1, -1))  # down through the bottom, or back up
+        ends_here = ((outcome == "ricochet" and i == 0)
+                     or (outcome == "perforated" and math.isfinite(bottom)
+                         and not any(la.medium for la in target.layers[i + 1:])))
+        if ends_here:  # the terminal event is this layer's exit
+            exits.append((float(sol.t[-1] * T), speed_of(sol.y[:, -1] * scale)))
+        ex = exits[-1] if exits else None
+        lin = {}
+        if layer.medium is not None and entry is not None:
+            try:
+                st = worst_plane(body, layer.medium, mass_props, entry[1])
+                lin = {"margin": st.margin, "static_margin": st.static_margin,
+                       "linear_stable": bool(st.stable)}
+            except InputError:
+                lin = {}
+        out.append(LayerPassage(
+            index=i, medium="void" if layer.medium is None else layer.medium.name, top=top,
+            bottom=None if not math.isfinite(bottom) else bottom,
+            entry_time=None if entry is None else entry[0],
+            entry_speed=None if entry is None else entry[1],
+            exit_time=None if ex is None else ex[0], exit_speed=None if ex is None else ex[1],
+            **lin))
+    return tuple(out)
+
+
+def _quaternion(R) -> np.ndarray:
+    """The unit quaternion ``(w, x, y, z)`` of the rotation matrix ``R``."""
+    w = math.sqrt(max(0.0, 1.0 + R[0, 0] + R[1, 1] + R[2, 2])) / 2
+    if w > 1e-6:
+        return np.array([w, (R[2, 1] - R[1, 2]) / (4 * w), (R[0, 2] - R[2, 0]) / (4 * w),
+                         (R[1, 0] - R[0, 1]) / (4 * w)])
+    i = int(np.argmax(np.diag(R)))
+    j, k = (i + 1) % 3, (i + 2) % 3
+    s = math.sqrt(max(0.0, 1.0 + R[i, i] - R[j, j] - R[k, k])) * 2
+    q = np.zeros(4)
+    q[0] = (R[k, j] - R[j, k]) / s
+    q[1 + i] = s / 4
+    q[1 + j] = (R[j, i] + R[i, j]) / s
+    q[1 + k] = (R[k, i] + R[i, k]) / s
+    return q
+
+

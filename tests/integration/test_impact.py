@@ -1,0 +1,153 @@
+"""The impact problem (models/impact.py, theory section 10) against second routes.
+
+* Normal impact of optimum bodies on a layered target with a void gap: the one-dimensional
+  closed form ``m V dV/dZ_v = -D(Z_v, V)``, ``D = sum_j f_j(beta, V) [A(clamp(Z_v - z_j)) -
+  A(clamp(Z_v - z_{j+1}))]`` (A the section area, closed form), integrated by a separate
+  ODE solver at rtol 1e-12: the rest depth of the vertex and every layer's exit speed (the
+  base leaving the layer, Z_v = z_{j+1} + L) agree to 1e-5 (measured 2e-8 and 4e-7; the
+  simulation integrates at rtol 1e-8 and locates the crossings on the dense output).
+* A gap is flown load-free: constant velocity between leaving one layer and entering the next.
+* Planar 6 DOF against 3 DOF for an impact in the plane of obliquity.
+* Mirror symmetry: psi and -psi give mirror-image paths (6 DOF, a cone).
+* Ricochet at grazing obliquity and penetration at small obliquity for the same body.
+* Perforation of a slab: the residual speed falls as the slab thickens.
+* Bad impact input is rejected with the parameter named.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from limstab.models import Cone, FinnedBody, InputError, preset, resistance
+from limstab.models.bodies.finned import fin_area
+from limstab.models.impact import Impact, penetrate
+from limstab.models.target import Layer, Target
+from scipy.integrate import solve_ivp
+
+pytestmark = pytest.mark.slow
+
+CLAY, CONCRETE, SOFT = preset("clay"), preset("concrete"), preset("soft_clay")
+CONE = Cone(1.0, math.radians(8.0))
+STEEL = CONE.mass_properties(density=7850.0)
+LAYERED = Target((Layer(SOFT, 0.8), Layer(None, 0.5), Layer(CLAY, 1.5), Layer(CONCRETE)))
+
+
+def _section_area(body, x):
+    x = min(max(x, 0.0), body.length)
+    a = math.pi * (x * math.tan(body.beta)) ** 2
+    if getattr(body, "fins", 0) and x > 0:
+        a += body.fins * float(fin_area(x, body.beta, body.fin_vertex, body.fin_gamma))
+    return a
+
+
+def _one_dimensional(body, target, m, V0, v_stop):
+    """Rest depth of the vertex and (exit depth, speed) per finite interface (closed form)."""
+    z = target.interfaces
+
+    def drag(Zv, V):
+        out = 0.0
+        for j, layer in enumerate(target.layers):
+            if layer.medium is not None:
+                f = float(resistance(body.beta, V, layer.medium))
+                out += f * (_section_area(body, Zv - z[j])
+                            - _section_area(body, Zv - min(z[j + 1], 1e9)))
+        return out
+
+    def stop(Zv, y):
+        return y[0] - v_stop
+    stop.terminal = True
+    sol = solve_ivp(lambda Zv, y: [-drag(Zv, y[0]) / (m * y[0])], (0.0, 1e3), [V0],
+                    rtol=1e-12, atol=1e-10, events=stop, dense_output=True, max_step=0.01)
+    exits = {j: float(sol.sol(z[j + 1] + body.length)[0]) for j in range(len(z) - 1)
+             if math.isfinite(z[j + 1]) and z[j + 1] + body.length < sol.t[-1]}
+    return sol.t[-1], exits
+
+
+@pytest.mark.parametrize("body", [CONE, FinnedBody(1.0, math.radians(8.0), 4, 0.0, math.pi / 4)],
+                         ids=["cone", "pyramid"])
+def test_normal_impact_against_the_closed_form(body):
+    mp = body.mass_properties(density=7850.0)
+    V0 = 400.0
+    r = penetrate(body, LAYERED, mp, Impact(V0))
+    Zv, exits = _one_dimensional(body, LAYERED, mp.mass, V0, max(0.2, 1e-3 * V0))
+    assert r.outcome == "stopped"
+    assert r.vertex_depth[-1] == pytest.approx(Zv, rel=1e-5)
+    got = {layer.index: layer.exit_speed for layer in r.layers if layer.exit_speed is not None}
+    assert set(got) == set(exits)
+    for j, v in exits.items():
+        assert got[j] == pytest.approx(v, rel=1e-5), j
+    assert r.layers[1].medium == "void" and r.layers[1].margin is None
+
+
+def test_the_gap_is_flown_load_free():
+    """A gap longer than the body: between the base leaving the first layer and the vertex
+    reaching the second there is no load at all, and the speed does not change."""
+    target = Target((Layer(SOFT, 0.5), Layer(None, 2.0), Layer(CLAY)))
+    r = penetrate(CONE, target, STEEL, Impact(400.0, obliquity=math.radians(10.0),
+                                              alpha=math.radians(1.0)))
+    t_out, t_in = r.layers[0].exit_time, r.layers[2].entry_time
+    assert t_out is not None and t_in is not None and t_out < t_in
+    steps = (r.t_steps > t_out) & (r.t_steps < t_in)
+    assert steps.sum() >= 1
+    assert np.all(r.axial_g[steps] == 0) and np.all(r.lateral_g[steps] == 0)
+    # the speeds at the two events come from the dense output (LSODA's interpolant, accurate
+    # to the integration tolerance, rtol = 1e-8, not to round-off)
+    assert r.layers[2].entry_speed == pytest.approx(r.layers[0].exit_speed, rel=1e-7)
+
+
+def test_six_dof_in_the_plane_is_three_dof():
+    imp = Impact(300.0, obliquity=math.radians(20.0), alpha=math.radians(2.0), omega=3.0)
+    target = Target((Layer(CLAY, 1.0), Layer(CONCRETE)))
+    r3 = penetrate(CONE, target, STEEL, imp, dof=3)
+    r6 = penetrate(CONE, target, STEEL, imp, dof=6)
+    assert r3.outcome == r6.outcome
+    s3, s6 = r3.summary(), r6.summary()
+    for key in ("depth", "vertex_depth", "lateral", "max_alpha_deg"):
+        assert s6[key] == pytest.approx(s3[key], rel=1e-5, abs=1e-6), key
+    assert np.abs(r6.position[:, 1]).max() < 1e-9
+
+
+def test_mirror_attack_planes():
+    target = Target((Layer(CLAY, 1.0), Layer(CONCRETE)))
+    ra, rb = (penetrate(CONE, target, STEEL, Impact(300.0, math.radians(15.0),
+                                                     math.radians(3.0), s * 0.7), dof=6)
+              for s in (1.0, -1.0))
+    assert ra.position[-1, 1] == pytest.approx(-rb.position[-1, 1], rel=1e-6, abs=1e-9)
+    assert ra.position[-1, [0, 2]] == pytest.approx(rb.position[-1, [0, 2]], rel=1e-6)
+
+
+def test_ricochet_at_grazing_obliquity_and_penetration_at_small():
+    target = Target((Layer(CONCRETE),))
+    graze = penetrate(CONE, target, STEEL, Impact(300.0, obliquity=math.radians(85.0)))
+    steep = penetrate(CONE, target, STEEL, Impact(300.0, obliquity=math.radians(10.0)))
+    assert graze.outcome == "ricochet" and graze.residual_speed > 0
+    assert graze.layers[0].exit_speed == pytest.approx(graze.final_speed, rel=1e-6)
+    assert steep.outcome == "stopped" and steep.residual_speed == 0.0
+
+
+def test_perforation_residual_speed_falls_with_thickness():
+    speeds = []
+    for h in (0.1, 0.2, 0.4):
+        r = penetrate(CONE, Target((Layer(CONCRETE, h),)), STEEL, Impact(500.0))
+        assert r.outcome == "perforated"
+        speeds.append(r.residual_speed)
+        assert r.layers[0].exit_speed == pytest.approx(r.residual_speed, rel=1e-3)
+    assert speeds[0] > speeds[1] > speeds[2] > 0
+
+
+@pytest.mark.parametrize("kwargs, name", [
+    ({"velocity": -1.0}, "impact.velocity"),
+    ({"velocity": 300.0, "obliquity": math.radians(95.0)}, "impact.obliquity_deg"),
+    ({"velocity": 300.0, "alpha": math.radians(120.0)}, "impact.alpha_deg"),
+    ({"velocity": 300.0, "omega": math.nan}, "impact.omega"),
+])
+def test_bad_impact_input(kwargs, name):
+    with pytest.raises(InputError, match=name.replace(".", r"\.")):
+        Impact(**kwargs)
+
+
+def test_out_of_plane_needs_six_dof():
+    with pytest.raises(InputError, match="dof = 6"):
+        penetrate(CONE, LAYERED, STEEL, Impact(300.0, attack_plane=0.5), dof=3)
