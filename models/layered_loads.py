@@ -62,8 +62,10 @@ TWO_PI = 2 * math.pi
 _EPS = 1e-12  # m/s and m: regularization of the sinusoids' amplitudes
 _KERNELS: dict = {}
 SLAB_BISECTIONS = 24
-"""Halvings of the bisections for the interface stations: a kink located to 6e-8 of its
-range (a kink misplaced by d inside a Gauss piece costs about d^2 of the piece's integral)."""
+"""Halvings of the bisections for the stations where the integrals have kinks (a kink located
+to 6e-8 of its range: misplaced by d inside a Gauss piece it costs about d^2 of the piece's
+integral); where they can jump (an interface crossing a strip's edge) the full
+:data:`limstab.models.loads.BISECTIONS`."""
 
 
 def _slab_symbols():
@@ -265,7 +267,9 @@ def _strip_breaks(patch: PlanePatch, state, slab):
     breaks = [bisect_root(line(c00, cu, cs, f), patch.u0, patch.u1)
               for f in (patch.s_lo, patch.s_hi)]
     for z in (z_lo, z_hi):
-        breaks += [bisect_root(line(z00 - z, zu, zs, f), patch.u0, patch.u1, SLAB_BISECTIONS)
+        # full precision: on a strip parallel to the interface (zs = 0) the strip's integral
+        # jumps where the interface crosses it, so the error is first order in the location
+        breaks += [bisect_root(line(z00 - z, zu, zs, f), patch.u0, patch.u1)
                    for f in (patch.s_lo, patch.s_hi)]
         # the two lines c00 + cu v + cs s = 0 and z00 - z + zu v + zs s = 0, v = u - u0
         det = cu * zs - cs * zu
