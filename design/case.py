@@ -604,3 +604,147 @@ def parse_design_case(data: dict, source: str = "<dict>", text: str = "") -> Des
                       criterion=criterion, spec=spec,
                       simulation=_simulation(tables["simulation"], motion), source=source,
                       text=text)
+
+
+# -- impact cases (limstab penetrate) -----------------------------------------------------------
+
+PENETRATE_DEFAULT_CASE = "penetrate_default.toml"
+_IMPACT_KEYS = ("velocity", "obliquity_deg", "alpha_deg", "attack_plane_deg", "omega",
+                "roll_deg")
+_LAYER_KEYS = (*_MEDIUM_KEYS, "thickness", "void")
+_PENETRATE_TABLES = {"medium": _MEDIUM_KEYS, "body": None, "mass": _MASS_KEYS,
+                     "target": ("layer",), "impact": _IMPACT_KEYS,
+                     "simulation": ("dof", "v_stop")}
+
+
+@dataclass(frozen=True)
+class PenetrationCase:
+    """A validated impact case: the body, its ``[mass]``, the ``target`` (layers), the
+    ``impact`` state, ``dof`` and ``v_stop`` [m/s] (None: the default), the medium the
+    body's angle refers to, and the case text."""
+
+    body: object
+    mass: MassSpec
+    target: object
+    impact: object
+    medium: Medium
+    beta_source: str
+    dof: int = 3
+    v_stop: float | None = None
+    source: str = "<string>"
+    text: str = ""
+
+    def mass_properties(self) -> MassProperties:
+        return self.body.mass_properties(**self.mass.kwargs())
+
+
+def default_penetration_case_text() -> str:
+    from importlib.resources import files
+    return (files("limstab.design.cases") / PENETRATE_DEFAULT_CASE).read_text(encoding="utf-8")
+
+
+def load_penetration_case(path: str | Path | None = None) -> PenetrationCase:
+    """Read and validate an impact case file (``None``: the embedded default).
+
+    Tables: ``[body]`` and ``[mass]`` as in analysis cases; ``[[target.layer]]`` from the
+    surface down, each a medium as in ``[medium]`` (``preset`` or ``A1``, ``C1``, friction)
+    with a ``thickness`` [m] (omit it in the last layer for a half-space), or ``void = true``
+    with a thickness (an air gap); ``[impact]`` (``velocity`` [m/s], ``obliquity_deg``,
+    ``alpha_deg``, ``attack_plane_deg``, ``omega`` [rad/s], ``roll_deg``); optional
+    ``[medium]`` (the medium of the body's optimum angle; default the first layer's) and
+    ``[simulation]`` (``dof`` 3 or 6, ``v_stop`` [m/s]). Without ``[[target.layer]]`` the
+    target is a half-space of ``[medium]``.
+    """
+    if path is None:
+        text, source = default_penetration_case_text(), f"<embedded {PENETRATE_DEFAULT_CASE}>"
+    else:
+        text, source = _read_case_text(path), str(path)
+    return parse_penetration_case(_parse_toml(text, source), source, text)
+
+
+def _layers(raw) -> list:
+    from limstab.models.target import Layer
+
+    if not isinstance(raw, list) or not raw or not all(isinstance(x, dict) for x in raw):
+        raise InputError("target.layer must be a list of tables [[target.layer]]")
+    out = []
+    for i, t in enumerate(raw):
+        name = f"target.layer[{i}]"
+        _check_keys(name, t, _LAYER_KEYS)
+        thickness = _number(name, t, "thickness", 0.0, None, lo_open=True, unit=" [m]")
+        void = t.get("void", False)
+        if not isinstance(void, bool):
+            raise InputError(f"{name}.void = {void!r} must be true or false")
+        if void:
+            extra = [k for k in t if k not in ("void", "thickness")]
+            if extra:
+                raise InputError(f"{name}: a void layer takes only a thickness, not "
+                                 + ", ".join(extra))
+            if thickness is None:
+                raise InputError(f"{name}.thickness is missing: a void layer needs one [m]")
+            out.append(Layer(None, thickness))
+            continue
+        medium = _medium({k: v for k, v in t.items() if k != "thickness"})
+        if thickness is None and i != len(raw) - 1:
+            raise InputError(f"{name}.thickness is missing: only the last layer may be a "
+                             "half-space")
+        out.append(Layer(medium, math.inf if thickness is None else thickness))
+    return out
+
+
+def parse_penetration_case(data: dict, source: str = "<dict>", text: str = "") -> PenetrationCase:
+    from limstab.models.impact import Impact
+    from limstab.models.target import Target, half_space
+
+    if not isinstance(data, dict):
+        raise InputError(f"a case must be a table of tables, got {type(data).__name__}")
+    for name in data:
+        if name not in _PENETRATE_TABLES:
+            raise InputError(f"unknown table [{name}] in an impact case; allowed tables: "
+                             + ", ".join(f"[{t}]" for t in _PENETRATE_TABLES))
+    for name in ("body", "mass", "impact"):
+        if not isinstance(data.get(name), dict):
+            raise InputError(f"table [{name}] is missing or not a table")
+    for name, keys in _PENETRATE_TABLES.items():
+        if keys is not None and name in data:
+            if not isinstance(data[name], dict):
+                raise InputError(f"{name} must be a table [{name}], got {data[name]!r}")
+            _check_keys(name, data[name], keys)
+    it = data["impact"]
+    V = _number("impact", it, "velocity", 0.0, None, lo_open=True, unit=" [m/s]")
+    if V is None:
+        raise InputError("impact.velocity is missing: give the impact speed [m/s] > 0")
+    impact = Impact(
+        velocity=V,
+        obliquity=math.radians(_number("impact", it, "obliquity_deg", 0.0, 90.0, False, True,
+                                       default=0.0, unit=" [deg]")),
+        alpha=math.radians(_number("impact", it, "alpha_deg", -90.0, 90.0, True, True,
+                                   default=0.0, unit=" [deg]")),
+        attack_plane=math.radians(_number("impact", it, "attack_plane_deg", default=0.0,
+                                          unit=" [deg]")),
+        omega=_number("impact", it, "omega", default=0.0, unit=" [rad/s]"),
+        roll=math.radians(_number("impact", it, "roll_deg", default=0.0, unit=" [deg]")))
+    layers = _layers(data["target"]["layer"]) if "target" in data else None
+    if "medium" in data:
+        medium = _medium(data["medium"])
+    elif layers:
+        media = [la.medium for la in layers if la.medium is not None]
+        if not media:
+            raise InputError("target: every layer is void; at least one needs a medium")
+        medium = media[0]
+    else:
+        raise InputError("impact case: give [[target.layer]] tables or a [medium] (a "
+                         "half-space)")
+    target = Target(tuple(layers)) if layers else half_space(medium)
+    body, bsrc = _body(data["body"], medium, Motion(velocity=V))
+    mass = _mass(data["mass"])
+    body.mass_properties(**mass.kwargs())
+    sim = data.get("simulation", {})
+    dof = sim.get("dof", 3)
+    if isinstance(dof, bool) or dof not in (3, 6):
+        raise InputError(f"simulation.dof = {dof!r} must be 3 or 6")
+    v_stop = _number("simulation", sim, "v_stop", 0.0, V, True, True,
+                     unit=" [m/s] (below impact.velocity)")
+    return PenetrationCase(body=body, mass=mass, target=target, impact=impact, medium=medium,
+                           beta_source=bsrc, dof=int(dof), v_stop=v_stop, source=source,
+                           text=text)

@@ -101,6 +101,23 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--quiet", action="store_true", help="no progress on stderr")
     s.set_defaults(func=_cmd_simulate)
 
+    e = sub.add_parser("penetrate", help="an impact through the free surface of a layered "
+                                         "target, to rest, ricochet or perforation",
+                       description="Integrate the impact of the case's body on its "
+                                   "[[target.layer]] target from the [impact] state (oblique "
+                                   "entry, angle of attack, pitch rate) until it stops, "
+                                   "ricochets, perforates the last layer or capsizes.")
+    e.add_argument("case", nargs="?", metavar="CASE.toml",
+                   help="impact case file (omit it for the embedded "
+                        "design/cases/penetrate_default.toml)")
+    e.add_argument("--json", action="store_true", help="print one JSON object (SI units)")
+    e.add_argument("--dof", type=int, choices=(3, 6), default=None,
+                   help="3 (planar) or 6 (spatial); default [simulation] dof, else 3")
+    e.add_argument("--out", metavar="FILE", help="write the history (.csv or .npz)")
+    e.add_argument("--plot", metavar="FILE", help="write a figure of the path through the "
+                                                 "layers and alpha (.png, .pdf or .svg)")
+    e.set_defaults(func=_cmd_penetrate)
+
     m = sub.add_parser("mesh", help="write the STL surface mesh of a case's body",
                        description="Write the watertight surface mesh of the body as STL [m].")
     m.add_argument("case", metavar="CASE.toml", help="case file")
@@ -284,6 +301,57 @@ def _print_design(out: dict) -> None:
     for name, why in out["failures"].items():
         print(f"  {name}: not computed: {why}")
     print(f"report: {out['report'] or 'not written'}")
+
+
+def _cmd_penetrate(args) -> int:
+    from limstab.models.impact import penetrate
+    from limstab.reports.history import FORMATS as HIST_FORMATS
+
+    from .case import load_penetration_case
+
+    _check_out(args.out, HIST_FORMATS, "out")
+    _check_out(args.plot, FIGURE_FORMATS, "plot")
+    case = load_penetration_case(args.case)
+    dof = case.dof if args.dof is None else args.dof
+    if dof == 3 and not case.impact.planar:
+        dof = 6  # an attack out of the plane of obliquity is spatial
+    mp = case.mass_properties()
+    pen = penetrate(case.body, case.target, mp, case.impact, dof=dof, v_stop=case.v_stop)
+    result = pen.summary()
+    failure = None
+    if args.out:
+        from limstab.reports.history import penetration_columns, write_columns
+        try:
+            write_columns(penetration_columns(pen), args.out,
+                          {k: v for k, v in result.items() if not isinstance(v, (list, dict))})
+        except OSError as e:
+            failure = InputError(f"cannot write {args.out!r}: {e.strerror or e}; the "
+                                 "results are on stdout")
+    if args.plot:
+        from limstab.reports.figures import penetration_figure, save_figure
+        b = case.body
+        fig = penetration_figure(pen, case.target, float(b.length),
+                                 float(getattr(b, "span", b.length * math.tan(b.beta))),
+                                 mp.x_c, title=f"{b.kind} body, V0 = {case.impact.velocity:g} "
+                                 f"m/s, obliquity {math.degrees(case.impact.obliquity):g} deg")
+        try:
+            save_figure(fig, args.plot)
+        except OSError as e:
+            failure = failure or InputError(f"cannot write {args.plot!r}: "
+                                            f"{e.strerror or e}; the results are on stdout")
+    if args.json:
+        print(json.dumps(json_ready(result), indent=2, allow_nan=False))
+    else:
+        for k, v in result.items():
+            if k == "layers":
+                for la in v:
+                    print(f"layer {la['index']} {la['medium']:<10} entry {_fmt(la['entry_speed'])} "
+                          f"m/s, exit {_fmt(la['exit_speed'])} m/s, Delta {_fmt(la['margin'])}")
+            else:
+                print(f"{k:<26}  {_fmt(v)}")
+    if failure is not None:
+        raise failure
+    return 0
 
 
 def _cmd_mesh(args) -> int:

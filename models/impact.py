@@ -124,7 +124,8 @@ class LayerPassage:
 @dataclass(frozen=True)
 class Penetration:
     """An impact's motion and outcome. Arrays over the output times: ``t`` [s], ``position``
-    (n x 3) of C in the target frame [m], ``velocity`` (n x 3) [m/s], ``speed``, ``alpha``
+    (n x 3) of C in the target frame [m], ``velocity`` (n x 3) [m/s], ``axis`` (n x 3) the body
+    axis ``e_x`` (vertex to base) in the target frame, ``speed``, ``alpha``
     [rad] (total angle of attack), ``vertex_depth`` [m]; at the integrator's steps ``t_steps``
     [s]: ``axial_g`` and ``lateral_g``, the acceleration of C along the axis (positive
     decelerating) and across it, in g. Scalars:
@@ -137,6 +138,7 @@ class Penetration:
     t: np.ndarray = field(repr=False)
     position: np.ndarray = field(repr=False)
     velocity: np.ndarray = field(repr=False)
+    axis: np.ndarray = field(repr=False)
     speed: np.ndarray = field(repr=False)
     alpha: np.ndarray = field(repr=False)
     t_steps: np.ndarray = field(repr=False)
@@ -367,14 +369,16 @@ def penetrate(body, target, mass_props, impact: Impact, dof: int = 3,
         u, v = X[:, 3], X[:, 4]
         velocity = np.c_[u * np.cos(th) - v * np.sin(th), np.zeros(len(t)),
                          u * np.sin(th) + v * np.cos(th)]
-        axis_z = np.sin(th)
-        g_x = np.sin(th)
+        axis = np.c_[np.cos(th), np.zeros(len(t)), np.sin(th)]
+        axis_z = axis[:, 2]
+        g_x = axis_z
     else:
         pos = X[:, 0:3]
         U = X[:, 7:10]
         Rs = [quat_matrix(x[3:7]) for x in X]
         velocity = np.array([R @ Ui for R, Ui in zip(Rs, U)])
-        axis_z = np.array([R[2, 0] for R in Rs])
+        axis = np.array([R[:, 0] for R in Rs])
+        axis_z = axis[:, 2]
         g_x = axis_z
     speed = np.linalg.norm(velocity, axis=1)
     Uv = X[:, vel]
@@ -401,7 +405,7 @@ def penetrate(body, target, mass_props, impact: Impact, dof: int = 3,
         q_full = float(w_f * L / speed_of(Xf))
     passages = _passages(target, crossings, te[n_fixed:], sol, scale, T, speed_of, outcome,
                          body, mass_props, V0)
-    return Penetration(dof=dof, impact=impact, t=t, position=pos, velocity=velocity,
+    return Penetration(dof=dof, impact=impact, t=t, position=pos, velocity=velocity, axis=axis,
                        speed=speed, alpha=alpha, t_steps=sol.t * T, axial_g=axial_s,
                        lateral_g=lateral_s,
                        vertex_depth=vertex_depth, outcome=outcome, layers=passages,

@@ -69,6 +69,57 @@ def trajectory_figure(traj, title: str = "", depth_H: float | None = None,
     return fig
 
 
+def penetration_figure(pen, target, length: float, radius: float, x_c: float,
+                       title: str = ""):
+    """An impact: the path of C through the drawn layers (depth down, 1:1), with the body's
+    outline (vertex, and the base of radius ``radius`` [m] at ``length`` [m]; C at ``x_c`` [m]
+    from the vertex) at a few instants; and the angle of attack against the path. ``target`` gives the layers (its
+    ``layers`` and ``interfaces``); nothing is computed here but the drawing."""
+    fig = Figure(figsize=(11, 4.8), layout="constrained")
+    a1, a2 = fig.subplots(1, 2, width_ratios=(1.3, 1))
+    X, Z = pen.position[:, 0], pen.position[:, 2]
+    s = pen.path
+    pad = 0.6 * length
+    xlo, xhi = min(X.min(), 0.0) - pad, max(X.max(), 0.0) + pad
+    zbot = max(Z.max() + pad, float(target.interfaces[-1]) if math.isfinite(
+        target.interfaces[-1]) else 0.0)
+    z = target.interfaces
+    colours = {"void": "white"}
+    for i, layer in enumerate(target.layers):
+        z1 = z[i + 1] if math.isfinite(z[i + 1]) else zbot + pad
+        name = "void" if layer.medium is None else layer.medium.name
+        col = colours.get(name, f"C{(i % 7) + 1}")
+        a1.axhspan(z[i], z1, color=col, alpha=0.18 if name != "void" else 0.0, lw=0)
+        a1.axhline(z[i], color="0.4", lw=0.7)
+        a1.text(xhi, 0.5 * (z[i] + min(z1, zbot + pad)), f" {name} ", ha="right", va="center",
+                fontsize=8, color="0.25")
+    a1.plot(X, Z, color="k", lw=1.2, label="centre of mass")
+    for k in np.linspace(0, len(pen.t) - 1, 6).astype(int):
+        e = pen.axis[k]
+        n = np.array([-e[2], e[0]])  # normal to the axis in the X-Z plane
+        ex = np.array([e[0], e[2]])
+        vertex = np.array([X[k], Z[k]]) - x_c * ex
+        base = vertex + length * ex
+        poly = np.array([vertex, base + radius * n, base - radius * n, vertex])
+        a1.plot(poly[:, 0], poly[:, 1], color="C3", lw=0.9)
+    a1.set_xlim(xlo, xhi)
+    a1.set_ylim(zbot + pad, -pad)
+    a1.set_aspect("equal", adjustable="box")
+    a1.set_xlabel("X along the surface [m]")
+    a1.set_ylabel("depth Z [m]")
+    a1.set_title(f"outcome: {pen.outcome}", fontsize=10)
+    a2.plot(s, np.degrees(np.abs(pen.alpha)), color="C0")
+    for la in pen.layers:
+        if la.entry_time is not None and la.entry_time > 0:
+            a2.axvline(float(np.interp(la.entry_time, pen.t, s)), color="0.6", lw=0.7, ls=":")
+    a2.set_xlabel("path of C [m]")
+    a2.set_ylabel(r"angle of attack $|\alpha|$ [deg]")
+    a2.set_title("dotted: a layer entered", fontsize=9)
+    if title:
+        fig.suptitle(title, fontsize=10)
+    return fig
+
+
 def save_figure(fig, path: str) -> None:
     """Write ``fig`` to ``path`` (format from the extension: .png, .pdf or .svg) atomically."""
     ext = os.path.splitext(path)[1].lower()

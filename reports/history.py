@@ -25,14 +25,33 @@ def history_columns(traj) -> dict:
             "q": traj.q}
 
 
+PENETRATION_COLUMNS = ("t", "path", "x", "y", "z", "vertex_depth", "speed", "alpha",
+                       "alpha_deg", "axis_x", "axis_y", "axis_z")
+"""Columns of an impact's history: C in the target frame (``z`` its depth), the vertex depth
+[m], speed [m/s], angle of attack and the body axis in the target frame."""
+
+
+def penetration_columns(pen) -> dict:
+    """The history of a :class:`limstab.models.impact.Penetration`, keys
+    :data:`PENETRATION_COLUMNS`."""
+    return {"t": pen.t, "path": pen.path, "x": pen.position[:, 0], "y": pen.position[:, 1],
+            "z": pen.position[:, 2], "vertex_depth": pen.vertex_depth, "speed": pen.speed,
+            "alpha": pen.alpha, "alpha_deg": np.degrees(pen.alpha), "axis_x": pen.axis[:, 0],
+            "axis_y": pen.axis[:, 1], "axis_z": pen.axis[:, 2]}
+
+
 def write_history(traj, path: str, meta: dict | None = None) -> None:
-    """Write the history to ``path`` (.csv or .npz by the extension), atomically. ``meta``
-    (scalars) goes into the CSV header comment / the NPZ as 0-d arrays (a key that is also a
-    column, e.g. ``depth``, is stored as ``final_depth``)."""
+    """Write the history of a simulated motion (:func:`history_columns`) to ``path``."""
+    write_columns(history_columns(traj), path, meta)
+
+
+def write_columns(cols: dict, path: str, meta: dict | None = None) -> None:
+    """Write the columns (1-D arrays of one length) to ``path`` (.csv or .npz by the
+    extension), atomically. ``meta`` (scalars) goes into the CSV header comment / the NPZ as
+    0-d arrays (a key that is also a column, e.g. ``depth``, is stored as ``final_depth``)."""
     ext = os.path.splitext(path)[1].lower()
     if ext not in FORMATS:
         raise ValueError(f"history file {path!r}: the extension must be one of {FORMATS}")
-    cols = history_columns(traj)
     with atomic_output(path, ext) as tmp:
         if ext == ".npz":
             extra = {(k if k not in cols else f"final_{k}"): np.asarray(v)
@@ -41,6 +60,6 @@ def write_history(traj, path: str, meta: dict | None = None) -> None:
                 np.savez(fh, **cols, **extra)
         else:
             header = "".join(f"{k} = {v}\n" for k, v in (meta or {}).items())
-            header += ",".join(COLUMNS)
-            data = np.column_stack([cols[c] for c in COLUMNS])
+            header += ",".join(cols)
+            data = np.column_stack(list(cols.values()))
             np.savetxt(tmp, data, delimiter=",", header=header, comments="# ", fmt="%.10g")
