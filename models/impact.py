@@ -32,13 +32,14 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from .errors import InputError, NumericalError
+from .errors import InputError
 from .jit import compiled_by_key
 from .layered_loads import target_arrays
 from .loads import DEFAULT_RESOLUTION, Resolution
 from .medium import check_finite
 from .motion import compile_key, impact_planar_rhs, impact_spatial_rhs, quat_matrix, rhs_jacobian
 from .serialize import record
+from .simulation import IntegrationError
 from .stability import worst_plane
 
 __all__ = ["Impact", "LayerPassage", "Penetration", "penetrate", "OUTCOMES", "G0",
@@ -49,10 +50,6 @@ G0 = 9.80665
 """m/s^2: one g, the unit of the reported accelerations."""
 EXTREME_RESOLUTION = 64
 """Mesh resolution of the body's extreme points (events)."""
-
-
-class ImpactIntegrationError(NumericalError):
-    """The integrator failed on a valid impact (exit code 3)."""
 
 
 @dataclass(frozen=True)
@@ -344,10 +341,10 @@ def penetrate(body, target, mass_props, impact: Impact, dof: int = 3,
         sol = solve_ivp(rhs, (0.0, max_path / L * V0 / v_stop), X0 / scale, method="LSODA",
                         rtol=rtol, atol=atol, jac=jac, events=events, dense_output=True)
     except (ArithmeticError, RuntimeError, ValueError) as e:
-        raise ImpactIntegrationError(f"penetrate: LSODA failed ({e}) at V0 = {V0:g} m/s; a "
+        raise IntegrationError(f"penetrate: LSODA failed ({e}) at V0 = {V0:g} m/s; a "
                                      "smaller angle of attack or another dof may help") from e
     if sol.status < 0:
-        raise ImpactIntegrationError(f"penetrate: LSODA stopped at t = {sol.t[-1] * T:.4g} s: "
+        raise IntegrationError(f"penetrate: LSODA stopped at t = {sol.t[-1] * T:.4g} s: "
                                      f"{sol.message}")
     wall = time.perf_counter() - t0
     tau = np.unique(np.r_[np.linspace(0.0, sol.t[-1], n_out), sol.t])

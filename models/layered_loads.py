@@ -38,7 +38,6 @@ import numpy as np
 from .bodies.base import PlanePatch, RevolutionPatch
 from .loads import (
     DEFAULT_RESOLUTION,
-    U_SWEEP,
     Resolution,
     axial_rule,
     bisect_root,
@@ -48,6 +47,7 @@ from .loads import (
     quadratic_roots,
     sorted_network,
     state_symbols,
+    strip_contact,
 )
 from .medium import FRICTION_MODELS, GENERAL, InputError
 from .safe_math import safe_acos
@@ -150,17 +150,7 @@ def strip_kernel_clipped(friction: str, n: int) -> ca.Function:
     def at(s):
         return traction(Q + s * e2, nu, Uc, Om, xc, mp, friction)
 
-    c0 = at(0.0)[2]
-    c1 = at(1.0)[2] - c0  # U.nu = c0 + c1 s
-    s_mid = (slo + shi) / 2
-    c_mid = c0 + c1 * s_mid
-    # contact interval, as loads.strip_kernel (a face nearly uniform in U.nu is swept)
-    c_min = U_SWEEP / ca.fmax(shi - slo, 1e-12)
-    c1e = ca.if_else(ca.fabs(c1) < c_min, c_min, c1)
-    rising = c1e > 0
-    root = s_mid - c_mid / c1e
-    lo = ca.if_else(rising, ca.fmax(slo, root), slo)
-    hi = ca.if_else(rising, shi, ca.fmin(shi, root))
+    lo, hi, s_mid, c_mid, c1e = strip_contact(at(0.0)[2], at(1.0)[2], slo, shi)
     # layer interval: Z = zq + zs s in [z_lo, z_hi)
     zq, zs = h0 + ca.dot(g, Q), ca.dot(g, e2)
     z_mid = zq + zs * s_mid

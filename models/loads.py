@@ -179,6 +179,29 @@ def ring_kernel(friction: str, n: int, split: int = 2) -> ca.Function:
     return fn
 
 
+def strip_contact(un0, un1, slo, shi):
+    """The contact interval ``[lo, hi]`` of a strip where ``U.nu = un0 + (un1 - un0) s`` (its
+    values at ``s = 0`` and ``1``) on ``[slo, shi]``, with the strip's middle ``s_mid``,
+    ``U.nu`` there and the effective slope: ``(lo, hi, s_mid, c_mid, c1e)``.
+
+    A face whose U.nu hardly varies across the strip would switch contact as a whole, a jump
+    of C1 times its area in the loads (an unstable pyramid settles exactly there and the
+    integrator chatters): the contact boundary is swept across the strip while U.nu at its
+    middle changes by :data:`U_SWEEP`, i.e. the slope is taken as at least U_SWEEP / width.
+    Exact wherever U.nu at the middle is more than U_SWEEP / 2 from 0 or varies by more than
+    U_SWEEP across the strip."""
+    c1 = un1 - un0
+    s_mid = (slo + shi) / 2
+    c_mid = un0 + c1 * s_mid
+    c_min = U_SWEEP / ca.fmax(shi - slo, 1e-12)
+    c1e = ca.if_else(ca.fabs(c1) < c_min, c_min, c1)
+    rising = c1e > 0
+    root = s_mid - c_mid / c1e
+    lo = ca.if_else(rising, ca.fmax(slo, root), slo)
+    hi = ca.if_else(rising, shi, ca.fmin(shi, root))
+    return lo, ca.fmax(hi, lo), s_mid, c_mid, c1e  # empty where the root lies outside
+
+
 def strip_kernel(friction: str, n: int) -> ca.Function:
     """Kernel: ``int t ds`` and ``int R x t ds`` over the loaded part of one plane strip.
 
@@ -195,23 +218,7 @@ def strip_kernel(friction: str, n: int) -> ca.Function:
     def at(s):
         return traction(Q + s * e2, nu, Uc, Om, xc, mp, friction)
 
-    c0 = at(0.0)[2]
-    c1 = at(1.0)[2] - c0  # U.nu = c0 + c1 s
-    # A face whose U.nu hardly varies across the strip would switch contact as a whole, a
-    # jump of C1 times its area in the loads (an unstable pyramid settles exactly there and
-    # the integrator chatters): the contact boundary is swept across the strip while U.nu at
-    # its middle changes by U_SWEEP, i.e. the slope is taken as at least U_SWEEP / width.
-    # Exact wherever U.nu at the middle is more than U_SWEEP / 2 from 0 or varies by more
-    # than U_SWEEP across the strip.
-    s_mid = (slo + shi) / 2
-    c_mid = c0 + c1 * s_mid
-    c_min = U_SWEEP / ca.fmax(shi - slo, 1e-12)
-    c1e = ca.if_else(ca.fabs(c1) < c_min, c_min, c1)
-    rising = c1e > 0
-    root = s_mid - c_mid / c1e
-    lo = ca.if_else(rising, ca.fmax(slo, root), slo)
-    hi = ca.if_else(rising, shi, ca.fmin(shi, root))
-    hi = ca.fmax(hi, lo)  # empty where the root lies outside [s_lo, s_hi]
+    lo, hi, s_mid, c_mid, c1e = strip_contact(at(0.0)[2], at(1.0)[2], slo, shi)
     if friction in ("mixed", GENERAL):  # a kink where k sigma_n meets tau_s
         ssw = s_mid + (switch_velocity(mp) - c_mid) / c1e
         mid = ca.fmin(ca.fmax(ssw, lo), hi)

@@ -153,6 +153,20 @@ def plane_inertia(Iyy, Izz, Iyz, chi):
     return Iyy * s * s + Izz * c * c - 2 * Iyz * s * c
 
 
+def flush_subnormal(body) -> None:
+    """Set a body's subnormal fields (``0 < |v| <`` 2.2e-308) to 0, in place: their
+    derivatives overflow (terms like 1/v^2) and a NaN spreads through the loads' Jacobian
+    (found by the property tests: a fin vertex of 2e-311 m gave Y_a = NaN); no dimension of
+    a body is that small, and 0 is a valid value or rejected by the validation."""
+    import dataclasses
+    import sys
+
+    for f in dataclasses.fields(body):
+        v = getattr(body, f.name)
+        if isinstance(v, float) and 0.0 < abs(v) < sys.float_info.min:
+            object.__setattr__(body, f.name, 0.0)
+
+
 _GEOMETRY_CACHE: dict = {}
 
 

@@ -13,7 +13,7 @@ import casadi as ca
 
 from ..medium import InputError, check_finite
 from ..safe_math import backend
-from .base import BodyBase, RevolutionPatch, solid_of_revolution_moments
+from .base import BodyBase, RevolutionPatch, flush_subnormal, solid_of_revolution_moments
 
 
 def cone_base_area(beta, length):
@@ -49,6 +49,7 @@ class Cone(BodyBase):
     PARAM_NAMES = ("beta", "length")
 
     def __post_init__(self):
+        flush_subnormal(self)
         self.validate()
 
     def validate(self) -> None:

@@ -33,7 +33,14 @@ import numpy as np
 from ..medium import InputError, check_finite
 from ..quadrature import gauss01
 from ..safe_math import backend, is_symbolic, safe_acos, safe_sqrt
-from .base import BodyBase, PlanePatch, RevolutionPatch, VolumeMoments, solid_of_revolution_moments
+from .base import (
+    BodyBase,
+    PlanePatch,
+    RevolutionPatch,
+    VolumeMoments,
+    flush_subnormal,
+    solid_of_revolution_moments,
+)
 from .cone import cone_base_area
 
 MOMENT_ORDER = 40  # Gauss points over [x*, L] for the fin volume moments
@@ -147,6 +154,7 @@ class FinnedBody(BodyBase):
     PARAM_NAMES = ("beta", "length", "fin_vertex", "fin_gamma", "fin_phase")
 
     def __post_init__(self):
+        flush_subnormal(self)
         self.validate()
 
     def structure(self):

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import casadi as ca
 
 from ..medium import check_finite
-from .base import BodyBase, RevolutionPatch, solid_of_revolution_moments
+from .base import BodyBase, RevolutionPatch, flush_subnormal, solid_of_revolution_moments
 from .cone import cone_base_area
 
 
@@ -31,6 +31,7 @@ class SkirtCone(BodyBase):
     PARAM_NAMES = ("beta", "length", "skirt_start", "base_area")
 
     def __post_init__(self):
+        flush_subnormal(self)
         self.validate()
 
     def params(self):

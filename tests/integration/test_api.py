@@ -128,3 +128,16 @@ def test_design_case_create_derives_what_it_can():
         DesignCase.create(CLAY, -1.0, spec)
     with pytest.raises(InputError, match="spec"):
         DesignCase.create(CLAY, 600.0, {"mass": 9.0})
+
+
+def test_subnormal_dimensions_are_zero():
+    """A fin vertex of 2e-311 m (found by the property tests) gave Y_a = NaN: subnormal body
+    fields are taken as 0, which is the ribbed body here and out of range for beta."""
+    b = FinnedBody(1.0, math.radians(3.0), 3, 2.225073858507e-311, math.radians(60.0))
+    assert b.fin_vertex == 0.0
+    ref = FinnedBody(1.0, math.radians(3.0), 3, 0.0, math.radians(60.0))
+    a = Penetrator.of(b, CLAY, density=7850.0).stability(20.0)
+    r = Penetrator.of(ref, CLAY, density=7850.0).stability(20.0)
+    assert math.isfinite(a.Y_a) and a.margin == r.margin
+    with pytest.raises(InputError, match="body.beta_deg"):
+        Cone(1.0, 1e-311)

@@ -96,3 +96,18 @@ def test_a_half_space_of_the_medium():
     assert len(c.target.layers) == 1 and not c.target.finite
     with pytest.raises(InputError, match=r"\[\[target.layer\]\] tables or a \[medium\]"):
         parse_penetration_case({k: v for k, v in data.items() if k != "medium"})
+
+
+def test_an_integrator_failure_is_exit_3(tmp_path, capsys, monkeypatch):
+    import limstab.models.impact as impact
+
+    def fail(*args, **kwargs):
+        raise RuntimeError("step size too small")
+
+    monkeypatch.setattr(impact, "solve_ivp", fail)
+    case = tmp_path / "c.toml"
+    case.write_text(CONE_CASE)
+    rc = main(["penetrate", str(case), "--plot", str(tmp_path / "p.png")])
+    err = capsys.readouterr().err
+    assert rc == 3 and "LSODA failed" in err and "Traceback" not in err
+    assert not (tmp_path / "p.png").exists()
