@@ -127,7 +127,8 @@ class Penetration:
     [s]: ``axial_g`` and ``lateral_g``, the acceleration of C along the axis (positive
     decelerating) and across it, in g. Scalars:
     ``outcome`` (:data:`OUTCOMES`), ``layers`` (:class:`LayerPassage` each), the state at full
-    immersion (``t_full``, ``alpha_full``, ``q_full``; None if never), ``axis_angle`` [rad]
+    immersion (``t_full``, ``alpha_full``, ``q_full``, and ``body_state_full`` = ``(U_c,
+    Omega)`` in body axes; None if never), ``axis_angle`` [rad]
     of the final axis from ``e_Z``, ``reason``, counts and wall time [s]."""
 
     dof: int
@@ -147,6 +148,7 @@ class Penetration:
     t_full: float | None
     alpha_full: float | None
     q_full: float | None
+    body_state_full: tuple | None
     axis_angle: float
     reason: str
     n_rhs: int
@@ -394,12 +396,14 @@ def penetrate(body, target, mass_props, impact: Impact, dof: int = 3,
     else:
         outcome, reason = "stopped", f"the path limit {max_path:g} m was reached"
     # full immersion
-    t_full = alpha_full = q_full = None
+    t_full = alpha_full = q_full = body_state_full = None
     if len(te[3]):
         Xf = sol.sol(te[3][0]) * scale
         t_full, alpha_full = float(te[3][0] * T), alpha_of(Xf)
         w_f = Xf[5] if dof == 3 else float(np.linalg.norm(Xf[11:13]))
         q_full = float(w_f * L / speed_of(Xf))
+        body_state_full = ((np.r_[Xf[3:5], 0.0], np.array([0.0, 0.0, Xf[5]])) if dof == 3
+                           else (Xf[7:10].copy(), Xf[10:13].copy()))
     passages = _passages(target, crossings, te[n_fixed:], sol, scale, T, speed_of, outcome,
                          body, mass_props, V0)
     return Penetration(dof=dof, impact=impact, t=t, position=pos, velocity=velocity, axis=axis,
@@ -407,6 +411,7 @@ def penetrate(body, target, mass_props, impact: Impact, dof: int = 3,
                        lateral_g=lateral_s,
                        vertex_depth=vertex_depth, outcome=outcome, layers=passages,
                        t_full=t_full, alpha_full=alpha_full, q_full=q_full,
+                       body_state_full=body_state_full,
                        axis_angle=float(math.acos(np.clip(-axis_z[-1], -1.0, 1.0))),
                        reason=reason, n_rhs=count[0], wall_time=wall)
 

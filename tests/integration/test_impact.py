@@ -151,3 +151,24 @@ def test_bad_impact_input(kwargs, name):
 def test_out_of_plane_needs_six_dof():
     with pytest.raises(InputError, match="dof = 6"):
         penetrate(CONE, LAYERED, STEEL, Impact(300.0, attack_plane=0.5), dof=3)
+
+
+def test_full_immersion_continues_as_the_cauchy_problem():
+    """In a half-space, once the body is fully immersed the impact is the Cauchy problem of
+    the unbounded medium started from the state at full immersion: the same remaining path
+    and final attitude (both integrate at rtol 1e-8; 1e-5)."""
+    from limstab.models.simulation import simulate
+    from limstab.models.target import half_space
+
+    imp = Impact(300.0, obliquity=math.radians(10.0), alpha=math.radians(1.0), omega=2.0)
+    r = penetrate(CONE, half_space(CLAY), STEEL, imp, v_stop=0.5)
+    U, Om = r.body_state_full
+    V = float(np.linalg.norm(U))
+    alpha = math.atan2(-U[1], -U[0])
+    sim = simulate(CONE, CLAY, STEEL, V, alpha, float(Om[2]), v_stop=0.5, v_min=0.5 * V)
+    k = int(np.searchsorted(r.t, r.t_full))
+    s_full = np.interp(r.t_full, r.t, r.path)
+    assert r.path[-1] - s_full == pytest.approx(float(sim.path[-1]), rel=1e-5)
+    assert k > 0 and r.final_speed == pytest.approx(sim.final_speed, rel=1e-3, abs=1e-3)
+    assert math.degrees(np.max(np.abs(r.alpha[k:]))) == pytest.approx(
+        math.degrees(sim.max_alpha), rel=1e-4)
