@@ -474,9 +474,14 @@ DESIGN_DEFAULT_CASE = "design_default.toml"
 _DESIGN_KEYS = ("mass", "length", "base_area", "fins", "objective", "margin_target",
                 "speed_min", "speed_max", "fin_gamma_max_deg", "span_max", "density_min",
                 "density_max")
+_IMPACT_KEYS = ("velocity", "obliquity_deg", "alpha_deg", "attack_plane_deg", "omega",
+                "roll_deg")
+_STUDY_KEYS = ("obliquities_deg", "alphas_deg")
 _DESIGN_TABLES = {"medium": _MEDIUM_KEYS, "body": ("criterion", "beta_deg"),
                   "motion": ("velocity",), "design": _DESIGN_KEYS,
-                  "simulation": _SIMULATION_KEYS}
+                  "simulation": _SIMULATION_KEYS, "target": ("layer",),
+                  "impact": (*_IMPACT_KEYS, *_STUDY_KEYS)}
+_OPTIONAL_DESIGN_TABLES = ("target", "impact")
 
 
 @dataclass(frozen=True)
@@ -494,6 +499,9 @@ class DesignCase:
     simulation: SimulationSpec
     source: str = "<string>"
     text: str = ""
+    target: object = None
+    impact: object = None
+    impact_grid: tuple = (None, None)
 
     @classmethod
     def create(cls, medium: Medium, velocity: float, spec, beta: float | None = None,
@@ -561,6 +569,8 @@ def parse_design_case(data: dict, source: str = "<dict>", text: str = "") -> Des
                              + ", ".join(f"[{t}]" for t in _DESIGN_TABLES))
     tables = {}
     for name, keys in _DESIGN_TABLES.items():
+        if name in _OPTIONAL_DESIGN_TABLES and name not in data:
+            continue
         t = data.get(name, {} if name in ("body", "simulation") else None)
         if t is None:
             raise InputError(f"table [{name}] is missing; it takes the keys " + ", ".join(keys))
@@ -600,17 +610,29 @@ def parse_design_case(data: dict, source: str = "<dict>", text: str = "") -> Des
                       margin_target=target, speed_min=vmin, speed_max=vmax,
                       gamma_max=math.radians(gmax), span_max=span_max, density_min=rmin,
                       density_max=rmax)
+    target = impact = None
+    grid = (None, None)
+    if "impact" in tables:
+        from limstab.models.target import Target, half_space
+
+        it = tables["impact"]
+        impact = _impact({k: v for k, v in it.items() if k not in _STUDY_KEYS})
+        grid = (_angle_list("impact", it, "obliquities_deg", 0.0, 90.0),
+                _angle_list("impact", it, "alphas_deg", -90.0, 90.0))
+        target = (Target(tuple(_layers(tables["target"].get("layer")))) if "target" in tables
+                  else half_space(medium))
+    elif "target" in tables:
+        raise InputError("[[target.layer]] without [impact]: give the impact state "
+                         "(impact.velocity, obliquity_deg, alpha_deg, ...)")
     return DesignCase(medium=medium, velocity=motion.velocity, beta=beta, beta_source=bsrc,
                       criterion=criterion, spec=spec,
                       simulation=_simulation(tables["simulation"], motion), source=source,
-                      text=text)
+                      text=text, target=target, impact=impact, impact_grid=grid)
 
 
 # -- impact cases (limstab penetrate) -----------------------------------------------------------
 
 PENETRATE_DEFAULT_CASE = "penetrate_default.toml"
-_IMPACT_KEYS = ("velocity", "obliquity_deg", "alpha_deg", "attack_plane_deg", "omega",
-                "roll_deg")
 _LAYER_KEYS = (*_MEDIUM_KEYS, "thickness", "void")
 _PENETRATE_TABLES = {"medium": _MEDIUM_KEYS, "body": None, "mass": _MASS_KEYS,
                      "target": ("layer",), "impact": _IMPACT_KEYS,
@@ -692,8 +714,41 @@ def _layers(raw) -> list:
     return out
 
 
-def parse_penetration_case(data: dict, source: str = "<dict>", text: str = "") -> PenetrationCase:
+def _impact(it: dict):
+    """The :class:`limstab.models.impact.Impact` of an ``[impact]`` table."""
     from limstab.models.impact import Impact
+
+    V = _number("impact", it, "velocity", 0.0, None, lo_open=True, unit=" [m/s]")
+    if V is None:
+        raise InputError("impact.velocity is missing: give the impact speed [m/s] > 0")
+    return Impact(
+        velocity=V,
+        obliquity=math.radians(_number("impact", it, "obliquity_deg", 0.0, 90.0, False, True,
+                                       default=0.0, unit=" [deg]")),
+        alpha=math.radians(_number("impact", it, "alpha_deg", -90.0, 90.0, True, True,
+                                   default=0.0, unit=" [deg]")),
+        attack_plane=math.radians(_number("impact", it, "attack_plane_deg", default=0.0,
+                                          unit=" [deg]")),
+        omega=_number("impact", it, "omega", default=0.0, unit=" [rad/s]"),
+        roll=math.radians(_number("impact", it, "roll_deg", default=0.0, unit=" [deg]")))
+
+
+def _angle_list(table: str, t: dict, key: str, lo: float, hi: float):
+    """A list of angles [deg] in ``[lo, hi)`` (``(lo, hi)`` for ``alphas_deg``), or None."""
+    v = t.get(key)
+    if v is None:
+        return None
+    if not (isinstance(v, list) and v and all(isinstance(x, (int, float))
+                                             and not isinstance(x, bool) for x in v)):
+        raise InputError(f"{table}.{key} = {v!r} must be a non-empty list of angles [deg]")
+    for x in v:
+        if not (math.isfinite(x) and lo <= x < hi and (key != "alphas_deg" or x > lo)):
+            raise InputError(f"{table}.{key}: {x!r} is out of range; allowed [{lo:g}, {hi:g}) "
+                             "deg")
+    return tuple(sorted({float(x) for x in v}))
+
+
+def parse_penetration_case(data: dict, source: str = "<dict>", text: str = "") -> PenetrationCase:
     from limstab.models.target import Target, half_space
 
     if not isinstance(data, dict):
@@ -710,21 +765,9 @@ def parse_penetration_case(data: dict, source: str = "<dict>", text: str = "") -
             if not isinstance(data[name], dict):
                 raise InputError(f"{name} must be a table [{name}], got {data[name]!r}")
             _check_keys(name, data[name], keys)
-    it = data["impact"]
-    V = _number("impact", it, "velocity", 0.0, None, lo_open=True, unit=" [m/s]")
-    if V is None:
-        raise InputError("impact.velocity is missing: give the impact speed [m/s] > 0")
-    impact = Impact(
-        velocity=V,
-        obliquity=math.radians(_number("impact", it, "obliquity_deg", 0.0, 90.0, False, True,
-                                       default=0.0, unit=" [deg]")),
-        alpha=math.radians(_number("impact", it, "alpha_deg", -90.0, 90.0, True, True,
-                                   default=0.0, unit=" [deg]")),
-        attack_plane=math.radians(_number("impact", it, "attack_plane_deg", default=0.0,
-                                          unit=" [deg]")),
-        omega=_number("impact", it, "omega", default=0.0, unit=" [rad/s]"),
-        roll=math.radians(_number("impact", it, "roll_deg", default=0.0, unit=" [deg]")))
-    layers = _layers(data["target"]["layer"]) if "target" in data else None
+    impact = _impact(data["impact"])
+    V = impact.velocity
+    layers = _layers(data["target"].get("layer")) if "target" in data else None
     if "medium" in data:
         medium = _medium(data["medium"])
     elif layers:

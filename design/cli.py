@@ -298,6 +298,12 @@ def _print_design(out: dict) -> None:
               f"drag {r['drag']:10.6g} N  depth {_fmt(r['depth'])} m")
     for name, r in out["simulations"].items():
         print(f"  simulated {name:20s} {r['verdict']}, depth {r['depth']:.5g} m")
+    for r in (out.get("impact") or {}).get("runs", ()):
+        what = (f"not computed: {r['error']}" if r["error"] else
+                f"{r['outcome']}, depth of C {r['depth']:.4g} m, residual "
+                f"{r['residual_speed']:.4g} m/s")
+        print(f"  impact {r['body']:18s} obliquity {r['obliquity_deg']:g} deg, alpha "
+              f"{r['alpha_deg']:g} deg: {what}")
     for name, why in out["failures"].items():
         print(f"  {name}: not computed: {why}")
     print(f"report: {out['report'] or 'not written'}")

@@ -60,6 +60,7 @@ class DesignResult:
     notes: tuple = ()
     studies: dict = field(repr=False, default_factory=dict)
     failures: dict = field(default_factory=dict)
+    impact: object = field(repr=False, default=None)
 
 
 def failed_row(kind: str, reason: str, **known) -> dict:
@@ -208,11 +209,37 @@ def _run(case, say, map_result) -> DesignResult:
             if k in bodies and not rows[k]["error"]}
     trajs = perturbed_motion(sims, medium, V, spec.mass, case.simulation,
                              {k: rows[k]["depth"] for k in sims}, say, failures)
+    impact = None
+    if case.impact is not None:
+        say("impacts on the target ...")
+        impact = run_impact_study(case, bodies, rows, say)
     for name, why in failures.items():
         notes.append(f"{name}: not computed: {why}")
     return DesignResult(case=case, best=best, per_fin_count=per, rows=rows, bodies=bodies,
                         trajectories=trajs, notes=tuple(notes), studies=studies,
-                        failures=failures)
+                        failures=failures, impact=impact)
+
+
+IMPACT_BODIES = ("finned", "cone", "skirt (same Delta)", "skirt (best Delta)")
+"""The bodies of the impact study: the design, the cone, and the skirt cone of the same Delta
+(or, where no skirt reaches it, the skirt of the best Delta)."""
+
+
+def run_impact_study(case, bodies, rows, say=lambda msg: None):
+    """The designed body, the cone and one skirt cone (:data:`IMPACT_BODIES`), each
+    homogeneous with the case's mass, striking the case's target
+    (:func:`limstab.design.impact_study.impact_study`)."""
+    from .impact_study import impact_study
+
+    chosen = {}
+    for name in IMPACT_BODIES:
+        if name in bodies and not rows[name]["error"]:
+            if name.startswith("skirt") and any(k.startswith("skirt") for k in chosen):
+                continue
+            chosen[name] = bodies[name]
+    mps = {name: b.mass_properties(mass=case.spec.mass) for name, b in chosen.items()}
+    obliquities, alphas = case.impact_grid
+    return impact_study(chosen, mps, case.target, case.impact, obliquities, alphas, say=say)
 
 
 MAP_POINTS = 50
@@ -359,4 +386,5 @@ def result_json(res: DesignResult, report: str | None) -> dict:
             "studies": _studies_json(res.studies),
             "notes": list(res.notes),
             "failures": dict(res.failures),
+            "impact": None if res.impact is None else res.impact.to_dict(),
             "report": report}

@@ -40,11 +40,14 @@ from .loads import (
     DEFAULT_RESOLUTION,
     Resolution,
     axial_rule,
+    base_loaded,
     bisect_root,
     gauss_pieces,
     loads_function,
     normal_velocity,
+    part_patches,
     quadratic_roots,
+    sector_sum,
     sorted_network,
     state_symbols,
     strip_contact,
@@ -223,7 +226,10 @@ def _ring_breaks(patch: RevolutionPatch, state, slab):
                 phi = psig + sign * th
                 return (a0 + a1 * s) + (b0 + b1 * s) * ca.cos(phi) + (d0 + d1 * s) * ca.sin(phi)
             breaks.append(bisect_root(G, 0.0, 1.0, SLAB_BISECTIONS))
-    if not isinstance(patch.phi_lo(0.5), float):  # a sector with moving edges (finned body)
+    lo, hi = patch.phi_lo(0.5), patch.phi_hi(0.5)
+    if not (isinstance(lo, float) and isinstance(hi, float) and hi - lo >= TWO_PI - 1e-12):
+        # a patch with edges (a finned body's sectors and fin bases): where an interface or
+        # the contact boundary crosses an edge, the ring integral has a kink
         for edge in (patch.phi_lo, patch.phi_hi):
             def on_edge(s, edge=edge):
                 x, r, phi = patch.x0 + s * dx, patch.r0 + s * dr, edge(s)
@@ -269,18 +275,20 @@ def _strip_breaks(patch: PlanePatch, state, slab):
     return breaks
 
 
-def slab_stations_function(body, res: Resolution, base: bool = False) -> ca.Function:
+def slab_stations_function(body, res: Resolution, base: bool = False,
+                           part: str = "all") -> ca.Function:
     """``(p, U_c, Omega, x_c, g, h0, z_lo, z_hi) -> (ring columns, ring weights, strip
-    columns, strip weights)`` of the lateral surface or the base, each patch's range cut at
-    the contact and interface stations of the state and the layer."""
-    key = ("stations", type(body), body.structure(), res, base)
+    columns, strip weights)`` of the lateral surface or the base (``part``: all its patches,
+    the axisymmetric ones, or one sector's, :data:`limstab.models.loads.PARTS`), each patch's
+    range cut at the
+    contact and interface stations of the state and the layer."""
+    key = ("stations", type(body), body.structure(), res, base, part)
     if key in _KERNELS:
         return _KERNELS[key]
     p = ca.SX.sym("p", len(body.PARAM_NAMES))
     state = (ca.SX.sym("U_c", 3), ca.SX.sym("Omega", 3), ca.SX.sym("x_c"))
     slab = _slab_symbols()
-    lateral = body.family_patches(p, include_base=False)
-    patches = body.family_patches(p, include_base=True)[len(lateral):] if base else lateral
+    patches = part_patches(body, p, base, part)
     rings, rw, strips, sw = [], [], [], []
     for patch in patches:
         if isinstance(patch, RevolutionPatch):
@@ -306,7 +314,7 @@ def slab_stations_function(body, res: Resolution, base: bool = False) -> ca.Func
             else [ca.DM.zeros(6, 0), ca.DM.zeros(0, 1)])
     outs += ([ca.horzcat(*strips), ca.vertcat(*sw)] if strips
              else [ca.DM.zeros(11, 0), ca.DM.zeros(0, 1)])
-    fn = ca.Function(f"{body.kind}_slab_stations", [p, *state, *slab], outs,
+    fn = ca.Function(f"{body.kind}_slab_stations_{part}", [p, *state, *slab], outs,
                      ["p", "U_c", "Omega", "x_c", "g", "h0", "z_lo", "z_hi"],
                      ["rings", "ring_w", "strips", "strip_w"])
     _KERNELS[key] = fn
@@ -333,14 +341,34 @@ def body_depth_range(body_radius, L, g, h0):
     return ca.mmin(ends) - lateral, ca.mmax(ends) + lateral
 
 
-def slab_loads_function(body, friction: str, res: Resolution = DEFAULT_RESOLUTION) -> ca.Function:
+def _clipped_loads(body, friction, res, symmetry, p, Uc, Om, xc, mp, slab):
+    """The clipped integrals (6: F then M about C) of the lateral surface and of the base
+    (skipped at run time where it cannot be loaded, :func:`limstab.models.loads.base_loaded`),
+    a finned body's sectors by one sector's graph (:func:`limstab.models.loads.sector_sum`)."""
+
+    def build(base):
+        return lambda part, p, Uc, Om, xc, mp, *slab: _clipped_group(
+            slab_stations_function(body, res, base, part), friction, res, p, Uc, Om, xc, mp, slab)
+
+    args = [p, Uc, Om, xc, mp, *slab]
+    lateral = sector_sum(body, build(False), args, (1, 2, 5), symmetry, "clipped_lateral")
+    bsym = [ca.MX.sym(f"b{i}", *a.shape) for i, a in enumerate(args)]
+    base_fn = ca.Function("clipped_base", bsym, [sector_sum(body, build(True), bsym, (1, 2, 5),
+                                                            symmetry, "clipped_base")])
+    return lateral + ca.if_else(base_loaded(body, p, Uc, Om), base_fn(*args), ca.MX.zeros(6, 1),
+                                True)
+
+
+def slab_loads_function(body, friction: str, res: Resolution = DEFAULT_RESOLUTION,
+                        symmetry: bool = True) -> ca.Function:
     """The loads of one layer, ``(U_c, Omega, p, x_c, mp, g, h0, z_lo, z_hi) -> (F, M)``
     [N, N m], body axes, M about C: nothing if the body's bounding cylinder misses the layer,
     the unclipped loads if it lies inside, the clipped integrals otherwise (module
-    docstring)."""
+    docstring); ``symmetry``: the clipped integrals of a finned body by one sector's graph
+    (False: every patch in one graph, the second route of the tests)."""
     if friction not in (*FRICTION_MODELS, GENERAL):
         raise InputError(f"medium.friction = {friction!r} is unknown; allowed: {FRICTION_MODELS}")
-    key = ("slab_loads", type(body), body.structure(), friction, res)
+    key = ("slab_loads", type(body), body.structure(), friction, res, symmetry)
     if key in _KERNELS:
         return _KERNELS[key]
     Uc, Om, xc, mp = ca.MX.sym("U_c", 3), ca.MX.sym("Omega", 3), ca.MX.sym("x_c"), ca.MX.sym("mp", 5)
@@ -349,12 +377,9 @@ def slab_loads_function(body, friction: str, res: Resolution = DEFAULT_RESOLUTIO
     args = [Uc, Om, p, xc, mp, g, h0, z_lo, z_hi]
     sym = [ca.MX.sym(a.name(), *a.shape) for a in args]
     sUc, sOm, sp, sxc, smp, *sslab = sym
-    clipped = _clipped_group(slab_stations_function(body, res, False), friction, res,
-                             sp, sUc, sOm, sxc, smp, sslab)
-    clipped += _clipped_group(slab_stations_function(body, res, True), friction, res,
-                              sp, sUc, sOm, sxc, smp, sslab)
+    clipped = _clipped_loads(body, friction, res, symmetry, sp, sUc, sOm, sxc, smp, sslab)
     clipped_fn = ca.Function("clipped_loads", sym, [clipped])
-    full = loads_function(body, friction, res)
+    full = loads_function(body, friction, res, symmetry=symmetry)
     full_fn = ca.Function("full_loads", sym, [ca.vertcat(*full(sUc, sOm, sp, sxc, smp))])
     # the bounding cylinder: the body's largest radius
     r_max = body.family_max_radius(p)
@@ -389,17 +414,19 @@ def target_arrays(target) -> tuple[np.ndarray, np.ndarray]:
     return MP, Z
 
 
-def target_loads_function(body, res: Resolution = DEFAULT_RESOLUTION) -> ca.Function:
+def target_loads_function(body, res: Resolution = DEFAULT_RESOLUTION,
+                          symmetry: bool = True) -> ca.Function:
     """The loads of a layered target: ``(U_c, Omega, p, x_c, MP, g, h0, Z) -> (F, M)``, with
-    ``MP`` and ``Z`` of :func:`target_arrays` (one graph per body family and resolution)."""
-    key = ("target_loads", type(body), body.structure(), res)
+    ``MP`` and ``Z`` of :func:`target_arrays` (one graph per body family and resolution;
+    ``symmetry`` as in :func:`slab_loads_function`)."""
+    key = ("target_loads", type(body), body.structure(), res, symmetry)
     if key in _KERNELS:
         return _KERNELS[key]
     K = MAX_LAYERS
     Uc, Om, xc = ca.MX.sym("U_c", 3), ca.MX.sym("Omega", 3), ca.MX.sym("x_c")
     p = ca.MX.sym("p", len(body.PARAM_NAMES))
     MP, g, h0, Z = ca.MX.sym("MP", 5, K), ca.MX.sym("g", 3), ca.MX.sym("h0"), ca.MX.sym("Z", 2, K)
-    layer = slab_loads_function(body, GENERAL, res)
+    layer = slab_loads_function(body, GENERAL, res, symmetry)
     F, M = ca.MX.zeros(3, 1), ca.MX.zeros(3, 1)
     for k in range(K):
         Fk, Mk = layer(Uc, Om, p, xc, MP[:, k], g, h0, Z[0, k], Z[1, k])
@@ -411,12 +438,12 @@ def target_loads_function(body, res: Resolution = DEFAULT_RESOLUTION) -> ca.Func
 
 
 def target_loads(body, target, x_c: float, U_c, Omega, g, h0: float,
-                 res: Resolution = DEFAULT_RESOLUTION):
+                 res: Resolution = DEFAULT_RESOLUTION, symmetry: bool = True):
     """Numeric force [N] and moment about C [N m] (body axes) on ``body`` in ``target``
     (:class:`limstab.models.target.Target`) at the state ``U_c`` [m/s], ``Omega`` [rad/s],
     with the target normal ``g`` in body axes (unit) and the vertex depth ``h0`` [m]."""
     MP, Z = target_arrays(target)
-    F, M = target_loads_function(body, res)(np.asarray(U_c, float), np.asarray(Omega, float),
+    F, M = target_loads_function(body, res, symmetry)(np.asarray(U_c, float), np.asarray(Omega, float),
                                             body.params(), x_c, MP, np.asarray(g, float),
                                             float(h0), Z)
     return np.array(F).ravel(), np.array(M).ravel()

@@ -370,19 +370,72 @@ def _strip_stations(patch: PlanePatch, res: Resolution, state):
     return cols, ws
 
 
-def stations_function(body, res: Resolution, base: bool = False) -> ca.Function:
+PARTS = ("all", "axisymmetric", "sector")
+"""Which patches a stations Function covers: all of them, or (with the body's rotational
+symmetry, :meth:`limstab.models.bodies.base.BodyBase.family_sectors`) the axisymmetric ones or
+the patches of one sector at zero phase."""
+
+
+def part_patches(body, p, base: bool, part: str) -> list:
+    """The patches of the lateral surface (or of the base) in ``part`` (:data:`PARTS`)."""
+    if part not in PARTS:
+        raise ValueError(f"part = {part!r}; allowed {PARTS}")
+    if part == "all":
+        lateral = body.family_patches(p, include_base=False)
+        return body.family_patches(p, include_base=True)[len(lateral):] if base else lateral
+    axisymmetric, sector, _, _ = body.family_sectors(p, base)
+    return axisymmetric if part == "axisymmetric" else sector
+
+
+def turned(v, c, s, back: bool = False):
+    """Rotations about ``e_x`` by the angles ``theta_k`` (rows ``c = cos theta_k``, ``s = sin
+    theta_k``, 1 x N): the 3-vector ``v`` in each of the N turned frames, ``R_k' v`` (3 x N);
+    with ``back``, the columns ``w_k`` of ``v`` (3 x N) turned back and summed, ``sum_k R_k
+    w_k`` (3)."""
+    if back:
+        return ca.vertcat(ca.sum2(v[0, :]), ca.sum2(c * v[1, :] - s * v[2, :]),
+                          ca.sum2(s * v[1, :] + c * v[2, :]))
+    return ca.vertcat(ca.repmat(v[0], 1, c.shape[1]), c * v[1] + s * v[2], -s * v[1] + c * v[2])
+
+
+def sector_sum(body, build, args, vectors, symmetry: bool = True, name: str = "sector"):
+    """The loads (6: F then M about C, body axes) of the whole surface from ``build(part,
+    *args)``, the loads of the patches of ``part`` (:data:`PARTS`) at the arguments ``args``
+    (MX; ``args[0]`` is the parameter vector ``p``).
+
+    With ``symmetry`` and a body with rotational symmetry (:meth:`family_sectors
+    <limstab.models.bodies.base.BodyBase.family_sectors>`: N sectors at ``theta_k = phase +
+    2 pi k / N``), the axisymmetric patches' loads plus one sector's graph mapped over the N
+    sectors: ``sum_k R_k L_0(R_k' a)`` with the body-axis 3-vectors among ``args`` (indices
+    ``vectors``: U_c, Omega, the target normal) turned into sector k's frame; C lies on the
+    axis, so the moment about C turns like the force. The graph is N times smaller and the
+    sum agrees with ``build("all", ...)`` to round-off (tested). Otherwise ``build("all",
+    *args)``."""
+    _, _, N, phase = body.family_sectors(args[0])
+    if not (symmetry and N):
+        return build("all", *args)
+    sym = [ca.MX.sym(f"a{i}", *a.shape) for i, a in enumerate(args)]
+    sector = ca.Function(f"{body.kind}_{name}_loads", sym, [build("sector", *sym)])
+    theta = phase + ca.DM([2 * math.pi * k / N for k in range(N)]).T
+    c, s = ca.cos(theta), ca.sin(theta)
+    out = sector.map(N)(*(turned(a, c, s) if i in vectors else a for i, a in enumerate(args)))
+    return build("axisymmetric", *args) + ca.vertcat(turned(out[0:3, :], c, s, True),
+                                                     turned(out[3:6, :], c, s, True))
+
+
+def stations_function(body, res: Resolution, base: bool = False,
+                      part: str = "all") -> ca.Function:
     """``(p, U_c, Omega, x_c) -> (ring columns, ring weights, strip columns, strip
-    weights)`` of the body's lateral surface (``base=False``) or of its base (``base=True``);
-    the stations depend on the state through the contact split (module docstring)."""
-    key = ("stations", type(body), body.structure(), res, base)
+    weights)`` of the body's lateral surface (``base=False``) or of its base (``base=True``),
+    all patches or a ``part`` (:data:`PARTS`); the stations depend on the state through the
+    contact split (module docstring)."""
+    key = ("stations", type(body), body.structure(), res, base, part)
     if key in _KERNELS:
         return _KERNELS[key]
     p = ca.SX.sym("p", len(body.PARAM_NAMES))
     state = (ca.SX.sym("U_c", 3), ca.SX.sym("Omega", 3), ca.SX.sym("x_c"))
     rings, rw, strips, sw = [], [], [], []
-    lateral = body.family_patches(p, include_base=False)
-    patches = body.family_patches(p, include_base=True)[len(lateral):] if base else lateral
-    for patch in patches:
+    for patch in part_patches(body, p, base, part):
         if isinstance(patch, RevolutionPatch):
             c, w = _ring_stations(patch, res, state)
             rings += c
@@ -393,7 +446,7 @@ def stations_function(body, res: Resolution, base: bool = False) -> ca.Function:
             sw += w
     outs = [ca.horzcat(*rings), ca.vertcat(*rw)] if rings else [ca.DM.zeros(6, 0), ca.DM.zeros(0, 1)]
     outs += [ca.horzcat(*strips), ca.vertcat(*sw)] if strips else [ca.DM.zeros(11, 0), ca.DM.zeros(0, 1)]
-    fn = ca.Function(f"{body.kind}_stations", [p, *state], outs,
+    fn = ca.Function(f"{body.kind}_stations_{part}", [p, *state], outs,
                      ["p", "U_c", "Omega", "x_c"], ["rings", "ring_w", "strips", "strip_w"])
     _KERNELS[key] = fn
     return fn
@@ -411,32 +464,44 @@ def group_loads(st, friction, res, p, Uc, Om, xc, mp):
     return total
 
 
+def base_loaded(body, p, Uc, Om):
+    """False where the base (normal ``+e_x``) cannot be loaded: ``U.nu = U_cx + Omega_y z -
+    Omega_z y <= U_cx + |(Omega_y, Omega_z)| r_max`` on it, with ``r_max`` the body's
+    largest radius, so the base is skipped where this bound is <= 0 (MX expressions)."""
+    return Uc[0] + ca.norm_2(Om[1:3]) * body.family_max_radius(p) > 0
+
+
 def loads_function(body, friction: str, res: Resolution = DEFAULT_RESOLUTION,
-                   include_base: bool = True, jit: bool = False) -> ca.Function:
+                   include_base: bool = True, jit: bool = False,
+                   symmetry: bool = True) -> ca.Function:
     """The exact loads as a cached ``casadi.Function``.
 
     ``(U_c[3] m/s, Omega[3] rad/s, p[n] body parameters, x_c m, mp[5] medium) -> (F[3] N,
     M[3] N m)``, body axes, M about C = (x_c, 0, 0). ``body`` only supplies the family and its
-    structure (e.g. the fin count); its numbers enter through ``p``.
+    structure (e.g. the fin count); its numbers enter through ``p``. ``symmetry``: a finned
+    body's N sectors by one sector's graph (:func:`sector_sum`; False: every patch in one
+    graph, the second route of the tests).
     """
     if friction not in (*FRICTION_MODELS, GENERAL):
         raise InputError(f"medium.friction = {friction!r} is unknown; allowed: {FRICTION_MODELS}")
-    key = ("loads", type(body), body.structure(), friction, res, include_base, jit)
+    key = ("loads", type(body), body.structure(), friction, res, include_base, jit, symmetry)
     if key in _KERNELS:
         return _KERNELS[key]
     Uc, Om = ca.MX.sym("U_c", 3), ca.MX.sym("Omega", 3)
     p, xc, mp = ca.MX.sym("p", len(body.PARAM_NAMES)), ca.MX.sym("x_c"), ca.MX.sym("mp", 5)
-    total = group_loads(stations_function(body, res, False), friction, res, p, Uc, Om, xc, mp)
+
+    def group(base):
+        return lambda part, *a: group_loads(stations_function(body, res, base, part), friction,
+                                            res, *a)
+
+    total = sector_sum(body, group(False), [p, Uc, Om, xc, mp], (1, 2), symmetry, "lateral")
     if include_base:
-        # The base (normal +e_x) is loaded only where U_x = U_cx + Oy z - Oz y > 0, which needs
-        # U_cx + |(Oy, Oz)| r_max > 0: otherwise it is skipped at run time (short-circuit).
+        # skipped at run time where it cannot be loaded (short-circuit)
         bsym = [ca.MX.sym(n, *v.shape) for n, v in (("p", p), ("U_c", Uc), ("Omega", Om),
                                                        ("x_c", xc), ("mp", mp))]
-        base = group_loads(stations_function(body, res, True), friction, res, *bsym)
-        base_fn = ca.Function("base_loads", bsym, [base])
-        r_max = ca.mmax(stations_function(body, res, True)(p, Uc, Om, xc)[0][1, :])
-        loaded = Uc[0] + ca.norm_2(Om[1:3]) * r_max > 0
-        total += ca.if_else(loaded, base_fn(p, Uc, Om, xc, mp), ca.MX.zeros(6, 1), True)
+        base_fn = ca.Function("base_loads", bsym, [sector_sum(body, group(True), bsym, (1, 2),
+                                                              symmetry, "base")])
+        total += ca.if_else(base_loaded(body, p, Uc, Om), base_fn(p, Uc, Om, xc, mp), ca.MX.zeros(6, 1), True)
     opts = jit_options() if jit else {}
     fn = ca.Function(f"{body.kind}_loads_{friction}", [Uc, Om, p, xc, mp],
                      [total[0:3], total[3:6]], ["U_c", "Omega", "p", "x_c", "mp"], ["F", "M"], opts)

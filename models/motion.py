@@ -85,13 +85,27 @@ def planar_rhs(body, friction: str, res: Resolution = DEFAULT_RESOLUTION,
 
 def rhs_jacobian(rhs: ca.Function) -> ca.Function:
     """``(X, *params) -> d(dX/dt)/dX`` (dense) of a right-hand side Function, by CasADi's
-    algorithmic differentiation, for implicit integrators; named ``<rhs name>_jac``."""
+    forward-mode algorithmic differentiation, one column per call of ``rhs.forward(1)``
+    (seed ``e_k``), for implicit integrators; named ``<rhs name>_jac``. One direction at a
+    time keeps the generated code small: CasADi's own ``jacobian`` of a finned body's layered
+    loads propagated 5 directions at once through every sub-Function and generated 50 MB of C
+    (5.6 GB and minutes of gcc), against 7 MB this way."""
     key = ("jac", id(rhs))
     if key not in _CACHE:
         args = [ca.MX.sym(rhs.name_in(i), rhs.sparsity_in(i)) for i in range(rhs.n_in())]
-        dX = rhs(*args)
-        _CACHE[key] = (rhs, ca.Function(f"{rhs.name()}_jac", args,
-                                        [ca.densify(ca.jacobian(dX, args[0]))],
+        fwd = rhs.forward(1)
+        n = rhs.size1_in(0)
+        nominal = [ca.DM.zeros(rhs.sparsity_out(i)) for i in range(rhs.n_out())]  # unused
+        used = ca.DM(rhs.jac_sparsity(0, 0), 1.0)  # structurally nonzero columns only
+        cols = []
+        for k in range(n):
+            if not used[:, k].nnz():  # e.g. the position along the surface
+                cols.append(ca.DM.zeros(rhs.size1_out(0), 1))
+                continue
+            seeds = [ca.DM.zeros(rhs.sparsity_in(i)) for i in range(rhs.n_in())]
+            seeds[0] = ca.DM.eye(n)[:, k]
+            cols.append(ca.densify(fwd(*args, *nominal, *seeds)))
+        _CACHE[key] = (rhs, ca.Function(f"{rhs.name()}_jac", args, [ca.horzcat(*cols)],
                                         rhs.name_in(), ["jac"]))
     return _CACHE[key][1]
 

@@ -238,6 +238,18 @@ class BodyBase:
     def family_patches(self, p, include_base=True):  # pragma: no cover
         raise NotImplementedError
 
+    def family_sectors(self, p, base: bool = False):
+        """The lateral surface's patches (or the base's, ``base=True``) as ``(axisymmetric,
+        sector, N, phase)``: the surface is the ``axisymmetric`` patches and ``N`` copies of
+        the ``sector`` patches, copy ``k`` turned about ``e_x`` by ``phase + 2 pi k / N`` [rad]
+        (azimuth ``phi -> phi + phase + 2 pi k / N``). The loads of copy ``k`` at the state
+        ``(U_c, Omega)`` and target normal ``g`` are ``R_k`` times those of the sector at
+        ``R_k' U_c``, ``R_k' Omega``, ``R_k' g`` (C lies on the axis), so a graph of one
+        sector serves all ``N``. By default no symmetry is used: ``(patches, [], 0, 0)``."""
+        lateral = self.family_patches(p, include_base=False)
+        patches = self.family_patches(p, include_base=True)[len(lateral):] if base else lateral
+        return patches, [], 0, 0.0
+
     def mass_properties(self, mass=None, density=None, x_c=None, J=None, J_x=None) -> MassProperties:
         """Mass properties from a mass [kg] or a density [kg/m^3] (exactly one), homogeneous.
 

@@ -245,60 +245,78 @@ class FinnedBody(BodyBase):
 
     def family_patches(self, p, include_base=True):
         """Cone ring/sector patches, 2N fin-face planes and the base (disc + fin sections)."""
-        beta, L, xf, gamma, phase = p[0], p[1], p[2], p[3], p[4]
+        if not self.fins:
+            from .cone import Cone
+            return Cone.family_patches(None, ca.vertcat(p[0], p[1]), include_base)
+        fins = [self._fin_patches(p, phk) for phk in fin_azimuths(self.fins, p[4])]
+        out = [self._axisymmetric_patches(p)[0]]
+        out += [f["sector"] for f in fins]
+        out += [face for f in fins for face in f["faces"]]
+        if include_base:
+            out.append(self._axisymmetric_patches(p)[1])
+            out += [half for f in fins for half in f["base"]]
+        return out
+
+    def family_sectors(self, p, base: bool = False):
+        """``(axisymmetric, sector, N, phase)`` (:meth:`BodyBase.family_sectors`): the cone
+        front (or the base disc) and the patches of fin 0 at zero phase: the cone sector
+        after it, its two faces (or its two base halves); copy k is turned by
+        ``fin_phase + 2 pi k / N``."""
+        if not self.fins:
+            return super().family_sectors(p, base)
+        fin = self._fin_patches(p, 0.0)
+        sector = fin["base"] if base else [fin["sector"], *fin["faces"]]
+        return [self._axisymmetric_patches(p)[int(base)]], sector, self.fins, p[4]
+
+    def _axisymmetric_patches(self, p):
+        """The cone front (vertex to the ridge start) and the base disc."""
+        beta, L, xf, gamma = p[0], p[1], p[2], p[3]
+        t = ca.tan(beta)
+        xs = ca.fmin(ridge_start(xf, gamma), L)
+        two_pi = 2 * math.pi
+        front = RevolutionPatch(0, 0, xs, xs * t, -ca.sin(beta), ca.cos(beta), lambda s: 0.0,
+                                lambda s: two_pi, "cone front")
+        disc = RevolutionPatch(L, 0, L, L * t, 1.0, 0.0, lambda s: 0.0, lambda s: two_pi, "base")
+        return front, disc
+
+    def _fin_patches(self, p, phk) -> dict:
+        """The patches of the fin at azimuth ``phk`` [rad]: ``sector`` (the cone surface from
+        this fin to the next), ``faces`` (its two planes) and ``base`` (its two base halves)."""
+        beta, L, xf, gamma = p[0], p[1], p[2], p[3]
         t = ca.tan(beta)
         N = self.fins
-        two_pi = 2 * math.pi
-        if not N:
-            from .cone import Cone
-            return Cone.family_patches(None, ca.vertcat(beta, L), include_base)
         xs = ca.fmin(ridge_start(xf, gamma), L)
         cb, sb = ca.cos(beta), ca.sin(beta)
-        out = [RevolutionPatch(0, 0, xs, xs * t, -sb, cb, lambda s: 0.0, lambda s: two_pi,
-                               "cone front")]
+        centre = phk + math.pi / N
 
-        def eta_at(x):
-            return safe_acos((x - xf) / x)
+        def half_width(s):
+            x = xs + (L - xs) * s
+            return math.pi / N - ca.fmax(gamma - safe_acos((x - xf) / x), 0.0)
 
-        for phk in fin_azimuths(N, phase):
-            centre = phk + math.pi / N
+        sector = RevolutionPatch(xs, xs * t, L, L * t, -sb, cb, lambda s: centre - half_width(s),
+                                 lambda s: centre + half_width(s), "cone sector")
+        faces = []
+        for side in (+1, -1):
+            psi = phk + side * gamma
+            cp, sp = ca.cos(psi), ca.sin(psi)
+            faces.append(PlanePatch(
+                origin=(0.0, -xf * t * cp, -xf * t * sp),
+                e1=(1.0, t * cp, t * sp),
+                e2=(0.0, side * sp, -side * cp),
+                nu=(-sb, cb * cp, cb * sp),
+                u0=xs, u1=L,
+                s_lo=lambda u: t * safe_sqrt(xf * (2 * u - xf)),
+                s_hi=lambda u: (u - xf) * t * ca.tan(gamma),
+                name="fin face"))
+        rho_L, rf_L = L * t, (L - xf) * t
+        r_tip = ca.fmax(rf_L / ca.cos(gamma), rho_L)
 
-            def half_width(s, centre=centre):
-                x = xs + (L - xs) * s
-                return math.pi / N - ca.fmax(gamma - eta_at(x), 0.0)
+        def opening(s):
+            r = rho_L + (r_tip - rho_L) * s
+            return ca.fmax(gamma - safe_acos(rf_L / r), 0.0)
 
-            out.append(RevolutionPatch(
-                xs, xs * t, L, L * t, -sb, cb,
-                lambda s, c=centre, h=half_width: c - h(s),
-                lambda s, c=centre, h=half_width: c + h(s), "cone sector"))
-        for phk in fin_azimuths(N, phase):
-            for side in (+1, -1):
-                psi = phk + side * gamma
-                cp, sp = ca.cos(psi), ca.sin(psi)
-                out.append(PlanePatch(
-                    origin=(0.0, -xf * t * cp, -xf * t * sp),
-                    e1=(1.0, t * cp, t * sp),
-                    e2=(0.0, side * sp, -side * cp),
-                    nu=(-sb, cb * cp, cb * sp),
-                    u0=xs, u1=L,
-                    s_lo=lambda u: t * safe_sqrt(xf * (2 * u - xf)),
-                    s_hi=lambda u: (u - xf) * t * ca.tan(gamma),
-                    name="fin face"))
-        if include_base:
-            rho_L = L * t
-            rf_L = (L - xf) * t
-            r_tip = ca.fmax(rf_L / ca.cos(gamma), rho_L)
-            out.append(RevolutionPatch(L, 0, L, rho_L, 1.0, 0.0, lambda s: 0.0, lambda s: two_pi,
-                                       "base"))
-
-            def opening(s):
-                r = rho_L + (r_tip - rho_L) * s
-                return ca.fmax(gamma - safe_acos(rf_L / r), 0.0)
-
-            for phk in fin_azimuths(N, phase):
-                out.append(RevolutionPatch(L, rho_L, L, r_tip, 1.0, 0.0, lambda s, c=phk: c,
-                                           lambda s, c=phk: c + opening(s), "fin base"))
-                out.append(RevolutionPatch(L, rho_L, L, r_tip, 1.0, 0.0,
-                                           lambda s, c=phk: c - opening(s),
-                                           lambda s, c=phk: c, "fin base"))
-        return out
+        base = [RevolutionPatch(L, rho_L, L, r_tip, 1.0, 0.0, lambda s: phk,
+                                lambda s: phk + opening(s), "fin base"),
+                RevolutionPatch(L, rho_L, L, r_tip, 1.0, 0.0, lambda s: phk - opening(s),
+                                lambda s: phk, "fin base")]
+        return {"sector": sector, "faces": faces, "base": base}

@@ -1,8 +1,10 @@
 """The impact problem (models/impact.py, theory section 10) against second routes.
 
-* Normal impact of optimum bodies on a layered target with a void gap: the one-dimensional
-  closed form ``m V dV/dZ_v = -D(Z_v, V)``, ``D = sum_j f_j(beta, V) [A(clamp(Z_v - z_j)) -
-  A(clamp(Z_v - z_{j+1}))]`` (A the section area, closed form), integrated by a separate
+* Normal impact of optimum bodies, and of a skirt cone with its two inclinations, on a
+  layered target with a void gap: the one-dimensional closed form ``m V dV/dZ_v = -D(Z_v,
+  V)``, ``D = sum_j sum_i f_j(beta_i, V) [A_i(clamp(Z_v - z_j)) - A_i(clamp(Z_v -
+  z_{j+1}))]`` (the sum over the surfaces of one inclination beta_i, A_i the section area of
+  surface i ahead of a station, closed form), integrated by a separate
   ODE solver at rtol 1e-12: the rest depth of the vertex and every layer's exit speed (the
   base leaving the layer, Z_v = z_{j+1} + L) agree to 1e-5 (measured 2e-8 and 4e-7; the
   simulation integrates at rtol 1e-8 and locates the crossings on the dense output).
@@ -20,7 +22,7 @@ import math
 
 import numpy as np
 import pytest
-from limstab.models import Cone, FinnedBody, InputError, preset, resistance
+from limstab.models import Cone, FinnedBody, InputError, SkirtCone, preset, resistance
 from limstab.models.bodies.finned import fin_area
 from limstab.models.impact import Impact, penetrate
 from limstab.models.target import Layer, Target
@@ -34,12 +36,29 @@ STEEL = CONE.mass_properties(density=7850.0)
 LAYERED = Target((Layer(SOFT, 0.8), Layer(None, 0.5), Layer(CLAY, 1.5), Layer(CONCRETE)))
 
 
-def _section_area(body, x):
-    x = min(max(x, 0.0), body.length)
-    a = math.pi * (x * math.tan(body.beta)) ** 2
-    if getattr(body, "fins", 0) and x > 0:
-        a += body.fins * float(fin_area(x, body.beta, body.fin_vertex, body.fin_gamma))
-    return a
+def _parts(body):
+    """``[(inclination [rad], A(x))]``: the body's surfaces of one inclination each, with the
+    section area A(x) [m^2] of the part ahead of station x (closed forms): the whole body
+    for an optimum body; the nose and the skirt of a skirt cone."""
+    L, t = body.length, math.tan(body.beta)
+
+    def front(x):
+        x = min(max(x, 0.0), L)
+        a = math.pi * (x * t) ** 2
+        if getattr(body, "fins", 0) and x > 0:
+            a += body.fins * float(fin_area(x, body.beta, body.fin_vertex, body.fin_gamma))
+        return a
+
+    if not isinstance(body, SkirtCone):
+        return [(body.beta, front)]
+    xs, ts = body.skirt_start, math.tan(body.skirt_beta)
+    rs = xs * t
+
+    def skirt(x):
+        x = min(max(x, xs), L)
+        return math.pi * ((rs + (x - xs) * ts) ** 2 - rs**2)
+
+    return [(body.beta, lambda x: front(min(x, xs))), (body.skirt_beta, skirt)]
 
 
 def _one_dimensional(body, target, m, V0, v_stop):
@@ -50,9 +69,9 @@ def _one_dimensional(body, target, m, V0, v_stop):
         out = 0.0
         for j, layer in enumerate(target.layers):
             if layer.medium is not None:
-                f = float(resistance(body.beta, V, layer.medium))
-                out += f * (_section_area(body, Zv - z[j])
-                            - _section_area(body, Zv - min(z[j + 1], 1e9)))
+                for incl, area in _parts(body):
+                    f = float(resistance(incl, V, layer.medium))
+                    out += f * (area(Zv - z[j]) - area(Zv - min(z[j + 1], 1e9)))
         return out
 
     def stop(Zv, y):
@@ -65,8 +84,9 @@ def _one_dimensional(body, target, m, V0, v_stop):
     return sol.t[-1], exits
 
 
-@pytest.mark.parametrize("body", [CONE, FinnedBody(1.0, math.radians(8.0), 4, 0.0, math.pi / 4)],
-                         ids=["cone", "pyramid"])
+@pytest.mark.parametrize("body", [CONE, FinnedBody(1.0, math.radians(8.0), 4, 0.0, math.pi / 4),
+                                  SkirtCone(1.0, math.radians(8.0), 0.6, 2.0 * CONE.base_area)],
+                         ids=["cone", "pyramid", "skirt"])
 def test_normal_impact_against_the_closed_form(body):
     mp = body.mass_properties(density=7850.0)
     V0 = 400.0

@@ -69,17 +69,21 @@ def _text(path):
     return [p.extract_text() for p in pypdf.PdfReader(str(path)).pages]
 
 
+WITHOUT_IMPACT = [title for key, title in SECTIONS if key != "impact"]
+
+
 def test_report_of_a_result_with_failures(tmp_path):
     path = tmp_path / "r.pdf"
     assert write_design_report(_result(), str(path), "9.9") == str(path)
     assert os.listdir(tmp_path) == ["r.pdf"]  # atomic: no temporary file left
     pages = _text(path)
-    assert len(pages) == len(SECTIONS)
+    assert len(pages) == len(WITHOUT_IMPACT)  # no [impact] in the case: no impact page
     for n, page in enumerate(pages, 1):
-        assert f"page {n} of {len(SECTIONS)}" in page
+        assert f"page {n} of {len(WITHOUT_IMPACT)}" in page
     text = "\n".join(pages)
-    for _, title in SECTIONS:
+    for title in WITHOUT_IMPACT:
         assert title in text, title
+    assert "Impact on the target" not in text
     assert f"cone not computed: {CONE_WHY}" in " ".join(text.split())
     assert "not simulated: " + SIM_WHY in " ".join(text.split())
     assert MAP_WHY in text and "Delta against mass: not computed" in text
@@ -99,6 +103,50 @@ def test_report_when_the_designed_body_has_no_analysis(tmp_path):
     assert "a non-finite volume (injected)" in summary
     assert "margin of stability Δ not computed" in summary
     assert "simulated verdict not computed" in summary
+
+
+IMPACT_WHY = "penetrate: LSODA stopped (injected by the test)"
+
+
+def _impact_study():
+    """A hand-made impact study: two bodies, two obliquities, one alpha, one failed run."""
+    from limstab.design.impact_study import ROW_KEYS as IMPACT_KEYS
+    from limstab.design.impact_study import ImpactStudy
+    from limstab.models import preset
+    from limstab.models.impact import Impact
+    from limstab.models.target import Layer, Target
+
+    def row(body, ob, outcome, depth, error=None):
+        r = dict.fromkeys(IMPACT_KEYS)
+        r.update(body=body, obliquity_deg=ob, alpha_deg=2.0, error=error)
+        if error is None:
+            r.update(outcome=outcome, depth=depth, lateral=0.25 * depth, residual_speed=0.0
+                     if outcome == "stopped" else 123.4, max_alpha_deg=3.21,
+                     alpha_full_immersion_deg=2.5, peak_deceleration_g=20123.0)
+        return r
+
+    rows = (row("finned", 20.0, "stopped", 3.5678), row("finned", 80.0, "ricochet", 0.0123),
+            row("cone", 20.0, "perforated", 3.9), row("cone", 80.0, None, None, IMPACT_WHY))
+    target = Target((Layer(preset("soft_clay"), 3.0), Layer(preset("concrete"), 0.5)))
+    return ImpactStudy(impact=Impact(600.0, math.radians(20.0), math.radians(2.0)),
+                       target=target, obliquities_deg=(20.0, 80.0), alphas_deg=(2.0,),
+                       rows=rows, dof=3)
+
+
+def test_report_with_an_impact_study(tmp_path):
+    from dataclasses import replace
+
+    path = tmp_path / "r.pdf"
+    write_design_report(replace(_result(), impact=_impact_study()), str(path))
+    pages = _text(path)
+    assert len(pages) == len(SECTIONS)
+    n = [k for k, _ in SECTIONS].index("impact")
+    page = " ".join(pages[n].split())
+    assert f"page {n + 1} of {len(SECTIONS)}" in page and "Impact on the target" in page
+    for s in ("soft_clay 3 m, over concrete 0.5 m", "3.568", "0.0123", "ricochet",
+              "perforated", "123.4", "20123", "Figure 12.", IMPACT_WHY):
+        assert s in page, s
+    assert "Contents:" in pages[0] and "Impact" in pages[0]
 
 
 def test_report_modules_leave_pyplot_and_the_backend_alone():

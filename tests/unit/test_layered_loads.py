@@ -25,10 +25,11 @@ import pytest
 from limstab.models import Cone, FinnedBody, SkirtCone, patch_loads, preset, resistance
 from limstab.models.bodies.finned import fin_area
 from limstab.models.errors import InputError
-from limstab.models.layered_loads import target_loads
-from limstab.models.loads import Resolution
+from limstab.models.layered_loads import target_arrays, target_loads
+from limstab.models.loads import DEFAULT_RESOLUTION, Resolution, loads_function
 from limstab.models.mesh import body_mesh
 from limstab.models.mesh_loads import mesh_target_loads
+from limstab.models.motion import impact_planar_rhs, rhs_jacobian
 from limstab.models.target import Layer, Target, half_space
 
 CLAY, CONCRETE, SOFT = preset("clay"), preset("concrete"), preset("soft_clay")
@@ -157,3 +158,57 @@ def test_bad_targets_are_rejected():
     with pytest.raises(InputError, match="medium"):
         Layer("clay", 1.0)
     assert half_space(CLAY).medium_at(3.0) is CLAY and half_space(CLAY).medium_at(-1) is None
+
+
+@pytest.mark.parametrize("body", [FinnedBody(1.0, BETA, 3, 0.4, math.radians(75.0), 0.3),
+                                  FinnedBody(1.0, BETA, 4, 0.0, math.pi / 4, -1.1)],
+                         ids=["finned-3", "pyramid-4"])
+def test_one_sector_graph_gives_the_loads_of_every_patch(body):
+    """The loads of a finned body by one sector's graph mapped over the N turned states
+    (models/loads.py sector_sum) against every patch in one graph: the same integrals in
+    turned coordinates, so they agree to round-off (a bisection whose last halving flips on
+    round-off moves a kink by 6e-8 of its range: a d^2 ~ 4e-15 effect); 1e-12."""
+    rng = np.random.default_rng(7)
+    for _ in range(6):
+        a, chi = rng.uniform(0.0, 0.3), rng.uniform(0.0, 2 * math.pi)
+        Uc = -300.0 * np.array([math.cos(a), math.sin(a) * math.cos(chi),
+                                math.sin(a) * math.sin(chi)])
+        Om = rng.normal(size=3) * 30.0
+        g = rng.normal(size=3)
+        g /= np.linalg.norm(g)
+        h0 = rng.uniform(-0.3, 0.9)
+        F, M = target_loads(body, LAYERED, 0.7, Uc, Om, g, h0)
+        F1, M1 = target_loads(body, LAYERED, 0.7, Uc, Om, g, h0, symmetry=False)
+        scale = max(np.linalg.norm(F1), 1e-300)
+        assert np.linalg.norm(F - F1) <= 1e-12 * scale
+        assert np.linalg.norm(M - M1) <= 1e-12 * scale * body.length
+        F, M = (np.array(v).ravel() for v in loads_function(body, "mixed")(
+            Uc, Om, body.params(), 0.7, SOFT.params()))
+        F1, M1 = (np.array(v).ravel() for v in loads_function(body, "mixed", symmetry=False)(
+            Uc, Om, body.params(), 0.7, SOFT.params()))
+        assert np.linalg.norm(F - F1) <= 1e-12 * np.linalg.norm(F1)
+        assert np.linalg.norm(M - M1) <= 1e-12 * np.linalg.norm(F1) * body.length
+
+
+def test_impact_rhs_jacobian_against_central_differences():
+    """The integrator's Jacobian (models/motion.py rhs_jacobian: forward mode, one column per
+    call) of the planar impact right-hand side of a partly immersed cone, against central
+    differences (a test-only second route; step 1e-6 relative: truncation ~1e-12, round-off
+    ~1e-10 of the column): 1e-6 of each column's largest entry."""
+    cone = BODIES["cone"]
+    f = impact_planar_rhs(cone, DEFAULT_RESOLUTION)
+    J = rhs_jacobian(f)
+    MP, Z = target_arrays(LAYERED)
+    args = (cone.params(), 0.7, MP, Z, 9.0, 0.5)
+    X0 = np.array([0.1, 0.45, 1.2, -280.0, 15.0, 12.0])  # nose 0.2 m into the clay, oblique
+    Jn = np.array(J(X0, *args))
+    for i in range(6):
+        h = 1e-6 * max(abs(X0[i]), 1.0)
+        e = np.zeros(6)
+        e[i] = h
+        fd = (np.array(f(X0 + e, *args)) - np.array(f(X0 - e, *args))).ravel() / (2 * h)
+        scale = np.abs(Jn[:, i]).max()
+        if i == 0:  # the position along the surface does not enter
+            assert scale == 0 and np.all(fd == 0)
+            continue
+        assert np.abs(fd - Jn[:, i]).max() < 1e-6 * scale, i

@@ -1,0 +1,119 @@
+"""Design against impact: the designed body and its comparison bodies striking a target
+(theory section 10) at the case's impact state and over a grid of obliquity and angle of
+attack.
+
+Each run is :func:`limstab.models.impact.penetrate` (planar: the attack in the plane of
+obliquity; a case whose impact is out of that plane runs spatially) with the body's own mass
+properties (same mass for every body, as the design problem fixes it). A run that fails
+numerically is kept as a row with its reason; the others stand.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+
+from limstab.models.errors import InputError, NumericalError
+from limstab.models.impact import Impact, penetrate
+
+__all__ = ["ImpactStudy", "impact_study", "default_grid", "OUTCOMES", "ROW_KEYS"]
+
+OUTCOMES = ("stopped", "ricochet", "perforated", "capsized")
+ROW_KEYS = ("body", "obliquity_deg", "alpha_deg", "outcome", "depth", "lateral",
+            "residual_speed", "max_alpha_deg", "alpha_full_immersion_deg",
+            "peak_deceleration_g", "error")
+"""Keys of every run's row (the numbers of :meth:`limstab.models.impact.Penetration.summary`;
+``error``: None, or why the run could not be computed)."""
+
+
+@dataclass(frozen=True)
+class ImpactStudy:
+    """The runs of :func:`impact_study`: ``rows`` (dicts of :data:`ROW_KEYS`), the grid
+    ``obliquities_deg`` and ``alphas_deg``, the ``impact`` state of the case (its obliquity
+    and alpha are grid points), the ``target`` and the ``dof`` of the runs."""
+
+    impact: Impact
+    target: object
+    obliquities_deg: tuple
+    alphas_deg: tuple
+    rows: tuple
+    dof: int
+
+    def row(self, body: str, obliquity_deg: float, alpha_deg: float) -> dict:
+        """The run of ``body`` at the grid point (degrees)."""
+        for r in self.rows:
+            if (r["body"] == body and r["obliquity_deg"] == obliquity_deg
+                    and r["alpha_deg"] == alpha_deg):
+                return r
+        raise KeyError((body, obliquity_deg, alpha_deg))
+
+    def to_dict(self) -> dict:
+        return {"impact": {"velocity": self.impact.velocity,
+                           "obliquity_deg": math.degrees(self.impact.obliquity),
+                           "alpha_deg": math.degrees(self.impact.alpha),
+                           "attack_plane_deg": math.degrees(self.impact.attack_plane),
+                           "omega": self.impact.omega},
+                "layers": [{"medium": "void" if la.medium is None else la.medium.name,
+                            "thickness": None if math.isinf(la.thickness) else la.thickness}
+                           for la in self.target.layers],
+                "obliquities_deg": list(self.obliquities_deg),
+                "alphas_deg": list(self.alphas_deg), "dof": self.dof,
+                "runs": [dict(r) for r in self.rows]}
+
+
+def default_grid(impact: Impact) -> tuple[tuple, tuple]:
+    """``(obliquities_deg, alphas_deg)``: 0, 30, 60 and 75 deg and the case's obliquity;
+    the case's angle of attack and twice it (5 deg if it is 0)."""
+    ob = math.degrees(impact.obliquity)
+    a = math.degrees(impact.alpha)
+    return (tuple(sorted({0.0, 30.0, 60.0, 75.0, round(ob, 6)})),
+            tuple(sorted({round(a, 6), round(2 * a, 6) if a else 5.0})))
+
+
+def _row(name, ob, a, pen=None, error=None) -> dict:
+    row = dict.fromkeys(ROW_KEYS)
+    row.update(body=name, obliquity_deg=ob, alpha_deg=a, error=error)
+    if pen is not None:
+        s = pen.summary()
+        for k in ROW_KEYS[3:-1]:
+            row[k] = s[k]
+    return row
+
+
+def impact_study(bodies: dict, mass_properties: dict, target, impact: Impact,
+                 obliquities_deg=None, alphas_deg=None, v_stop=None,
+                 say=lambda msg: None) -> ImpactStudy:
+    """Every body of ``bodies`` (name -> body; ``mass_properties`` name -> MassProperties)
+    striking ``target`` at ``impact`` with its obliquity and angle of attack replaced by each
+    grid point (degrees; default :func:`default_grid`). Planar unless ``impact`` is out of
+    the plane of obliquity."""
+    if obliquities_deg is None or alphas_deg is None:
+        ob0, a0 = default_grid(impact)
+        obliquities_deg = ob0 if obliquities_deg is None else obliquities_deg
+        alphas_deg = a0 if alphas_deg is None else alphas_deg
+    obliquities_deg = tuple(float(o) for o in obliquities_deg)
+    alphas_deg = tuple(float(a) for a in alphas_deg)
+    for name, values, lo, hi in (("obliquities_deg", obliquities_deg, 0.0, 90.0),
+                                 ("alphas_deg", alphas_deg, -90.0, 90.0)):
+        if not values:
+            raise InputError(f"impact.{name} = []: give at least one angle")
+        for v in values:
+            if not (lo <= v < hi and (name != "alphas_deg" or v > lo)):
+                raise InputError(f"impact.{name}: {v:g} is outside [{lo:g}, {hi:g})")
+    dof = 3 if impact.planar else 6
+    rows = []
+    for name, body in bodies.items():
+        for ob in obliquities_deg:
+            for a in alphas_deg:
+                imp = replace(impact, obliquity=math.radians(ob), alpha=math.radians(a))
+                try:
+                    pen = penetrate(body, target, mass_properties[name], imp, dof=dof,
+                                    v_stop=v_stop)
+                    rows.append(_row(name, ob, a, pen))
+                    say(f"  impact: {name}, obliquity {ob:g} deg, alpha {a:g} deg: "
+                        f"{pen.outcome}")
+                except NumericalError as e:
+                    rows.append(_row(name, ob, a, error=str(e)))
+                    say(f"  impact: {name}, obliquity {ob:g} deg, alpha {a:g} deg: {e}")
+    return ImpactStudy(impact=impact, target=target, obliquities_deg=obliquities_deg,
+                       alphas_deg=alphas_deg, rows=tuple(rows), dof=dof)

@@ -1,0 +1,133 @@
+"""Benchmarks of the impact problem (issue 11). Run with the others by
+``python tests/benchmarks/run.py`` or alone: ``python tests/benchmarks/run.py impact``.
+
+Prints, in one run, with the compiled code cached (a first run compiles it; the compile
+times are printed when they happen):
+
+(g) load evaluations per second with the free surface present (the body half in the
+    target, oblique, pitching): the compiled right-hand side of the planar impact
+    (exact clipped patch integrals, :mod:`limstab.models.layered_loads`) against the plain
+    route of the same loads, numpy over a triangle mesh clipped at the interfaces and the
+    contact line (:func:`limstab.models.mesh_loads.mesh_target_loads`, n = 64), with the
+    ratio; and the same fully immersed (the unclipped branch);
+(h) impacts to rest through two layers (soft clay over a clay half-space, 600 m/s, 20 deg
+    obliquity, 2 deg angle of attack), planar and spatial (attack plane 30 deg), for the
+    optimum cone and the default finned body: wall time of the integration, right-hand-side
+    calls, the time per call, and the numpy route's estimated time for the same calls;
+(i) the whole ``limstab penetrate`` process on its embedded default, next to ``python -c
+    "import casadi"``.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import subprocess
+import sys
+import time
+
+import numpy as np
+from limstab.design.case import load_penetration_case
+from limstab.models.bodies import Cone
+from limstab.models.impact import Impact, penetrate
+from limstab.models.jit import compiled_by_key
+from limstab.models.layered_loads import target_arrays
+from limstab.models.loads import DEFAULT_RESOLUTION
+from limstab.models.medium import preset
+from limstab.models.mesh import body_mesh
+from limstab.models.mesh_loads import mesh_target_loads
+from limstab.models.motion import compile_key, impact_planar_rhs
+from limstab.models.target import Layer, Target
+
+
+def per_call(fn, n_min=5, t_min=0.5):
+    fn()
+    n, t0 = 0, time.perf_counter()
+    while n < n_min or time.perf_counter() - t0 < t_min:
+        fn()
+        n += 1
+    return (time.perf_counter() - t0) / n
+
+
+def _bodies():
+    case = load_penetration_case(None)
+    finned = case.body
+    return case, {"cone": Cone(float(finned.length), float(finned.beta)), "finned N=4": finned}
+
+
+def loads_per_second(case, bodies):
+    print("\n(g) load evaluations with the free surface present (planar impact rhs, compiled)")
+    print(f"{'body':11s} {'state':16s} {'compile s':>9s} {'rhs us':>9s} {'evals/s':>9s} "
+          f"{'numpy us':>10s} {'numpy/rhs':>9s}")
+    target = case.target
+    MP, Z = target_arrays(target)
+    for name, body in bodies.items():
+        mp = body.mass_properties(density=7850.0)
+        t0 = time.perf_counter()
+        f = compiled_by_key(compile_key("impact_planar_rhs", body, "layered",
+                                        DEFAULT_RESOLUTION),
+                            lambda b=body: impact_planar_rhs(b, DEFAULT_RESOLUTION), opt="-O0")
+        t_compile = time.perf_counter() - t0
+        args = (body.params(), mp.x_c, MP, Z, mp.mass, mp.J)
+        th = math.radians(70.0)  # the axis 20 deg from the normal, pitched 2 deg more
+        mesh = body_mesh(body, 64)
+        for label, zc in (("half immersed", 0.5 * float(body.length) * math.sin(th)),
+                          ("immersed", 1.5)):
+            X = np.array([0.0, zc, th, -560.0, 20.0, 15.0])
+            t_rhs = per_call(lambda X=X: f(X, *args))
+            c, s = math.cos(th), math.sin(th)
+            g = np.array([s, c, 0.0])
+            h0 = zc - mp.x_c * s
+            t_np = per_call(lambda g=g, h0=h0: mesh_target_loads(
+                mesh, target, mp.x_c, [X[3], X[4], 0.0], [0.0, 0.0, X[5]], g, h0))
+            print(f"{name:11s} {label:16s} {t_compile:9.2f} {t_rhs*1e6:9.1f} {1/t_rhs:9.0f} "
+                  f"{t_np*1e6:10.1f} {t_np/t_rhs:9.2f}")
+            t_compile = 0.0
+
+
+def impacts(case, bodies):
+    print("\n(h) impacts to rest through two layers (soft clay 1.5 m over clay), 600 m/s, "
+          "20 deg obliquity, alpha 2 deg")
+    target = Target((Layer(preset("soft_clay"), 1.5), Layer(preset("clay"))))
+    print(f"{'body':11s} {'dof':>3s} {'outcome':10s} {'depth m':>8s} {'wall s':>7s} "
+          f"{'rhs calls':>9s} {'ms/call':>8s} {'numpy est. s':>12s}")
+    for name, body in bodies.items():
+        mp = body.mass_properties(density=7850.0)
+        mesh = body_mesh(body, 64)
+        X = (0.3, [-560.0, 20.0, 0.0], [0.0, 0.0, 15.0], [0.94, 0.34, 0.0], 0.2)
+        t_np = per_call(lambda: mesh_target_loads(mesh, target, mp.x_c, *X[1:3], X[3], X[4]),
+                        n_min=3)
+        for dof, plane in ((3, 0.0), (6, math.radians(30.0))):
+            imp = Impact(600.0, math.radians(20.0), math.radians(2.0), plane)
+            penetrate(body, target, mp, imp, dof=dof)  # compile or load, build the events
+            pen = penetrate(body, target, mp, imp, dof=dof)
+            print(f"{name:11s} {dof:3d} {pen.outcome:10s} {pen.summary()['depth']:8.4f} "
+                  f"{pen.wall_time:7.2f} {pen.n_rhs:9d} {pen.wall_time/pen.n_rhs*1e3:8.2f} "
+                  f"{pen.n_rhs*t_np:12.1f}")
+
+
+def process():
+    print("\n(i) whole process, limstab penetrate (embedded default; compiled code cached)")
+
+    def run(cmd):
+        t0 = time.perf_counter()
+        subprocess.run(cmd, check=True, capture_output=True)
+        return time.perf_counter() - t0
+
+    exe = os.path.join(os.path.dirname(sys.executable), "limstab")
+    t_import = min(run([sys.executable, "-c", "import casadi"]) for _ in range(3))
+    run([exe, "penetrate", "--json"])  # warm the cache
+    t_pen = [run([exe, "penetrate", "--json"]) for _ in range(2)]
+    print(f"python -c 'import casadi': {t_import:.2f} s; limstab penetrate --json: "
+          f"{min(t_pen):.1f} s / {max(t_pen):.1f} s (best / worst of 2)")
+
+
+def main():
+    case, bodies = _bodies()
+    loads_per_second(case, bodies)
+    impacts(case, bodies)
+    process()
+
+
+if __name__ == "__main__":
+    main()

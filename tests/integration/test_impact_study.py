@@ -1,0 +1,125 @@
+"""Design against impact (design/impact_study.py, design/case.py, design/job.py).
+
+* Case files: a design case may carry ``[[target.layer]]`` and ``[impact]`` (with the grid
+  ``obliquities_deg`` and ``alphas_deg``); without ``[[target.layer]]`` the target is a
+  half-space of ``[medium]``; bad grids and a target without an impact are named.
+* The study's rows are the impacts themselves (each row against a direct call of
+  ``penetrate``); the same body ricochets at grazing obliquity and stays in the target at a
+  small one;
+  a run that fails numerically is a row with its reason, and the other runs stand.
+"""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+from limstab.design.case import default_design_case_text, load_design_case, parse_design_case
+from limstab.design.impact_study import ROW_KEYS, default_grid, impact_study
+from limstab.models import Cone, InputError, SkirtCone, preset
+from limstab.models.impact import Impact, penetrate
+from limstab.models.target import Layer, Target
+
+try:
+    import tomllib
+except ModuleNotFoundError:  # pragma: no cover - Python < 3.11
+    import tomli as tomllib
+
+IMPACT_TOML = """
+[[target.layer]]
+preset = "soft_clay"
+thickness = 2.0
+[[target.layer]]
+preset = "concrete"
+[impact]
+velocity = 500.0
+obliquity_deg = 15.0
+alpha_deg = 1.5
+obliquities_deg = [0.0, 45.0, 15.0]
+alphas_deg = [1.5, 3.0]
+"""
+
+
+def _case(extra: str):
+    return parse_design_case(tomllib.loads(default_design_case_text() + extra))
+
+
+def test_design_case_with_a_target_and_an_impact():
+    case = _case(IMPACT_TOML)
+    assert [la.thickness for la in case.target.layers] == [2.0, math.inf]
+    assert case.impact.velocity == 500.0
+    assert case.impact.obliquity == pytest.approx(math.radians(15.0))
+    assert case.impact_grid == ((0.0, 15.0, 45.0), (1.5, 3.0))
+    half = _case("[impact]\nvelocity = 400.0\n")
+    assert len(half.target.layers) == 1 and half.target.layers[0].medium == half.medium
+    assert half.impact_grid == (None, None)
+    assert load_design_case().impact is None  # the default design case has none
+
+
+@pytest.mark.parametrize("extra, match", [
+    ("[[target.layer]]\npreset = \"clay\"\n", "without \\[impact\\]"),
+    ("[impact]\nvelocity = 400.0\nobliquities_deg = [95.0]\n", "impact.obliquities_deg"),
+    ("[impact]\nvelocity = 400.0\nalphas_deg = []\n", "impact.alphas_deg"),
+    ("[impact]\nvelocity = 400.0\nalphas_deg = [\"a\"]\n", "impact.alphas_deg"),
+    ("[impact]\nobliquity_deg = 10.0\n", "impact.velocity"),
+    ("[impact]\nvelocity = 400.0\nspin = 1.0\n", "spin"),
+    ("[target]\n[impact]\nvelocity = 400.0\n", "target.layer"),
+])
+def test_bad_impact_tables_are_named(extra, match):
+    with pytest.raises(InputError, match=match):
+        _case(extra)
+
+
+def test_default_grid_holds_the_case_state():
+    ob, al = default_grid(Impact(600.0, math.radians(20.0), math.radians(2.0)))
+    assert 20.0 in ob and 0.0 in ob and 2.0 in al and 4.0 in al
+    assert default_grid(Impact(600.0))[1] == (0.0, 5.0)
+
+
+def test_study_rows_are_the_impacts():
+    beta = math.radians(8.0)
+    cone = Cone(1.0, beta)
+    bodies = {"cone": cone, "skirt": SkirtCone(1.0, beta, 0.6, 1.2 * cone.base_area)}
+    mps = {k: b.mass_properties(density=7850.0) for k, b in bodies.items()}
+    target = Target((Layer(preset("concrete")),))
+    imp = Impact(300.0, math.radians(10.0))
+    st = impact_study(bodies, mps, target, imp, (10.0, 85.0), (0.0,))
+    assert len(st.rows) == 4 and all(set(r) == set(ROW_KEYS) for r in st.rows)
+    for name in bodies:
+        assert st.row(name, 85.0, 0.0)["outcome"] == "ricochet"
+        assert st.row(name, 10.0, 0.0)["outcome"] == "stopped"
+    direct = penetrate(bodies["skirt"], target, mps["skirt"], imp).summary()
+    r = st.row("skirt", 10.0, 0.0)
+    for k in ("depth", "lateral", "residual_speed", "max_alpha_deg", "peak_deceleration_g"):
+        assert r[k] == direct[k], k
+    assert st.to_dict()["runs"][0]["body"] == "cone"
+    with pytest.raises(KeyError):
+        st.row("cone", 33.0, 0.0)
+    with pytest.raises(InputError, match="obliquities_deg"):
+        impact_study(bodies, mps, target, imp, (90.0,), (1.0,))
+
+
+def test_a_failed_run_is_a_row_and_the_others_stand(monkeypatch):
+    from limstab.design import impact_study as module
+    from limstab.models.simulation import IntegrationError
+
+    def flaky(body, target, mp, imp, dof, v_stop):
+        if imp.obliquity > 0.5:
+            raise IntegrationError("penetrate: LSODA stopped (injected)")
+        return penetrate(body, target, mp, imp, dof=dof, v_stop=v_stop)
+
+    monkeypatch.setattr(module, "penetrate", flaky)
+    cone = Cone(1.0, math.radians(8.0))
+    st = module.impact_study({"cone": cone}, {"cone": cone.mass_properties(mass=30.0)},
+                             Target((Layer(preset("clay")),)), Impact(300.0), (0.0, 60.0), (0.0,))
+    assert st.row("cone", 60.0, 0.0)["error"] == "penetrate: LSODA stopped (injected)"
+    assert st.row("cone", 60.0, 0.0)["outcome"] is None
+    assert st.row("cone", 0.0, 0.0)["outcome"] == "stopped"
+
+
+def test_the_shipped_impact_design_case_parses():
+    from importlib.resources import files
+
+    case = load_design_case(str(files("limstab.design.cases") / "design_impact.toml"))
+    assert case.impact_grid == ((0.0, 20.0, 40.0, 60.0), (2.0, 5.0))
+    assert [la.medium.name for la in case.target.layers] == ["soft_clay", "concrete"]
