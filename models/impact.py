@@ -267,9 +267,10 @@ def penetrate(body, target, mass_props, impact: Impact, dof: int = 3,
     args = (body.params(), xc, MP, Zs, mass_props.mass, inertia)
     name = build.__name__
     if jit:
-        # -O0: the layered graph is large (gcc -O1 took minutes for a finned body)
+        # the right-hand side at -O1 (a finned body's 1.8 MB of C: 15 s of gcc, code 2-4
+        # times faster than -O0); its Jacobian, called every few dozen steps, at -O0
         f = compiled_by_key(compile_key(name, body, "layered", res),
-                            lambda: build(body, res), opt="-O0")
+                            lambda: build(body, res), opt="-O1")
         fjac = compiled_by_key(compile_key(f"{name}_jac", body, "layered", res),
                                lambda: rhs_jacobian(build(body, res)), opt="-O0")
     else:

@@ -3,28 +3,29 @@
 An element is loaded iff it lies in a non-void layer and moves into the medium, ``U.nu > 0``;
 its stresses are those of its layer. The depth of a body point ``P`` (body axes, origin at
 the vertex) is affine in ``P``: ``Z = h0 + g.P``, with ``g`` the target normal ``e_Z`` in
-body axes and ``h0`` the vertex depth [m]. The loads of the layer ``z_lo <= Z < z_hi`` are
-the patch integrals of :mod:`limstab.models.loads` over the part of the surface inside it:
+body axes and ``h0`` the vertex depth [m]. The loads of the layer ``z_lo <= Z < z_hi`` in the
+medium ``m`` are ``H(z_lo; m) - H(z_hi; m)``, with ``H(z; m)`` the loads of the part of the
+surface below the plane ``Z = z`` (:func:`halfspace_loads_function`): each evaluation cuts the
+body at one plane, and an interface that misses the body costs nothing. ``H`` is the patch
+integral of :mod:`limstab.models.loads` over the part with ``Z >= z``:
 
 * On a ring ``U.nu = a + b cos(phi) + d sin(phi)`` and ``Z = A + B cos(phi) + D sin(phi)``:
-  the loaded set is the intersection of three arcs (``U.nu > 0``, ``Z >= z_lo``,
-  ``Z < z_hi``) with the patch's azimuth window. Every arc end (closed forms) and the
-  window's ends are sorted (a min/max network, continuous in the state); between two
-  consecutive breaks each condition has one sign, taken at the piece's midpoint, and the
-  piece is integrated by Gauss-Legendre or skipped. For mixed friction the switch arc's ends
-  are breaks too.
+  the loaded set is the intersection of two arcs (``U.nu > 0``, ``Z >= z``) with the
+  patch's azimuth window. Every arc end (closed forms) and the window's ends are sorted (a
+  min/max network, continuous in the state); between two consecutive breaks each condition
+  has one sign, taken at the piece's midpoint, and the piece is integrated by Gauss-Legendre
+  or skipped. For mixed friction the switch arc's ends are breaks too.
 * On a plane strip ``U.nu`` and ``Z`` are affine in the strip coordinate: the loaded part is
   an intersection of intervals (closed form), with the mixed-model split point.
 * Along the meridian (rings) and along ``u`` (strips) the range is cut at the contact
-  stations of :mod:`limstab.models.loads` and, for each interface, where it becomes tangent
-  to a ring (closed form: ``A(s) +- |(B, D)|(s) = z`` is linear in the meridian coordinate),
-  where it crosses a strip's edge (bisection), and where it crosses the contact boundary
+  stations of :mod:`limstab.models.loads`, where the plane becomes tangent to a ring (closed
+  form: ``A(s) +- |(B, D)|(s) = z`` is linear in the meridian coordinate), where it crosses a
+  strip's or a sector's edge (bisection), and where it crosses the contact boundary
   (bisection on rings; closed form on strips, two lines): the integrals have kinks there.
 
-A layer that the body's bounding cylinder does not touch contributes nothing, and one that
-contains the whole cylinder contributes the unclipped loads of
-:func:`limstab.models.loads.loads_function`; only a layer with an interface through the
-body evaluates the clipped integrals (a short-circuit ``if_else``: the immersed part of a
+``H`` is nothing where the body's bounding cylinder lies above the plane and the unclipped
+loads of :func:`limstab.models.loads.loads_function` where it lies below; only a plane through
+the body evaluates the clipped integrals (a short-circuit ``if_else``: the immersed part of a
 penetration costs what the Cauchy problem costs).
 """
 
@@ -57,8 +58,8 @@ from .safe_math import safe_acos
 from .stress import switch_velocity, traction
 from .target import DEEP
 
-__all__ = ["ring_kernel_clipped", "strip_kernel_clipped", "slab_stations_function",
-           "slab_loads_function", "target_loads_function", "target_loads", "target_arrays",
+__all__ = ["ring_kernel_clipped", "strip_kernel_clipped", "halfspace_stations_function",
+           "halfspace_loads_function", "target_loads_function", "target_loads", "target_arrays",
            "body_depth_range", "MAX_LAYERS"]
 
 TWO_PI = 2 * math.pi
@@ -71,10 +72,10 @@ integral); where they can jump (an interface crossing a strip's edge) the full
 :data:`limstab.models.loads.BISECTIONS`."""
 
 
-def _slab_symbols():
-    """``g`` (3, the target normal in body axes), ``h0`` [m] (vertex depth), ``z_lo``,
-    ``z_hi`` [m] (the layer)."""
-    return ca.SX.sym("g", 3), ca.SX.sym("h0"), ca.SX.sym("z_lo"), ca.SX.sym("z_hi")
+def _plane_symbols():
+    """``g`` (3, the target normal in body axes), ``h0`` [m] (vertex depth), ``z`` [m] (the
+    cutting plane ``Z = z``)."""
+    return ca.SX.sym("g", 3), ca.SX.sym("h0"), ca.SX.sym("z")
 
 
 def _window(e, lo, hi):
@@ -84,17 +85,17 @@ def _window(e, lo, hi):
 
 def ring_kernel_clipped(friction: str, n: int, split: int = 2) -> ca.Function:
     """Kernel: ``int t dphi`` and ``int R x t dphi`` over the part of one ring in contact and
-    inside the layer ``z_lo <= Z < z_hi`` (module docstring).
+    below the plane, ``Z >= z`` (module docstring).
 
     Inputs ``q = [x, r, nx, nr, phi_lo, phi_hi]``, the state ``(U_c, Omega, x_c, mp)`` and the
-    slab ``(g, h0, z_lo, z_hi)``; output 6 (force then moment densities per unit ``r dl``).
+    plane ``(g, h0, z)``; output 6 (force then moment densities per unit ``r dl``).
     """
     key = ("ring", friction, n, split)
     if key in _KERNELS:
         return _KERNELS[key]
     q = ca.SX.sym("q", 6)
     Uc, Om, xc, mp = state_symbols()
-    g, h0, z_lo, z_hi = _slab_symbols()
+    g, h0, z = _plane_symbols()
     x, r, nx, nr, plo, phi_hi = (q[i] for i in range(6))
 
     def at(phi):
@@ -115,7 +116,7 @@ def ring_kernel_clipped(friction: str, n: int, split: int = 2) -> ca.Function:
         th = safe_acos((level - c0) / amp)
         return [_window(psi - th, plo, phi_hi), _window(psi + th, plo, phi_hi)]
 
-    breaks = [*arc(0.0, a, b, d), *arc(z_lo, A, B, D), *arc(z_hi, A, B, D)]
+    breaks = [*arc(0.0, a, b, d), *arc(z, A, B, D)]
     if friction in ("mixed", GENERAL):
         breaks += arc(switch_velocity(mp), a, b, d)
     breaks += [plo + (phi_hi - plo) * k / split for k in range(1, split)]
@@ -129,41 +130,38 @@ def ring_kernel_clipped(friction: str, n: int, split: int = 2) -> ca.Function:
     for lo, hi in zip(edges[:-1], edges[1:]):
         m = (lo + hi) / 2
         cm, sm = ca.cos(m), ca.sin(m)
-        un, Z = a + b * cm + d * sm, A + B * cm + D * sm
-        inside = ca.logic_and(un > 0, ca.logic_and(Z >= z_lo, Z < z_hi))
+        inside = ca.logic_and(a + b * cm + d * sm > 0, A + B * cm + D * sm >= z)
         out = out + ca.if_else(inside, gauss_pieces([(lo, hi)], n, f), ca.DM.zeros(6, 1))
-    fn = ca.Function(f"ring_clipped_{friction}_{n}_{split}", [q, Uc, Om, xc, mp, g, h0, z_lo,
-                                                              z_hi], [out])
+    fn = ca.Function(f"ring_clipped_{friction}_{n}_{split}", [q, Uc, Om, xc, mp, g, h0, z],
+                     [out])
     _KERNELS[key] = fn
     return fn
 
 
 def strip_kernel_clipped(friction: str, n: int) -> ca.Function:
     """Kernel: ``int t ds`` and ``int R x t ds`` over the part of one plane strip in contact
-    and inside the layer. Inputs ``q = [Q(3), e2(3), nu(3), s_lo, s_hi]``, the state, the
-    slab; output 6."""
+    and below the plane. Inputs ``q = [Q(3), e2(3), nu(3), s_lo, s_hi]``, the state, the
+    plane; output 6."""
     key = ("strip", friction, n)
     if key in _KERNELS:
         return _KERNELS[key]
     q = ca.SX.sym("q", 11)
     Uc, Om, xc, mp = state_symbols()
-    g, h0, z_lo, z_hi = _slab_symbols()
+    g, h0, z = _plane_symbols()
     Q, e2, nu, slo, shi = q[0:3], q[3:6], q[6:9], q[9], q[10]
 
     def at(s):
         return traction(Q + s * e2, nu, Uc, Om, xc, mp, friction)
 
     lo, hi, s_mid, c_mid, c1e = strip_contact(at(0.0)[2], at(1.0)[2], slo, shi)
-    # layer interval: Z = zq + zs s in [z_lo, z_hi)
+    # below the plane: Z = zq + zs s >= z
     zq, zs = h0 + ca.dot(g, Q), ca.dot(g, e2)
-    z_mid = zq + zs * s_mid
     flat = ca.fabs(zs) * (shi - slo) < _EPS
     zse = ca.if_else(flat, 1.0, zs)
-    up = zse > 0
-    r_lo, r_hi = (z_lo - zq) / zse, (z_hi - zq) / zse
-    in_flat = ca.logic_and(z_mid >= z_lo, z_mid < z_hi)
-    sl = ca.if_else(flat, ca.if_else(in_flat, slo, shi), ca.if_else(up, r_lo, r_hi))
-    sh = ca.if_else(flat, shi, ca.if_else(up, r_hi, r_lo))
+    root = (z - zq) / zse
+    below = zq + zs * s_mid >= z
+    sl = ca.if_else(flat, ca.if_else(below, slo, shi), ca.if_else(zse > 0, root, slo))
+    sh = ca.if_else(flat, shi, ca.if_else(zse > 0, shi, root))
     lo = ca.fmax(lo, sl)
     hi = ca.fmax(ca.fmin(hi, sh), lo)
     if friction in ("mixed", GENERAL):
@@ -177,7 +175,7 @@ def strip_kernel_clipped(friction: str, n: int) -> ca.Function:
         t, m, _ = at(s)
         return ca.vertcat(t, m)
 
-    fn = ca.Function(f"strip_clipped_{friction}_{n}", [q, Uc, Om, xc, mp, g, h0, z_lo, z_hi],
+    fn = ca.Function(f"strip_clipped_{friction}_{n}", [q, Uc, Om, xc, mp, g, h0, z],
                      [gauss_pieces(pieces, n, f)])
     _KERNELS[key] = fn
     return fn
@@ -191,11 +189,11 @@ def _linear_root(c0, c1):
     return ca.if_else(ok, -c0 / ca.if_else(ok, c1, 1.0), 2.0)
 
 
-def _ring_breaks(patch: RevolutionPatch, state, slab):
+def _ring_breaks(patch: RevolutionPatch, state, plane):
     """Meridian breaks in [0, 1] of a ring patch: the contact stations
-    (:mod:`limstab.models.loads`) and, for each interface, the tangency stations and the
-    crossings of the contact boundary (module docstring)."""
-    g, h0, z_lo, z_hi = slab
+    (:mod:`limstab.models.loads`), the plane's tangency stations and its crossings of the
+    contact boundary and of a sector's edges (module docstring)."""
+    g, h0, z = plane
     dx, dr = patch.x1 - patch.x0, patch.r1 - patch.r0
     gyz = ca.sqrt(g[1] ** 2 + g[2] ** 2 + _EPS**2)
 
@@ -217,15 +215,14 @@ def _ring_breaks(patch: RevolutionPatch, state, slab):
     A0, A1 = h0 + g[0] * patch.x0, g[0] * dx
     R0, R1 = gyz * patch.r0, gyz * dr  # amplitude of Z on the ring, affine in s
     psig = ca.atan2(g[2], g[1])
-    for z in (z_lo, z_hi):
-        breaks += [_linear_root(A0 + R0 - z, A1 + R1), _linear_root(A0 - R0 - z, A1 - R1)]
-        for sign in (1.0, -1.0):
-            def G(s, z=z, sign=sign):
-                amp = R0 + R1 * s + _EPS
-                th = safe_acos((z - A0 - A1 * s) / amp)
-                phi = psig + sign * th
-                return (a0 + a1 * s) + (b0 + b1 * s) * ca.cos(phi) + (d0 + d1 * s) * ca.sin(phi)
-            breaks.append(bisect_root(G, 0.0, 1.0, SLAB_BISECTIONS))
+    breaks += [_linear_root(A0 + R0 - z, A1 + R1), _linear_root(A0 - R0 - z, A1 - R1)]
+    for sign in (1.0, -1.0):
+        def G(s, sign=sign):
+            amp = R0 + R1 * s + _EPS
+            th = safe_acos((z - A0 - A1 * s) / amp)
+            phi = psig + sign * th
+            return (a0 + a1 * s) + (b0 + b1 * s) * ca.cos(phi) + (d0 + d1 * s) * ca.sin(phi)
+        breaks.append(bisect_root(G, 0.0, 1.0, SLAB_BISECTIONS))
     lo, hi = patch.phi_lo(0.5), patch.phi_hi(0.5)
     if not (isinstance(lo, float) and isinstance(hi, float) and hi - lo >= TWO_PI - 1e-12):
         # a patch with edges (a finned body's sectors and fin bases): where an interface or
@@ -239,16 +236,15 @@ def _ring_breaks(patch: RevolutionPatch, state, slab):
             # where the contact boundary or an interface crosses the edge
             breaks.append(bisect_root(lambda s, e=on_edge: normal_velocity(*e(s), state), 0, 1,
                                       SLAB_BISECTIONS))
-            for z in (z_lo, z_hi):
-                breaks.append(bisect_root(
-                    lambda s, e=on_edge, z=z: h0 + ca.dot(g, e(s)[0]) - z, 0.0, 1.0, SLAB_BISECTIONS))
+            breaks.append(bisect_root(lambda s, e=on_edge: h0 + ca.dot(g, e(s)[0]) - z, 0.0,
+                                      1.0, SLAB_BISECTIONS))
     return breaks
 
 
-def _strip_breaks(patch: PlanePatch, state, slab):
+def _strip_breaks(patch: PlanePatch, state, plane):
     """``u`` breaks in [0, 1] of a plane patch: where the contact line crosses an edge, where
-    each interface crosses an edge, and where it crosses the contact line."""
-    g, h0, z_lo, z_hi = slab
+    the plane crosses an edge, and where it crosses the contact line."""
+    g, h0, z = plane
     O, e1, e2, nu = (ca.vertcat(*v) for v in (patch.origin, patch.e1, patch.e2, patch.nu))
     du = patch.u1 - patch.u0
     c00 = normal_velocity(O + patch.u0 * e1, nu, state)  # U.nu = c00 + cu (u - u0) + cs s
@@ -262,37 +258,36 @@ def _strip_breaks(patch: PlanePatch, state, slab):
 
     breaks = [bisect_root(line(c00, cu, cs, f), patch.u0, patch.u1)
               for f in (patch.s_lo, patch.s_hi)]
-    for z in (z_lo, z_hi):
-        # full precision: on a strip parallel to the interface (zs = 0) the strip's integral
-        # jumps where the interface crosses it, so the error is first order in the location
-        breaks += [bisect_root(line(z00 - z, zu, zs, f), patch.u0, patch.u1)
-                   for f in (patch.s_lo, patch.s_hi)]
-        # the two lines c00 + cu v + cs s = 0 and z00 - z + zu v + zs s = 0, v = u - u0
-        det = cu * zs - cs * zu
-        ok = ca.fabs(det) > 1e-300
-        v = (cs * (z00 - z) - zs * c00) / ca.if_else(ok, det, 1.0)
-        breaks.append(ca.if_else(ok, v / du, 2.0))
+    # full precision: on a strip parallel to the plane (zs = 0) the strip's integral jumps
+    # where the plane crosses it, so the error is first order in the location
+    breaks += [bisect_root(line(z00 - z, zu, zs, f), patch.u0, patch.u1)
+               for f in (patch.s_lo, patch.s_hi)]
+    # the two lines c00 + cu v + cs s = 0 and z00 - z + zu v + zs s = 0, v = u - u0
+    det = cu * zs - cs * zu
+    ok = ca.fabs(det) > 1e-300
+    v = (cs * (z00 - z) - zs * c00) / ca.if_else(ok, det, 1.0)
+    breaks.append(ca.if_else(ok, v / du, 2.0))
     return breaks
 
 
-def slab_stations_function(body, res: Resolution, base: bool = False,
-                           part: str = "all") -> ca.Function:
-    """``(p, U_c, Omega, x_c, g, h0, z_lo, z_hi) -> (ring columns, ring weights, strip
-    columns, strip weights)`` of the lateral surface or the base (``part``: all its patches,
+def halfspace_stations_function(body, res: Resolution, base: bool = False,
+                                part: str = "all") -> ca.Function:
+    """``(p, U_c, Omega, x_c, g, h0, z) -> (ring columns, ring weights, strip columns, strip
+    weights)`` of the lateral surface or the base (``part``: all its patches,
     the axisymmetric ones, or one sector's, :data:`limstab.models.loads.PARTS`), each patch's
     range cut at the
-    contact and interface stations of the state and the layer."""
+    contact stations of the state and the stations of the plane ``Z = z``."""
     key = ("stations", type(body), body.structure(), res, base, part)
     if key in _KERNELS:
         return _KERNELS[key]
     p = ca.SX.sym("p", len(body.PARAM_NAMES))
     state = (ca.SX.sym("U_c", 3), ca.SX.sym("Omega", 3), ca.SX.sym("x_c"))
-    slab = _slab_symbols()
+    plane = _plane_symbols()
     patches = part_patches(body, p, base, part)
     rings, rw, strips, sw = [], [], [], []
     for patch in patches:
         if isinstance(patch, RevolutionPatch):
-            sig, wts = axial_rule(res, _ring_breaks(patch, state, slab))
+            sig, wts = axial_rule(res, _ring_breaks(patch, state, plane))
             dx, dr = patch.x1 - patch.x0, patch.r1 - patch.r0
             length = ca.fabs(patch.nr * dx - patch.nx * dr)
             for s, w in zip(sig, wts):
@@ -301,7 +296,7 @@ def slab_stations_function(body, res: Resolution, base: bool = False,
                                         patch.phi_hi(s)))
                 rw.append(w * length * r)
         else:
-            sig, wts = axial_rule(res, _strip_breaks(patch, state, slab))
+            sig, wts = axial_rule(res, _strip_breaks(patch, state, plane))
             O, e1, e2, nu = (ca.vertcat(*v) for v in (patch.origin, patch.e1, patch.e2,
                                                       patch.nu))
             area = ca.norm_2(ca.cross(e1, e2))
@@ -314,22 +309,22 @@ def slab_stations_function(body, res: Resolution, base: bool = False,
             else [ca.DM.zeros(6, 0), ca.DM.zeros(0, 1)])
     outs += ([ca.horzcat(*strips), ca.vertcat(*sw)] if strips
              else [ca.DM.zeros(11, 0), ca.DM.zeros(0, 1)])
-    fn = ca.Function(f"{body.kind}_slab_stations_{part}", [p, *state, *slab], outs,
-                     ["p", "U_c", "Omega", "x_c", "g", "h0", "z_lo", "z_hi"],
+    fn = ca.Function(f"{body.kind}_halfspace_stations_{part}", [p, *state, *plane], outs,
+                     ["p", "U_c", "Omega", "x_c", "g", "h0", "z"],
                      ["rings", "ring_w", "strips", "strip_w"])
     _KERNELS[key] = fn
     return fn
 
 
-def _clipped_group(st, friction, res, p, Uc, Om, xc, mp, slab):
-    rings, rw, strips, sw = st(p, Uc, Om, xc, *slab)
+def _clipped_group(st, friction, res, p, Uc, Om, xc, mp, plane):
+    rings, rw, strips, sw = st(p, Uc, Om, xc, *plane)
     total = ca.MX.zeros(6, 1)
     if st.size2_out(0):
         k = ring_kernel_clipped(friction, res.n_azimuth, res.azimuth_split)
-        total += ca.mtimes(k.map(st.size2_out(0))(rings, Uc, Om, xc, mp, *slab), rw)
+        total += ca.mtimes(k.map(st.size2_out(0))(rings, Uc, Om, xc, mp, *plane), rw)
     if st.size2_out(2):
         k = strip_kernel_clipped(friction, res.n_azimuth)
-        total += ca.mtimes(k.map(st.size2_out(2))(strips, Uc, Om, xc, mp, *slab), sw)
+        total += ca.mtimes(k.map(st.size2_out(2))(strips, Uc, Om, xc, mp, *plane), sw)
     return total
 
 
@@ -341,16 +336,18 @@ def body_depth_range(body_radius, L, g, h0):
     return ca.mmin(ends) - lateral, ca.mmax(ends) + lateral
 
 
-def _clipped_loads(body, friction, res, symmetry, p, Uc, Om, xc, mp, slab):
+def _clipped_loads(body, friction, res, symmetry, p, Uc, Om, xc, mp, plane):
     """The clipped integrals (6: F then M about C) of the lateral surface and of the base
-    (skipped at run time where it cannot be loaded, :func:`limstab.models.loads.base_loaded`),
-    a finned body's sectors by one sector's graph (:func:`limstab.models.loads.sector_sum`)."""
+    (skipped at run time where it cannot be loaded, :func:`limstab.models.loads.base_loaded`)
+    below the plane, a finned body's sectors by one sector's graph
+    (:func:`limstab.models.loads.sector_sum`)."""
 
     def build(base):
-        return lambda part, p, Uc, Om, xc, mp, *slab: _clipped_group(
-            slab_stations_function(body, res, base, part), friction, res, p, Uc, Om, xc, mp, slab)
+        return lambda part, p, Uc, Om, xc, mp, *plane: _clipped_group(
+            halfspace_stations_function(body, res, base, part), friction, res, p, Uc, Om, xc,
+            mp, plane)
 
-    args = [p, Uc, Om, xc, mp, *slab]
+    args = [p, Uc, Om, xc, mp, *plane]
     lateral = sector_sum(body, build(False), args, (1, 2, 5), symmetry, "clipped_lateral")
     bsym = [ca.MX.sym(f"b{i}", *a.shape) for i, a in enumerate(args)]
     base_fn = ca.Function("clipped_base", bsym, [sector_sum(body, build(True), bsym, (1, 2, 5),
@@ -359,37 +356,35 @@ def _clipped_loads(body, friction, res, symmetry, p, Uc, Om, xc, mp, slab):
                                 True)
 
 
-def slab_loads_function(body, friction: str, res: Resolution = DEFAULT_RESOLUTION,
-                        symmetry: bool = True) -> ca.Function:
-    """The loads of one layer, ``(U_c, Omega, p, x_c, mp, g, h0, z_lo, z_hi) -> (F, M)``
-    [N, N m], body axes, M about C: nothing if the body's bounding cylinder misses the layer,
-    the unclipped loads if it lies inside, the clipped integrals otherwise (module
-    docstring); ``symmetry``: the clipped integrals of a finned body by one sector's graph
-    (False: every patch in one graph, the second route of the tests)."""
+def halfspace_loads_function(body, friction: str, res: Resolution = DEFAULT_RESOLUTION,
+                             symmetry: bool = True) -> ca.Function:
+    """``H``: the loads of the part of the surface below the plane ``Z = z`` in one medium,
+    ``(U_c, Omega, p, x_c, mp, g, h0, z) -> (F, M)`` [N, N m], body axes, M about C: nothing
+    if the body's bounding cylinder lies above the plane, the unclipped loads if it lies below,
+    the clipped integrals otherwise (module docstring); ``symmetry``: the clipped integrals of
+    a finned body by one sector's graph (False: every patch in one graph, the second route of
+    the tests)."""
     if friction not in (*FRICTION_MODELS, GENERAL):
         raise InputError(f"medium.friction = {friction!r} is unknown; allowed: {FRICTION_MODELS}")
-    key = ("slab_loads", type(body), body.structure(), friction, res, symmetry)
+    key = ("halfspace_loads", type(body), body.structure(), friction, res, symmetry)
     if key in _KERNELS:
         return _KERNELS[key]
     Uc, Om, xc, mp = ca.MX.sym("U_c", 3), ca.MX.sym("Omega", 3), ca.MX.sym("x_c"), ca.MX.sym("mp", 5)
     p = ca.MX.sym("p", len(body.PARAM_NAMES))
-    g, h0, z_lo, z_hi = ca.MX.sym("g", 3), ca.MX.sym("h0"), ca.MX.sym("z_lo"), ca.MX.sym("z_hi")
-    args = [Uc, Om, p, xc, mp, g, h0, z_lo, z_hi]
+    g, h0, z = ca.MX.sym("g", 3), ca.MX.sym("h0"), ca.MX.sym("z")
+    args = [Uc, Om, p, xc, mp, g, h0, z]
     sym = [ca.MX.sym(a.name(), *a.shape) for a in args]
-    sUc, sOm, sp, sxc, smp, *sslab = sym
-    clipped = _clipped_loads(body, friction, res, symmetry, sp, sUc, sOm, sxc, smp, sslab)
+    sUc, sOm, sp, sxc, smp, *splane = sym
+    clipped = _clipped_loads(body, friction, res, symmetry, sp, sUc, sOm, sxc, smp, splane)
     clipped_fn = ca.Function("clipped_loads", sym, [clipped])
     full = loads_function(body, friction, res, symmetry=symmetry)
     full_fn = ca.Function("full_loads", sym, [ca.vertcat(*full(sUc, sOm, sp, sxc, smp))])
     # the bounding cylinder: the body's largest radius
-    r_max = body.family_max_radius(p)
-    zmin, zmax = body_depth_range(r_max, p[1], g, h0)
-    inside = ca.logic_and(zmin >= z_lo, zmax < z_hi)
-    missed = ca.logic_or(zmax < z_lo, zmin >= z_hi)
-    out = ca.if_else(missed, ca.MX.zeros(6, 1),
-                     ca.if_else(inside, full_fn(*args), clipped_fn(*args), True), True)
-    fn = ca.Function(f"{body.kind}_slab_loads_{friction}", args, [out[0:3], out[3:6]],
-                     ["U_c", "Omega", "p", "x_c", "mp", "g", "h0", "z_lo", "z_hi"], ["F", "M"])
+    zmin, zmax = body_depth_range(body.family_max_radius(p), p[1], g, h0)
+    out = ca.if_else(zmax < z, ca.MX.zeros(6, 1),
+                     ca.if_else(zmin >= z, full_fn(*args), clipped_fn(*args), True), True)
+    fn = ca.Function(f"{body.kind}_halfspace_loads_{friction}", args, [out[0:3], out[3:6]],
+                     ["U_c", "Omega", "p", "x_c", "mp", "g", "h0", "z"], ["F", "M"])
     _KERNELS[key] = fn
     return fn
 
@@ -418,7 +413,8 @@ def target_loads_function(body, res: Resolution = DEFAULT_RESOLUTION,
                           symmetry: bool = True) -> ca.Function:
     """The loads of a layered target: ``(U_c, Omega, p, x_c, MP, g, h0, Z) -> (F, M)``, with
     ``MP`` and ``Z`` of :func:`target_arrays` (one graph per body family and resolution;
-    ``symmetry`` as in :func:`slab_loads_function`)."""
+    ``symmetry`` as in :func:`halfspace_loads_function`): ``sum_k H(z_lo,k; m_k) - H(z_hi,k;
+    m_k)`` over the layers (module docstring)."""
     key = ("target_loads", type(body), body.structure(), res, symmetry)
     if key in _KERNELS:
         return _KERNELS[key]
@@ -426,11 +422,12 @@ def target_loads_function(body, res: Resolution = DEFAULT_RESOLUTION,
     Uc, Om, xc = ca.MX.sym("U_c", 3), ca.MX.sym("Omega", 3), ca.MX.sym("x_c")
     p = ca.MX.sym("p", len(body.PARAM_NAMES))
     MP, g, h0, Z = ca.MX.sym("MP", 5, K), ca.MX.sym("g", 3), ca.MX.sym("h0"), ca.MX.sym("Z", 2, K)
-    layer = slab_loads_function(body, GENERAL, res, symmetry)
+    H = halfspace_loads_function(body, GENERAL, res, symmetry)
     F, M = ca.MX.zeros(3, 1), ca.MX.zeros(3, 1)
     for k in range(K):
-        Fk, Mk = layer(Uc, Om, p, xc, MP[:, k], g, h0, Z[0, k], Z[1, k])
-        F, M = F + Fk, M + Mk
+        F_top, M_top = H(Uc, Om, p, xc, MP[:, k], g, h0, Z[0, k])
+        F_bot, M_bot = H(Uc, Om, p, xc, MP[:, k], g, h0, Z[1, k])
+        F, M = F + F_top - F_bot, M + M_top - M_bot
     fn = ca.Function(f"{body.kind}_target_loads", [Uc, Om, p, xc, MP, g, h0, Z], [F, M],
                      ["U_c", "Omega", "p", "x_c", "MP", "g", "h0", "Z"], ["F", "M"])
     _KERNELS[key] = fn

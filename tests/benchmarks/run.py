@@ -1,7 +1,7 @@
 """Benchmarks of the load routes (issue 2) and of the stability analysis and the Cauchy problem
 (issue 3, :mod:`stability`) and of the design job (issue 4, :mod:`design_job`). Run all:
 ``python tests/benchmarks/run.py``; one part: ``python tests/benchmarks/run.py loads``,
-``... stability`` or ``... design``.
+``... stability``, ``... design`` or ``... impact`` (:mod:`impact`).
 
 Prints, in one run: build and JIT-compile times and the time of one load evaluation by
 (a) the symbolic patch route (compiled CasADi Function), at its default resolution, with its
@@ -109,7 +109,7 @@ def main():
 if __name__ == "__main__":
     import sys
 
-    which = sys.argv[1:] or ["loads", "stability", "design"]
+    which = sys.argv[1:] or ["loads", "stability", "design", "impact"]
     if "loads" in which:
         main()
     if "stability" in which:
@@ -126,3 +126,10 @@ if __name__ == "__main__":
         import design_job
 
         design_job.main()
+    if "impact" in which:
+        import os
+
+        sys.path.insert(0, os.path.dirname(__file__))
+        import impact
+
+        impact.main()

@@ -50,3 +50,26 @@ def test_the_public_objects_have_examples():
         finder = doctest.DocTestFinder(recurse=False)
         tests = finder.find(obj, obj.__name__, globs={})
         assert sum(len(t.examples) for t in tests) > 0, f"{obj.__name__} has no example"
+
+
+def test_the_theory_names_code_that_exists():
+    """Every dotted name ``limstab.<package>.<module>[.<object>]`` the theory document cites
+    (its "In the code" lines) imports and resolves: the document cannot drift from the code."""
+    import importlib
+    import re
+    from importlib.resources import files
+
+    text = (files("limstab.models") / "theory.md").read_text(encoding="utf-8")
+    names = sorted(set(re.findall(r"`(limstab\.(?:models|design|reports)(?:\.\w+)+)`", text)))
+    assert len(names) > 20
+    for name in names:
+        parts = name.split(".")
+        for k in range(len(parts), 1, -1):  # the longest importable module prefix
+            try:
+                obj = importlib.import_module(".".join(parts[:k]))
+                break
+            except ModuleNotFoundError:
+                continue
+        for attr in parts[k:]:
+            assert hasattr(obj, attr), name
+            obj = getattr(obj, attr)
