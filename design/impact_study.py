@@ -5,12 +5,16 @@ attack.
 Each run is :func:`limstab.models.impact.penetrate` (planar: the attack in the plane of
 obliquity; a case whose impact is out of that plane runs spatially) with the body's own mass
 properties (same mass for every body, as the design problem fixes it). A run that fails
-numerically is kept as a row with its reason; the others stand.
+numerically is kept as a row with its reason; the others stand. With ``workers > 1`` the runs
+go to worker processes, after each body's first run in this process (which compiles or loads
+its code once, so the workers only load it); the rows are the same and in the same order.
 """
 
 from __future__ import annotations
 
 import math
+import multiprocessing
+from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, replace
 
 from limstab.models.errors import InputError, NumericalError
@@ -70,23 +74,34 @@ def default_grid(impact: Impact) -> tuple[tuple, tuple]:
             tuple(sorted({round(a, 6), round(2 * a, 6) if a else 5.0})))
 
 
-def _row(name, ob, a, pen=None, error=None) -> dict:
+def _row(name, ob, a, summary=None, error=None) -> dict:
     row = dict.fromkeys(ROW_KEYS)
     row.update(body=name, obliquity_deg=ob, alpha_deg=a, error=error)
-    if pen is not None:
-        s = pen.summary()
+    if summary is not None:
         for k in ROW_KEYS[3:-1]:
-            row[k] = s[k]
+            row[k] = summary[k]
     return row
+
+
+def _run(task) -> dict:
+    """One run (in this process or a worker): ``task = (name, ob, a, body, target, mp,
+    impact, dof, v_stop)`` -> its row."""
+    name, ob, a, body, target, mp, impact, dof, v_stop = task
+    imp = replace(impact, obliquity=math.radians(ob), alpha=math.radians(a))
+    try:
+        return _row(name, ob, a, penetrate(body, target, mp, imp, dof=dof,
+                                           v_stop=v_stop).summary())
+    except NumericalError as e:
+        return _row(name, ob, a, error=str(e))
 
 
 def impact_study(bodies: dict, mass_properties: dict, target, impact: Impact,
                  obliquities_deg=None, alphas_deg=None, v_stop=None,
-                 say=lambda msg: None) -> ImpactStudy:
+                 say=lambda msg: None, workers: int = 1) -> ImpactStudy:
     """Every body of ``bodies`` (name -> body; ``mass_properties`` name -> MassProperties)
     striking ``target`` at ``impact`` with its obliquity and angle of attack replaced by each
     grid point (degrees; default :func:`default_grid`). Planar unless ``impact`` is out of
-    the plane of obliquity."""
+    the plane of obliquity. ``workers``: processes for the runs (module docstring)."""
     if obliquities_deg is None or alphas_deg is None:
         ob0, a0 = default_grid(impact)
         obliquities_deg = ob0 if obliquities_deg is None else obliquities_deg
@@ -101,19 +116,30 @@ def impact_study(bodies: dict, mass_properties: dict, target, impact: Impact,
             if not (lo <= v < hi and (name != "alphas_deg" or v > lo)):
                 raise InputError(f"impact.{name}: {v:g} is outside [{lo:g}, {hi:g})")
     dof = 3 if impact.planar else 6
-    rows = []
-    for name, body in bodies.items():
-        for ob in obliquities_deg:
-            for a in alphas_deg:
-                imp = replace(impact, obliquity=math.radians(ob), alpha=math.radians(a))
-                try:
-                    pen = penetrate(body, target, mass_properties[name], imp, dof=dof,
-                                    v_stop=v_stop)
-                    rows.append(_row(name, ob, a, pen))
-                    say(f"  impact: {name}, obliquity {ob:g} deg, alpha {a:g} deg: "
-                        f"{pen.outcome}")
-                except NumericalError as e:
-                    rows.append(_row(name, ob, a, error=str(e)))
-                    say(f"  impact: {name}, obliquity {ob:g} deg, alpha {a:g} deg: {e}")
+    tasks = [(name, ob, a, body, target, mass_properties[name], impact, dof, v_stop)
+             for name, body in bodies.items() for ob in obliquities_deg for a in alphas_deg]
+    rows = {}
+
+    def done(k, row):
+        rows[k] = row
+        what = f"not computed: {row['error']}" if row["error"] else row["outcome"]
+        say(f"  impact: {row['body']}, obliquity {row['obliquity_deg']:g} deg, alpha "
+            f"{row['alpha_deg']:g} deg: {what} ({len(rows)}/{len(tasks)})")
+
+    first = {}
+    for k, t in enumerate(tasks):
+        first.setdefault(t[0], k)
+    for k in first.values():  # each body's first run here: its code is compiled once
+        done(k, _run(tasks[k]))
+    rest = [k for k in range(len(tasks)) if k not in rows]
+    if workers > 1 and len(rest) > 1:
+        ctx = multiprocessing.get_context("spawn")  # no fork of a process with threads
+        with ProcessPoolExecutor(min(workers, len(rest)), mp_context=ctx) as pool:
+            for k, row in zip(rest, pool.map(_run, [tasks[k] for k in rest])):
+                done(k, row)
+    else:
+        for k in rest:
+            done(k, _run(tasks[k]))
     return ImpactStudy(impact=impact, target=target, obliquities_deg=obliquities_deg,
-                       alphas_deg=alphas_deg, rows=tuple(rows), dof=dof)
+                       alphas_deg=alphas_deg, rows=tuple(rows[k] for k in range(len(tasks))),
+                       dof=dof)

@@ -20,6 +20,7 @@ Drag comparisons use the drag-optimum nose (the case's ``criterion = "drag"``); 
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -109,7 +110,7 @@ def run_design(case, progress=None, parallel: bool = False) -> DesignResult:
 
     ``parallel``: compute the report's (m, S) map (:func:`design_map`, which needs nothing
     the NLPs compute) in a second process while the NLPs run (the CLI does, on a machine
-    with two cores or more: ~9 s of the ~50 s job). A script must then guard its top level
+    with two cores or more: ~9 s of the ~50 s job), and a case's impacts on all cores. A script must then guard its top level
     with ``if __name__ == "__main__":`` (the process is spawned and imports the script), so
     the default is serial."""
     say = progress or (lambda msg: None)
@@ -123,12 +124,12 @@ def run_design(case, progress=None, parallel: bool = False) -> DesignResult:
             f"({S_oc:.6g}, ...) m^2 (the largest depends on the fin count)")
     map_result, stop_map = _start_map(case, parallel, say)
     try:
-        return _run(case, say, map_result)
+        return _run(case, say, map_result, parallel)
     finally:
         stop_map()
 
 
-def _run(case, say, map_result) -> DesignResult:
+def _run(case, say, map_result, parallel: bool = False) -> DesignResult:
     """The job after the input checks: NLPs, comparison bodies, studies, simulations."""
     spec, medium, V = case.spec, case.medium, case.velocity
     per, numerical = {}, {}
@@ -212,7 +213,7 @@ def _run(case, say, map_result) -> DesignResult:
     impact = None
     if case.impact is not None:
         say("impacts on the target ...")
-        impact = run_impact_study(case, bodies, rows, say)
+        impact = run_impact_study(case, bodies, rows, say, parallel)
     for name, why in failures.items():
         notes.append(f"{name}: not computed: {why}")
     return DesignResult(case=case, best=best, per_fin_count=per, rows=rows, bodies=bodies,
@@ -225,10 +226,11 @@ IMPACT_BODIES = ("finned", "cone", "skirt (same Delta)", "skirt (best Delta)")
 (or, where no skirt reaches it, the skirt of the best Delta)."""
 
 
-def run_impact_study(case, bodies, rows, say=lambda msg: None):
+def run_impact_study(case, bodies, rows, say=lambda msg: None, parallel: bool = False):
     """The designed body, the cone and one skirt cone (:data:`IMPACT_BODIES`), each
     homogeneous with the case's mass, striking the case's target
-    (:func:`limstab.design.impact_study.impact_study`)."""
+    (:func:`limstab.design.impact_study.impact_study`; with ``parallel``, on the machine's
+    cores)."""
     from .impact_study import impact_study
 
     chosen = {}
@@ -239,7 +241,8 @@ def run_impact_study(case, bodies, rows, say=lambda msg: None):
             chosen[name] = bodies[name]
     mps = {name: b.mass_properties(mass=case.spec.mass) for name, b in chosen.items()}
     obliquities, alphas = case.impact_grid
-    return impact_study(chosen, mps, case.target, case.impact, obliquities, alphas, say=say)
+    return impact_study(chosen, mps, case.target, case.impact, obliquities, alphas, say=say,
+                        workers=(os.cpu_count() or 1) if parallel else 1)
 
 
 MAP_POINTS = 50
@@ -265,7 +268,6 @@ def _start_map(case, parallel: bool, say):
     cores or more the map is computed now in a spawned process (a failure to start falls
     back to serial; an error in the map is raised by ``get``; ``stop`` ends the process if
     the job fails before it is collected), else by ``get``."""
-    import os
 
     if parallel and (os.cpu_count() or 1) >= 2:
         import multiprocessing

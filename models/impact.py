@@ -267,12 +267,14 @@ def penetrate(body, target, mass_props, impact: Impact, dof: int = 3,
     args = (body.params(), xc, MP, Zs, mass_props.mass, inertia)
     name = build.__name__
     if jit:
-        # the right-hand side at -O1 (a finned body's 1.8 MB of C: 15 s of gcc, code 2-4
-        # times faster than -O0); its Jacobian, called every few dozen steps, at -O0
+        # -O1: a finned body's right-hand side is 1.8 MB of C (15 s of gcc), its Jacobian
+        # 4.9 MB (50 s); the code runs 2-4 times faster than at -O0, and the Jacobian is most
+        # of a slow impact's time (an oblique body coming to rest across an interface: 224
+        # calls, 33 s of 47 s at -O0)
         f = compiled_by_key(compile_key(name, body, "layered", res),
                             lambda: build(body, res), opt="-O1")
         fjac = compiled_by_key(compile_key(f"{name}_jac", body, "layered", res),
-                               lambda: rhs_jacobian(build(body, res)), opt="-O0")
+                               lambda: rhs_jacobian(build(body, res)), opt="-O1")
     else:
         f = build(body, res)
         fjac = rhs_jacobian(f)

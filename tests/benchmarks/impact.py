@@ -39,14 +39,8 @@ from limstab.models.mesh_loads import mesh_target_loads
 from limstab.models.motion import compile_key, impact_planar_rhs
 from limstab.models.target import Layer, Target
 
-
-def per_call(fn, n_min=5, t_min=0.5):
-    fn()
-    n, t0 = 0, time.perf_counter()
-    while n < n_min or time.perf_counter() - t0 < t_min:
-        fn()
-        n += 1
-    return (time.perf_counter() - t0) / n
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from run import per_call  # noqa: E402  (the benchmarks' one timer)
 
 
 def _bodies():

@@ -85,8 +85,9 @@ def _one_dimensional(body, target, m, V0, v_stop):
 
 
 @pytest.mark.parametrize("body", [CONE, FinnedBody(1.0, math.radians(8.0), 4, 0.0, math.pi / 4),
+                                  FinnedBody(1.0, math.radians(8.0), 4, 0.4, math.radians(70.0)),
                                   SkirtCone(1.0, math.radians(8.0), 0.6, 2.0 * CONE.base_area)],
-                         ids=["cone", "pyramid", "skirt"])
+                         ids=["cone", "pyramid", "finned", "skirt"])
 def test_normal_impact_against_the_closed_form(body):
     mp = body.mass_properties(density=7850.0)
     V0 = 400.0

@@ -93,6 +93,9 @@ def test_study_rows_are_the_impacts():
     for k in ("depth", "lateral", "residual_speed", "max_alpha_deg", "peak_deceleration_g"):
         assert r[k] == direct[k], k
     assert st.to_dict()["runs"][0]["body"] == "cone"
+    # on two worker processes: the same rows, in the same order
+    par = impact_study(bodies, mps, target, imp, (10.0, 85.0), (0.0,), workers=2)
+    assert par.rows == st.rows
     with pytest.raises(KeyError):
         st.row("cone", 33.0, 0.0)
     with pytest.raises(InputError, match="obliquities_deg"):
@@ -123,3 +126,29 @@ def test_the_shipped_impact_design_case_parses():
     case = load_design_case(str(files("limstab.design.cases") / "design_impact.toml"))
     assert case.impact_grid == ((0.0, 20.0, 40.0, 60.0), (2.0, 5.0))
     assert [la.medium.name for la in case.target.layers] == ["soft_clay", "concrete"]
+
+
+def test_the_job_studies_the_design_the_cone_and_one_skirt():
+    """design/job.py run_impact_study: the designed body, the cone and the skirt of the same
+    Delta (not also the best-Delta one); a body whose row could not be computed is left out."""
+    from limstab.design.job import run_impact_study
+    from limstab.models import FinnedBody
+
+    case = _case(IMPACT_TOML.replace("obliquities_deg = [0.0, 45.0, 15.0]",
+                                     "obliquities_deg = [15.0]")
+                 .replace("alphas_deg = [1.5, 3.0]", "alphas_deg = [1.5]")
+                 .replace("velocity = 500.0", "velocity = 150.0"))
+    beta = case.beta
+    cone = Cone(1.0, beta)
+    bodies = {"finned": FinnedBody(1.0, beta, 4, 0.5, math.radians(80.0)), "cone": cone,
+              "skirt (same Delta)": SkirtCone(1.0, beta, 0.9, 1.2 * cone.base_area),
+              "skirt (best Delta)": SkirtCone(1.0, beta, 0.95, 1.2 * cone.base_area),
+              "ribbed, 4 ribs": FinnedBody(1.0, beta, 4, 0.0, math.radians(40.0))}
+    rows = {name: {"error": None} for name in bodies}
+    rows["cone"] = {"error": "injected"}
+    st = run_impact_study(case, bodies, rows)
+    assert [r["body"] for r in st.rows] == ["finned", "skirt (same Delta)"]
+    assert all(r["error"] is None and r["outcome"] in ("stopped", "perforated", "capsized",
+                                                       "ricochet") for r in st.rows)
+    assert st.to_dict()["layers"] == [{"medium": "soft_clay", "thickness": 2.0},
+                                      {"medium": "concrete", "thickness": None}]

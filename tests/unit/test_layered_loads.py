@@ -161,8 +161,9 @@ def test_bad_targets_are_rejected():
 
 
 @pytest.mark.parametrize("body", [FinnedBody(1.0, BETA, 3, 0.4, math.radians(75.0), 0.3),
-                                  FinnedBody(1.0, BETA, 4, 0.0, math.pi / 4, -1.1)],
-                         ids=["finned-3", "pyramid-4"])
+                                  FinnedBody(1.0, BETA, 4, 0.0, math.pi / 4, -1.1),
+                                  FinnedBody(1.0, BETA, 2, 0.3, math.radians(80.0), 0.7)],
+                         ids=["finned-3", "pyramid-4", "finned-2"])
 def test_one_sector_graph_gives_the_loads_of_every_patch(body):
     """The loads of a finned body by one sector's graph mapped over the N turned states
     (models/loads.py sector_sum) against every patch in one graph: the same integrals in
