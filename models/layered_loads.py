@@ -39,6 +39,7 @@ import numpy as np
 from .bodies.base import PlanePatch, RevolutionPatch
 from .loads import (
     DEFAULT_RESOLUTION,
+    KINK_BISECTIONS,
     Resolution,
     axial_rule,
     base_loaded,
@@ -47,6 +48,7 @@ from .loads import (
     loads_function,
     normal_velocity,
     part_patches,
+    patch_edges,
     quadratic_roots,
     sector_sum,
     sorted_network,
@@ -65,13 +67,6 @@ __all__ = ["ring_kernel_clipped", "strip_kernel_clipped", "halfspace_stations_fu
 TWO_PI = 2 * math.pi
 _EPS = 1e-12  # m/s and m: regularization of the sinusoids' amplitudes
 _KERNELS: dict = {}
-SLAB_BISECTIONS = 24
-"""Halvings of the bisections for the stations where the integrals have kinks (a kink located
-to 6e-8 of its range: misplaced by d inside a Gauss piece it costs about d^2 of the piece's
-integral); where they can jump (an interface crossing a strip's edge) the full
-:data:`limstab.models.loads.BISECTIONS`."""
-
-
 def _plane_symbols():
     """``g`` (3, the target normal in body axes), ``h0`` [m] (vertex depth), ``z`` [m] (the
     cutting plane ``Z = z``)."""
@@ -222,22 +217,12 @@ def _ring_breaks(patch: RevolutionPatch, state, plane):
             th = safe_acos((z - A0 - A1 * s) / amp)
             phi = psig + sign * th
             return (a0 + a1 * s) + (b0 + b1 * s) * ca.cos(phi) + (d0 + d1 * s) * ca.sin(phi)
-        breaks.append(bisect_root(G, 0.0, 1.0, SLAB_BISECTIONS))
-    lo, hi = patch.phi_lo(0.5), patch.phi_hi(0.5)
-    if not (isinstance(lo, float) and isinstance(hi, float) and hi - lo >= TWO_PI - 1e-12):
-        # a patch with edges (a finned body's sectors and fin bases): where an interface or
-        # the contact boundary crosses an edge, the ring integral has a kink
-        for edge in (patch.phi_lo, patch.phi_hi):
-            def on_edge(s, edge=edge):
-                x, r, phi = patch.x0 + s * dx, patch.r0 + s * dr, edge(s)
-                c, sn = ca.cos(phi), ca.sin(phi)
-                P = ca.vertcat(x, r * c, r * sn)
-                return P, ca.vertcat(patch.nx, patch.nr * c, patch.nr * sn)
-            # where the contact boundary or an interface crosses the edge
-            breaks.append(bisect_root(lambda s, e=on_edge: normal_velocity(*e(s), state), 0, 1,
-                                      SLAB_BISECTIONS))
-            breaks.append(bisect_root(lambda s, e=on_edge: h0 + ca.dot(g, e(s)[0]) - z, 0.0,
-                                      1.0, SLAB_BISECTIONS))
+        breaks.append(bisect_root(G, 0.0, 1.0, KINK_BISECTIONS))
+    for e in patch_edges(patch):  # where the contact boundary or the plane crosses an edge
+        breaks.append(bisect_root(lambda s, e=e: normal_velocity(*e(s), state), 0.0, 1.0,
+                                  KINK_BISECTIONS))
+        breaks.append(bisect_root(lambda s, e=e: h0 + ca.dot(g, e(s)[0]) - z, 0.0, 1.0,
+                                  KINK_BISECTIONS))
     return breaks
 
 

@@ -31,9 +31,10 @@ How the contact region is integrated (never by masking quadrature points):
   continuous: the integrator sees no jumps of the quadrature error. Without this split a pitch rate comparable to
   ``V sin(beta) / L`` put a kink inside a panel: 1e-3..1e-2 relative error in the loads of a
   slender cone at ``q = omega L / V = 0.05..0.5`` (found by the property-based tests,
-  ``tests/property``). Not split (smaller kinks that remain inside a piece): the mixed
-  model's switch stations and, on a finned body's cone sectors, where a loaded arc's end
-  crosses the sector's moving edge.
+  ``tests/property``). A finned body's cone sectors and fin-base halves are also cut where
+  the contact boundary crosses their azimuth edges (without it, 8e-4 error in the loads of
+  the default finned body at alpha near beta in concrete). Not split (a smaller kink that
+  remains inside a piece): the mixed model's switch stations along the meridian.
 
 Each ring or strip is one call of a small kernel ``casadi.Function``; the kernels are mapped
 over all stations (``Function.map``), which keeps the graph small and fast to compile.
@@ -150,8 +151,10 @@ def ring_kernel(friction: str, n: int, split: int = 2) -> ca.Function:
         usw = switch_velocity(mp)
         ths = safe_acos((usw - a) / rho)
         partial = ca.logic_or(partial, ca.logic_and(usw - a < rho, usw - a > -rho))
-        # the outer pieces (un below the switch velocity) are narrow at speed: fewer points
-        rel = [(-th0, -ths, 1, max(n // 2, 2)), (-ths, ths, split, n), (ths, th0, 1, max(n // 2, 2))]
+        # every piece gets n points: the outer ones (u_n below the switch velocity) are narrow
+        # at speed, but at a low speed or a small beta they are most of the ring (with n/2
+        # points: 3.4e-4 error in the loads of a cone at 100 m/s in clay)
+        rel = [(-th0, -ths, 1, n), (-ths, ths, split, n), (ths, th0, 1, n)]
     else:
         rel = [(-th0, th0, split, n)]
     # Where the loaded set is the whole ring or empty, its position is irrelevant: use the
@@ -313,9 +316,36 @@ def normal_velocity(P, nu, state):
     return ca.dot(U, nu)
 
 
+KINK_BISECTIONS = 24
+"""Halvings of the bisections for stations where an integral has a kink (located to 6e-8 of
+its range: a kink misplaced by d inside a Gauss piece costs about d^2 of the piece's
+integral); where an integral can jump, the full :data:`BISECTIONS`."""
+
+
+def patch_edges(patch: RevolutionPatch) -> list:
+    """The azimuth edges of a ring patch that is not a full revolution (a finned body's cone
+    sectors and fin-base halves), each as ``s -> (P, nu)`` along the meridian coordinate
+    ``s`` in [0, 1] (body axes); [] for a full ring."""
+    lo, hi = patch.phi_lo(0.5), patch.phi_hi(0.5)
+    if isinstance(lo, float) and isinstance(hi, float) and hi - lo >= TWO_PI - 1e-12:
+        return []
+    dx, dr = patch.x1 - patch.x0, patch.r1 - patch.r0
+
+    def on(edge):
+        def at(s):
+            x, r, phi = patch.x0 + s * dx, patch.r0 + s * dr, edge(s)
+            c, sn = ca.cos(phi), ca.sin(phi)
+            return (ca.vertcat(x, r * c, r * sn), ca.vertcat(patch.nx, patch.nr * c,
+                                                             patch.nr * sn))
+        return at
+
+    return [on(patch.phi_lo), on(patch.phi_hi)]
+
+
 def _ring_stations(patch: RevolutionPatch, res: Resolution, state):
     """Columns ``[x, r, nx, nr, phi_lo, phi_hi]`` and weights ``w dl r`` of a patch's rings,
-    the meridian cut at the contact stations of ``state = (U_c, Omega, x_c)``."""
+    the meridian cut at the contact stations of ``state = (U_c, Omega, x_c)`` and where the
+    contact boundary crosses the patch's azimuth edges."""
     dx, dr = patch.x1 - patch.x0, patch.r1 - patch.r0
     breaks = None
     if res.contact_split:
@@ -332,8 +362,11 @@ def _ring_stations(patch: RevolutionPatch, res: Resolution, state):
             coef.append(((u0 + u180) / 2, (u0 - u180) / 2, u90 - (u0 + u180) / 2))
         (a0, b0, d0), (a_1, b_1, d_1) = coef
         a1, b1, d1 = a_1 - a0, b_1 - b0, d_1 - d0
-        breaks = quadratic_roots(a1**2 - b1**2 - d1**2, 2 * (a0 * a1 - b0 * b1 - d0 * d1),
-                                  a0**2 - b0**2 - d0**2)
+        breaks = list(quadratic_roots(a1**2 - b1**2 - d1**2, 2 * (a0 * a1 - b0 * b1 - d0 * d1),
+                                      a0**2 - b0**2 - d0**2))
+        # where the contact boundary crosses a sector's edge (a kink of the ring integral)
+        breaks += [bisect_root(lambda s, e=e: normal_velocity(*e(s), state), 0.0, 1.0,
+                               KINK_BISECTIONS) for e in patch_edges(patch)]
     sig, wts = axial_rule(res, breaks)
     length = ca.fabs(patch.nr * dx - patch.nx * dr)  # meridian length (normal is unit)
     cols, ws = [], []

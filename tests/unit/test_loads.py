@@ -170,3 +170,24 @@ def test_jacobian_matches_finite_differences():
         fd = (np.array(g(x0 + e)) - np.array(g(x0 - e))).ravel() / (2 * h)
         scale = np.abs(Jn[:, i]).max() + 1e-300
         assert np.abs(fd - Jn[:, i]).max() < 1e-5 * scale, i
+
+
+@pytest.mark.parametrize("body, medium, d_alpha_deg, omega", [
+    (Cone(1.0, math.radians(1.69)), "clay", -0.275, 0.0),
+    (FinnedBody(1.0, math.radians(1.69), 4, 0.5, math.radians(80.0)), "concrete", -0.175, 5.0),
+], ids=["cone-mixed", "finned-none"])
+def test_strength_dominated_states_near_alpha_equal_beta(body, medium, d_alpha_deg, omega):
+    """At 100 m/s with alpha near beta the strength C1 dominates (u_n ~ V sin beta is small),
+    the traction jumps from 0 to C1 at the contact boundary, and the boundary runs near a
+    generator. Two ways this state defeated the default rule (found by an oblique impact that
+    skidded along a concrete slab): a mixed-friction ring's pieces below the switch velocity,
+    most of the ring at low speed, had n/2 Gauss points (3.4e-4 error, the cone); the contact
+    boundary crossing a finned sector's edge was not a station (8e-4, the finned body). Both
+    are mended; default against a fine rule: 1e-6 (measured 3e-10 and 3e-8)."""
+    m = preset(medium)
+    a = body.beta + math.radians(d_alpha_deg)
+    U, Om = [-100.0 * math.cos(a), 100.0 * math.sin(a), 0.0], [0.0, 0.0, omega]
+    F, M = patch_loads(body, m, 0.786, U, Om)
+    Ff, Mf = patch_loads(body, m, 0.786, U, Om, Resolution(12, 24, 24, 8))
+    assert np.linalg.norm(F - Ff) < 1e-6 * np.linalg.norm(Ff)
+    assert np.linalg.norm(M - Mf) < 1e-6 * np.linalg.norm(Ff) * body.length
