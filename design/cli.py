@@ -8,6 +8,9 @@
                                                   the Cauchy problem (nonlinear motion to rest)
     limstab design [CASE.toml] [--report PATH] [--json]   the main job: fin design NLP,
                                                   comparison bodies, simulations, PDF report
+    limstab penetrate [CASE.toml] [--json] [--dof 3|6] [--out FILE] [--plot FILE]
+                                                  an impact on a layered target
+    limstab cache info|clear [--json]             the compiled-code cache
     limstab --version
 
 Exit codes (:mod:`models.errors`): 0 done; 2 bad or infeasible input (an invalid parameter, a
@@ -125,7 +128,34 @@ def build_parser() -> argparse.ArgumentParser:
     m.add_argument("--resolution", type=int, default=64, metavar="N",
                    help="azimuthal subdivisions of the base contour (default 64, >= 3)")
     m.set_defaults(func=_cmd_mesh)
+
+    c = sub.add_parser("cache", help="the compiled-code cache: where it is, its size; clear it",
+                       description="The compiled-code cache ($LIMSTAB_CACHE, else "
+                                   "$XDG_CACHE_HOME/limstab or ~/.cache/limstab).")
+    c.add_argument("action", choices=("info", "clear"),
+                   help="info: path, libraries, size, compiles; clear: remove its files")
+    c.add_argument("--json", action="store_true", help="print one JSON object")
+    c.set_defaults(func=_cmd_cache)
     return p
+
+
+def _cmd_cache(args) -> int:
+    from limstab.models.jit import cache_clear, cache_info
+
+    if args.action == "clear":
+        n = cache_clear()
+        out = {**cache_info(), "removed": n}
+    else:
+        out = cache_info()
+    if args.json:
+        print(json.dumps(out, indent=2))
+        return 0
+    print(f"cache: {out['path']}")
+    print(f"  {out['libraries']} libraries, {out['bytes'] / 1e6:.1f} MB, "
+          f"{out['compiles']} compiles logged")
+    if "removed" in out:
+        print(f"  removed {out['removed']} files")
+    return 0
 
 
 # -- output ---------------------------------------------------------------------------------------

@@ -70,18 +70,67 @@ def _generate(fn, tmp: str) -> str:
 
 
 def _compile_to(src: str, lib: str, opt: str, compiler: str) -> bool:
-    """Compile ``src`` into the shared library ``lib`` (temporary name, then rename)."""
+    """Compile ``src`` into the shared library ``lib`` (temporary name, then rename), and
+    note it in the cache's ``compile.log``."""
     import subprocess
+    import time
 
     try:
         os.makedirs(os.path.dirname(lib), exist_ok=True)
         part = f"{lib}.{os.getpid()}.part"
+        t0 = time.perf_counter()
         subprocess.run([compiler, opt, *COMPILE_FLAGS[1:], src, "-o", part, "-lm"],
                        check=True, capture_output=True)
         os.replace(part, lib)
+        with contextlib.suppress(OSError), open(os.path.join(cache_dir(), COMPILE_LOG),
+                                                "a") as log:
+            log.write(f"{os.path.basename(lib)} {opt} {time.perf_counter() - t0:.1f} s "
+                      f"pid {os.getpid()}\n")
         return True
     except (OSError, subprocess.CalledProcessError):
         return False
+
+
+COMPILE_LOG = "compile.log"
+"""One line per library compiled into the cache (name, flags, seconds, process)."""
+
+
+@contextlib.contextmanager
+def _lock(path: str):
+    """An exclusive lock on ``path + ".lock"`` (``fcntl.flock``; held until the block
+    ends, released by the OS if the process dies): processes that need the same library at
+    the same time compile it once, the others wait and load it. No lock where ``fcntl`` is
+    missing (then they may both compile; the rename keeps each file whole)."""
+    try:
+        import fcntl
+    except ImportError:  # pragma: no cover - not POSIX
+        yield
+        return
+    try:
+        os.makedirs(os.path.dirname(path), exist_ok=True)
+        fh = open(path + ".lock", "a")
+    except OSError:  # pragma: no cover - an unwritable cache: compile unlocked
+        yield
+        return
+    with fh:
+        fcntl.flock(fh, fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            fcntl.flock(fh, fcntl.LOCK_UN)
+
+
+def _load(name: str, lib: str):
+    """``casadi.external(name, lib)``, or None (and the file removed) if the library does not
+    load: a truncated or corrupt cache entry is rebuilt, not a crash."""
+    import casadi as ca
+
+    try:
+        return ca.external(name, lib)
+    except RuntimeError:
+        with contextlib.suppress(OSError):
+            os.remove(lib)
+        return None
 
 
 _TOO_BIG: set = set()
@@ -90,6 +139,18 @@ _TOO_BIG: set = set()
 def _code_too_big(fn) -> bool:
     """True if :func:`_code_library` just declined ``fn`` for its size."""
     return id(fn) in _TOO_BIG
+
+
+def _usable(name: str, lib: str) -> bool:
+    """True if ``lib`` exists and loads (a corrupt file is removed: :func:`_load`)."""
+    if not os.path.exists(lib):
+        return False
+    if lib not in _LOADED:
+        f = _load(name, lib)
+        if f is None:
+            return False
+        _LOADED[lib] = f
+    return True
 
 
 def _code_library(fn, opt: str, compiler: str) -> str | None:
@@ -110,8 +171,10 @@ def _code_library(fn, opt: str, compiler: str) -> str | None:
         digest = hashlib.sha256((code + ca.__version__ + opt + " ".join(COMPILE_FLAGS[1:])
                                  ).encode()).hexdigest()[:24]
         lib = os.path.join(cache_dir(), f"{fn.name()}_{digest}.so")
-        if not os.path.exists(lib) and not _compile_to(src, lib, opt, compiler):
-            return None
+        if not _usable(fn.name(), lib):
+            with _lock(lib):  # compiled once across processes
+                if not _usable(fn.name(), lib) and not _compile_to(src, lib, opt, compiler):
+                    return None
     return lib
 
 
@@ -127,7 +190,6 @@ def compiled(fn, compiler: str = "gcc", opt: str = "-O3"):
     where the integrator needs values. Falls back to ``fn`` itself (the virtual machine) if
     no compiler works. :func:`compiled_by_key` also skips building the graph.
     """
-    import casadi as ca
 
     hit = _BY_FUNCTION.get((id(fn), opt))
     if hit is not None and hit[0] is fn:
@@ -135,8 +197,9 @@ def compiled(fn, compiler: str = "gcc", opt: str = "-O3"):
     lib = _code_library(fn, opt, compiler)
     if lib is None:
         return fn
-    if lib not in _LOADED:
-        _LOADED[lib] = ca.external(fn.name(), lib)
+    if lib not in _LOADED:  # loaded by _usable, unless another process just compiled it
+        f = _load(fn.name(), lib)
+        _LOADED[lib] = fn if f is None else f
     _BY_FUNCTION[(id(fn), opt)] = (fn, _LOADED[lib])  # keeps fn alive: its id stays unique
     return _LOADED[lib]
 
@@ -184,7 +247,6 @@ def compiled_by_key(key: tuple, build, compiler: str = "gcc", opt: str = "-O3"):
     """
     import hashlib
 
-    import casadi as ca
 
     name = str(key[0])
     digest = hashlib.sha256((repr(key) + source_digest() + opt).encode()).hexdigest()[:24]
@@ -195,27 +257,65 @@ def compiled_by_key(key: tuple, build, compiler: str = "gcc", opt: str = "-O3"):
     if os.path.exists(too_big):
         _LOADED[("key", digest)] = fn = build()
         return fn
-    if not os.path.exists(lib):
-        # a miss (new key, or the models source changed): build the graph and reuse the
-        # library of identical generated code if there is one; compile only new code
-        fn = build()
-        if fn.name() != name:
-            raise ValueError(f"compiled_by_key: the Function is named {fn.name()!r}, "
-                             f"the key says {name!r}")
-        code_lib = _code_library(fn, opt, compiler)
-        if code_lib is None:  # no compiler, or too much code: the virtual machine
-            _LOADED[("key", digest)] = fn
-            if _code_too_big(fn):
-                _TOO_BIG.discard(id(fn))
-                with contextlib.suppress(OSError):
-                    os.makedirs(cache_dir(), exist_ok=True)
-                    open(too_big, "w").close()
-            return fn
-        try:
-            part = f"{lib}.{os.getpid()}.part"
-            shutil.copyfile(code_lib, part)
-            os.replace(part, lib)
-        except OSError:
-            lib = code_lib
-    _LOADED[("key", digest)] = ca.external(name, lib)
+    if os.path.exists(lib):
+        f = _load(name, lib)
+        if f is not None:
+            _LOADED[("key", digest)] = f
+            return f
+    # a miss (new key, the models source changed, or a corrupt entry): build the graph and
+    # reuse the library of identical generated code if there is one; compile only new code
+    fn = build()
+    if fn.name() != name:
+        raise ValueError(f"compiled_by_key: the Function is named {fn.name()!r}, "
+                         f"the key says {name!r}")
+    code_lib = _code_library(fn, opt, compiler)
+    if code_lib is None:  # no compiler, or too much code: the virtual machine
+        _LOADED[("key", digest)] = fn
+        if _code_too_big(fn):
+            _TOO_BIG.discard(id(fn))
+            with contextlib.suppress(OSError):
+                os.makedirs(cache_dir(), exist_ok=True)
+                open(too_big, "w").close()
+        return fn
+    try:
+        part = f"{lib}.{os.getpid()}.part"
+        shutil.copyfile(code_lib, part)
+        os.replace(part, lib)
+    except OSError:
+        lib = code_lib
+    f = _load(name, lib)
+    _LOADED[("key", digest)] = fn if f is None else f
     return _LOADED[("key", digest)]
+
+
+def cache_info() -> dict:
+    """The compiled-code cache: ``path``, ``libraries`` (count), ``bytes`` (total size of its
+    files), ``compiles`` (lines of :data:`COMPILE_LOG`)."""
+    d = cache_dir()
+    names = os.listdir(d) if os.path.isdir(d) else []
+    size = sum(os.path.getsize(os.path.join(d, n)) for n in names
+               if os.path.isfile(os.path.join(d, n)))
+    compiles = 0
+    if COMPILE_LOG in names:
+        with open(os.path.join(d, COMPILE_LOG)) as fh:
+            compiles = sum(1 for _ in fh)
+    return {"path": d, "libraries": sum(n.endswith(".so") for n in names), "bytes": size,
+            "compiles": compiles}
+
+
+CACHE_SUFFIXES = (".so", ".vm", ".lock", ".part", COMPILE_LOG)
+
+
+def cache_clear() -> int:
+    """Remove the cache's files (libraries, markers, locks, the log; nothing else); returns
+    how many were removed."""
+    d = cache_dir()
+    if not os.path.isdir(d):
+        return 0
+    n = 0
+    for name in os.listdir(d):
+        if name.endswith(CACHE_SUFFIXES) or ".part" in name:
+            with contextlib.suppress(OSError):
+                os.remove(os.path.join(d, name))
+                n += 1
+    return n
