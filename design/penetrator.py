@@ -8,6 +8,7 @@ section 1), and returns a typed result with named fields and ``to_dict()``::
     pen.stability(600.0)          # LinearStability (worst plane): margin, static_margin, ...
     pen.speed_range(600.0)        # SpeedRange: the frozen Delta(V) down to V_min
     pen.simulate(600.0, alpha0)   # Simulation: the nonlinear motion to rest, its verdict, plot()
+    pen.impact(600.0, target, obliquity=math.radians(20))   # Penetration: oblique entry
     pen.info(600.0)               # prints the key numbers;  pen.draw("body.png")
 
 The physics is :mod:`limstab.models`; this module only puts it together (and hands figures to
@@ -179,6 +180,23 @@ class Penetrator:
         traj = simulate(self.body, self.medium, self.mass_properties, V0, alpha0, omega0,
                         dof=dof, chi=roll if dof == 6 else 0.0, depth_H=H, **options)
         return Simulation(trajectory=traj, linear=lin, alpha0=float(alpha0), depth_H=H)
+
+    def impact(self, V0: float, target, obliquity: float = 0.0, alpha0: float = 0.0,
+               attack_plane: float = 0.0, omega0: float = 0.0, roll: float = 0.0,
+               dof: int | None = None, **options):
+        """The impact at speed ``V0`` [m/s] on ``target`` (:class:`limstab.models.Target`)
+        with ``obliquity`` [rad] from the surface normal, angle of attack ``alpha0`` [rad] in
+        the attack plane at ``attack_plane`` [rad], pitch rate ``omega0`` [rad/s] and fin
+        ``roll`` [rad] (theory section 10), to rest, ricochet, perforation or capsizing: a
+        :class:`limstab.models.impact.Penetration` (``summary()`` for the numbers). ``dof``:
+        3 (planar) or 6; default 3 where the attack is in the plane of obliquity, else 6;
+        ``options`` go to :func:`limstab.models.impact.penetrate` (``v_stop``, ...). The
+        medium of the penetrator is not used: each layer has its own."""
+        from limstab.models.impact import Impact, penetrate
+
+        imp = Impact(V0, obliquity, alpha0, attack_plane, omega0, roll)
+        return penetrate(self.body, target, self.mass_properties, imp,
+                         dof=(3 if imp.planar else 6) if dof is None else dof, **options)
 
     # -- looking -------------------------------------------------------------------------------
     def summary(self, V: float) -> dict:

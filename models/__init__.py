@@ -1,4 +1,4 @@
-"""limstab.models: the physics (theory sections 1-7), and only the physics.
+"""limstab.models: the physics (theory sections 1-10), and only the physics.
 
 The medium and its stresses, the body families, the exact loads, the equations of motion,
 the linear stability criteria, the nonlinear motion and the penetration depth, as CasADi
@@ -28,6 +28,9 @@ _EXPORTS = {
     "stability_margin": "stability", "default_v_min": "stability",
     "Trajectory": "simulation", "simulate": "simulation", "VerdictRules": "simulation",
     "penetration_depth": "depth",
+    "Layer": "target", "Target": "target", "half_space": "target",
+    "Impact": "impact", "penetrate": "impact", "Penetration": "impact",
+    "target_loads": "layered_loads",
     "InputError": "errors", "NumericalError": "errors",
 }
 __all__ = sorted(_EXPORTS)

@@ -141,3 +141,22 @@ def test_subnormal_dimensions_are_zero():
     assert math.isfinite(a.Y_a) and a.margin == r.margin
     with pytest.raises(InputError, match="body.beta_deg"):
         Cone(1.0, 1e-311)
+
+
+def test_impact_is_the_penetrate_of_models():
+    """Penetrator.impact puts an Impact together (speed first, radians) and calls
+    limstab.models.penetrate: the same Penetration as the direct call; an attack out of the
+    plane of obliquity defaults to 6 DOF."""
+    from limstab.models import Impact, Layer, Target, penetrate
+
+    cone = Cone(1.0, math.radians(8.0))
+    pen = Penetrator.of(cone, CLAY, density=7850.0)
+    target = Target((Layer(CLAY, 0.5), Layer(preset("concrete"))))
+    r = pen.impact(300.0, target, obliquity=math.radians(15.0), alpha0=math.radians(1.0))
+    d = penetrate(cone, target, pen.mass_properties,
+                  Impact(300.0, math.radians(15.0), math.radians(1.0)), dof=3)
+    assert r.dof == 3 and r.summary()["depth"] == d.summary()["depth"]
+    assert r.outcome == d.outcome
+    r6 = pen.impact(300.0, target, obliquity=math.radians(15.0), alpha0=math.radians(1.0),
+                    attack_plane=0.5)
+    assert r6.dof == 6 and abs(r6.position[-1, 1]) > 0  # out of the plane of obliquity
