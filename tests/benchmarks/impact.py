@@ -1,8 +1,8 @@
 """Benchmarks of the impact problem (issue 11). Run with the others by
 ``python tests/benchmarks/run.py`` or alone: ``python tests/benchmarks/run.py impact``.
 
-Prints, in one run, with the compiled code cached (a first run compiles it; the compile
-times are printed when they happen):
+Prints, in one run, with the compiled code cached (a first run compiles it; "first s" is the
+time of the first access to the compiled right-hand side: a compile on a miss, else a load):
 
 (g) load evaluations per second with the free surface present (the body half in the
     target, oblique, pitching): the compiled right-hand side of the planar impact
@@ -51,7 +51,7 @@ def _bodies():
 
 def loads_per_second(case, bodies):
     print("\n(g) load evaluations with the free surface present (planar impact rhs, compiled)")
-    print(f"{'body':11s} {'state':16s} {'compile s':>9s} {'rhs us':>9s} {'evals/s':>9s} "
+    print(f"{'body':11s} {'state':16s} {'first s':>9s} {'rhs us':>9s} {'evals/s':>9s} "
           f"{'numpy us':>10s} {'numpy/rhs':>9s}")
     target = case.target
     MP, Z = target_arrays(target)
