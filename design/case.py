@@ -51,7 +51,7 @@ from __future__ import annotations
 import difflib
 import math
 import sys
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 from limstab.models import optimum
@@ -636,7 +636,7 @@ PENETRATE_DEFAULT_CASE = "penetrate_default.toml"
 _LAYER_KEYS = (*_MEDIUM_KEYS, "thickness", "void")
 _PENETRATE_TABLES = {"medium": _MEDIUM_KEYS, "body": None, "mass": _MASS_KEYS,
                      "target": ("layer",), "impact": _IMPACT_KEYS,
-                     "simulation": ("dof", "v_stop")}
+                     "simulation": ("dof", "v_stop"), "dispersion": None}
 
 
 @dataclass(frozen=True)
@@ -655,6 +655,7 @@ class PenetrationCase:
     v_stop: float | None = None
     source: str = "<string>"
     text: str = ""
+    dispersion: dict = field(default_factory=dict)
 
     def mass_properties(self) -> MassProperties:
         return self.body.mass_properties(**self.mass.kwargs())
@@ -788,6 +789,12 @@ def parse_penetration_case(data: dict, source: str = "<dict>", text: str = "") -
         raise InputError(f"simulation.dof = {dof!r} must be 3 or 6")
     v_stop = _number("simulation", sim, "v_stop", 0.0, V, True, True,
                      unit=" [m/s] (below impact.velocity)")
+    dispersion = {}
+    if "dispersion" in data:
+        from .dispersion import parse_dispersion
+
+        dispersion = parse_dispersion(data["dispersion"], len(target.layers),
+                                      float(body.length))
     return PenetrationCase(body=body, mass=mass, target=target, impact=impact, medium=medium,
                            beta_source=bsrc, dof=int(dof), v_stop=v_stop, source=source,
-                           text=text)
+                           text=text, dispersion=dispersion)

@@ -27,7 +27,8 @@ import numpy as np
 from limstab.models.errors import InputError
 from scipy.special import ndtr, ndtri
 
-__all__ = ["Distribution", "PARAMETERS", "parse_dispersion", "sample_inputs", "valid_range"]
+__all__ = ["Distribution", "PARAMETERS", "parse_dispersion", "sample_inputs", "valid_range",
+           "apply_sample"]
 
 PARAMETERS = {
     "impact.velocity": (0.0, math.inf, True, True),
@@ -176,3 +177,37 @@ def sample_inputs(dists: dict, seed: int, index: int) -> dict:
     # (0, 1): random() is in [0, 1); 0 maps a half-open range's end, so nudge it inside
     u = np.where(u == 0.0, np.nextafter(0.0, 1.0), u)
     return {n: dists[n].value(float(ui)) for n, ui in zip(names, u)}
+
+
+_IMPACT_FIELDS = {"velocity": ("velocity", 1.0), "obliquity_deg": ("obliquity", math.pi / 180),
+                  "alpha_deg": ("alpha", math.pi / 180),
+                  "attack_plane_deg": ("attack_plane", math.pi / 180),
+                  "omega": ("omega", 1.0), "roll_deg": ("roll", math.pi / 180)}
+
+
+def apply_sample(case, values: dict):
+    """The impact case (:class:`limstab.design.case.PenetrationCase`) with the sampled
+    ``values`` (name -> value, case-file units) in place of its own: the impact state, a
+    layer's medium coefficients, the mass (a sampled ``mass.mass`` replaces a density) and the
+    centre of mass. Every value is checked as in a case file."""
+    from dataclasses import replace
+
+    from limstab.models.target import Layer, Target
+
+    imp, layers, mass = {}, list(case.target.layers), {}
+    for name, v in values.items():
+        if name.startswith("impact."):
+            attr, unit = _IMPACT_FIELDS[name[len("impact."):]]
+            imp[attr] = v * unit
+        elif name.startswith("target.layer["):
+            m = _LAYER.match(name)
+            i, key = int(m.group(1)), m.group(2)
+            if layers[i].medium is None:
+                raise InputError(f"dispersion: {name!r}: layer {i} is void")
+            layers[i] = Layer(layers[i].medium.with_(**{key: v}), layers[i].thickness)
+        elif name == "mass.mass":
+            mass.update(mass=v, density=None)
+        else:
+            mass["x_c"] = v
+    return replace(case, impact=replace(case.impact, **imp), target=Target(tuple(layers)),
+                   mass=replace(case.mass, **mass))

@@ -107,3 +107,45 @@ def test_bad_seed_and_index_are_named():
     with pytest.raises(InputError, match="sample index"):
         sample_inputs(d, 1, -3)
     assert parse_dispersion(TABLE, 2)["impact.velocity"].to_dict() == TABLE["impact.velocity"]
+
+
+DISPERSION_TOML = """
+[dispersion]
+"impact.velocity" = { dist = "normal", mean = 600.0, std = 20.0 }
+"impact.obliquity_deg" = { dist = "uniform", low = 10.0, high = 30.0 }
+"target.layer[0].C1" = { dist = "normal", mean = 1.6e5, std = 3.0e4 }
+"mass.mass" = { dist = "normal", mean = 9.45, std = 0.05 }
+"mass.x_c" = { dist = "uniform", low = 0.7, high = 0.8 }
+"""
+
+
+def _impact_case(extra=DISPERSION_TOML):
+    from limstab.design.case import default_penetration_case_text, parse_penetration_case
+
+    try:
+        import tomllib as toml
+    except ModuleNotFoundError:  # pragma: no cover
+        import tomli as toml
+    return parse_penetration_case(toml.loads(default_penetration_case_text() + extra))
+
+
+def test_an_impact_case_carries_its_dispersion_and_a_sample_applies_to_it():
+    from limstab.design.dispersion import apply_sample
+
+    case = _impact_case()
+    assert sorted(case.dispersion) == sorted(
+        ["impact.velocity", "impact.obliquity_deg", "target.layer[0].C1", "mass.mass",
+         "mass.x_c"])
+    values = sample_inputs(case.dispersion, 5, 17)
+    s = apply_sample(case, values)
+    assert s.impact.velocity == values["impact.velocity"]
+    assert s.impact.obliquity == pytest.approx(math.radians(values["impact.obliquity_deg"]))
+    assert s.impact.alpha == case.impact.alpha  # not scattered: the case's own
+    assert s.target.layers[0].medium.C1 == values["target.layer[0].C1"]
+    assert s.target.layers[0].medium.A1 == case.target.layers[0].medium.A1
+    assert s.target.layers[1] == case.target.layers[1]
+    mp = s.mass_properties()
+    assert mp.mass == pytest.approx(values["mass.mass"]) and mp.x_c == values["mass.x_c"]
+    assert case.mass.density == 7850.0 and s.mass.density is None
+    with pytest.raises(InputError, match="dispersion.mass.x_c.high = 1.5"):
+        _impact_case(DISPERSION_TOML.replace("high = 0.8", "high = 1.5"))
