@@ -10,6 +10,8 @@
                                                   comparison bodies, simulations, PDF report
     limstab penetrate [CASE.toml] [--json] [--dof 3|6] [--out FILE] [--plot FILE]
                                                   an impact on a layered target
+    limstab montecarlo [CASE.toml] [--samples N] [--seed S] [--workers K] [--out FILE.csv]
+                       [--json]                   a Monte Carlo of impacts ([dispersion])
     limstab cache info|clear [--json]             the compiled-code cache
     limstab --version
 
@@ -129,6 +131,25 @@ def build_parser() -> argparse.ArgumentParser:
                    help="azimuthal subdivisions of the base contour (default 64, >= 3)")
     m.set_defaults(func=_cmd_mesh)
 
+    mc = sub.add_parser("montecarlo", help="a Monte Carlo of impacts under the case's "
+                                           "[dispersion]",
+                        description="Sample the case's [dispersion] (sample i depends only on "
+                                    "the seed and i), run each impact, write the rows to "
+                                    "--out as they come (a run started again resumes), and "
+                                    "print the probability of each outcome with its 95 % "
+                                    "Wilson interval and the quantiles.")
+    mc.add_argument("case", nargs="?", metavar="CASE.toml",
+                    help="impact case with a [dispersion] table (omit it for the embedded "
+                         "design/cases/montecarlo_default.toml)")
+    mc.add_argument("--samples", type=int, default=200, help="number of samples (default 200)")
+    mc.add_argument("--seed", type=int, default=0, help="seed of the sample stream (default 0)")
+    mc.add_argument("--workers", type=int, default=None,
+                    help="worker processes (default: the machine's cores)")
+    mc.add_argument("--out", metavar="FILE.csv", default="montecarlo.csv",
+                    help="the rows (default montecarlo.csv; resumed if it exists)")
+    mc.add_argument("--json", action="store_true", help="print the summary as one JSON object")
+    mc.set_defaults(func=_cmd_montecarlo)
+
     c = sub.add_parser("cache", help="the compiled-code cache: where it is, its size; clear it",
                        description="The compiled-code cache ($LIMSTAB_CACHE, else "
                                    "$XDG_CACHE_HOME/limstab or ~/.cache/limstab).")
@@ -137,6 +158,44 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("--json", action="store_true", help="print one JSON object")
     c.set_defaults(func=_cmd_cache)
     return p
+
+
+def _cmd_montecarlo(args) -> int:
+    import os
+
+    from .case import load_penetration_case
+    from .montecarlo import run_montecarlo
+
+    _check_out(args.out, (".csv",), "out")
+    case = load_penetration_case(args.case or _montecarlo_default())
+    workers = args.workers if args.workers is not None else (os.cpu_count() or 1)
+
+    def progress(done, total):
+        print(f"limstab montecarlo: {done}/{total} samples", file=sys.stderr, flush=True)
+
+    mc = run_montecarlo(case, args.samples, seed=args.seed, workers=workers, out=args.out,
+                        progress=progress)
+    out = {**mc.summary, "seed": args.seed, "out": args.out}
+    if args.json:
+        print(json.dumps(json_ready(out), indent=2))
+        return 0
+    print(f"{out['samples']} samples ({out['computed']} computed now, {out['failed']} failed) "
+          f"in {out['wall_time']:.1f} s; rows in {args.out}")
+    for o, p in out["probabilities"].items():
+        if p["p"] is not None:
+            print(f"  P({o}) = {p['p']:.3f}  [{p['low']:.3f}, {p['high']:.3f}]")
+    for key, unit in (("depth", "m"), ("lateral", "m"), ("peak_deceleration_g", "g")):
+        q = out[key]
+        if q:
+            print(f"  {key}: 5 % {q['q05']:.4g}, median {q['q50']:.4g}, 95 % {q['q95']:.4g} "
+                  f"{unit}")
+    return 0
+
+
+def _montecarlo_default() -> str:
+    from importlib.resources import files
+
+    return str(files("limstab.design.cases") / "montecarlo_default.toml")
 
 
 def _cmd_cache(args) -> int:

@@ -1,0 +1,237 @@
+"""A Monte Carlo of impacts (theory section 11): each sample is the case's impact with the
+``[dispersion]`` values of sample ``i`` (:mod:`limstab.design.dispersion`), integrated by
+:func:`limstab.models.impact.penetrate`; the rows go to a CSV file as they are computed.
+
+* **Resumable.** Rows carry their sample index; a run started again with the same case, seed
+  and file computes only the indices that are missing, and never writes one twice. Each batch
+  of rows is appended with one ``write`` on a file opened for appending and flushed to disk
+  (``fsync``); a torn last line (a run killed mid-write) is dropped on resume.
+* **Any number of workers.** Sample ``i`` depends only on the seed and ``i``, so the rows are
+  the same for 1 or K worker processes and in any order (tested bit for bit).
+* A sample the model rejects (a sampled value out of a medium's range) or a numerical failure
+  is a row with its ``error``; the others stand.
+
+The summary: the probability of each outcome with its 95 % Wilson score interval, depth and
+lateral-offset quantiles, the circular error probable of the rest points, peak-deceleration
+quantiles, the distribution of Delta, the wall time and the samples per second.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import math
+import multiprocessing
+import os
+import time
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import dataclass, replace
+
+import numpy as np
+from limstab.models.errors import InputError, NumericalError, one_line
+from limstab.models.impact import penetrate
+
+from .dispersion import apply_sample, sample_inputs
+
+__all__ = ["OUTPUTS", "OUTCOMES", "run_sample", "run_montecarlo", "wilson", "summarize",
+           "read_rows", "MonteCarlo"]
+
+OUTCOMES = ("stopped", "ricochet", "perforated", "capsized")
+OUTPUTS = ("outcome", "depth", "lateral", "X", "Y", "residual_speed", "peak_deceleration_g",
+           "margin", "error")
+"""The computed columns of a row (after ``sample`` and the sampled inputs): the outcome, the
+depth of C [m] at the end, its lateral offset [m] and its position ``X``, ``Y`` [m] along the
+surface, the residual speed [m/s], the peak deceleration [g], Delta in the first medium layer
+at its entry speed, and ``error`` (empty, or why the sample has no result)."""
+Z95 = 1.959963984540054  # the 97.5 % quantile of the standard normal
+
+
+def run_sample(case, seed: int, index: int) -> dict:
+    """Sample ``index`` of ``seed``: its inputs and its outcome (a row of :data:`OUTPUTS`)."""
+    values = sample_inputs(case.dispersion, seed, index)
+    row = {"sample": int(index), **values, **dict.fromkeys(OUTPUTS)}
+    try:
+        s = apply_sample(case, values)
+        dof = 3 if (s.dof == 3 and s.impact.planar) else 6
+        pen = penetrate(s.body, s.target, s.mass_properties(), s.impact, dof=dof,
+                        v_stop=s.v_stop)
+        summ = pen.summary()
+        X, Y, _ = pen.position[-1]
+        margins = [la["margin"] for la in summ["layers"] if la["margin"] is not None]
+        row.update(outcome=summ["outcome"], depth=summ["depth"], lateral=summ["lateral"],
+                   X=float(X), Y=float(Y), residual_speed=summ["residual_speed"],
+                   peak_deceleration_g=summ["peak_deceleration_g"],
+                   margin=margins[0] if margins else None, error="")
+    except (InputError, NumericalError) as e:
+        row["error"] = one_line(e)
+    return row
+
+
+def _columns(case) -> list:
+    return ["sample", *sorted(case.dispersion), *OUTPUTS]
+
+
+def _text(rows, columns) -> str:
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    for r in rows:
+        w.writerow(["" if r[c] is None else (repr(float(r[c])) if isinstance(r[c], float)
+                                              else r[c]) for c in columns])
+    return buf.getvalue()
+
+
+def _parse(value: str, column: str):
+    if column in ("outcome", "error"):
+        return value if value else (None if column == "outcome" else "")
+    if column == "sample":
+        return int(value)
+    return None if value == "" else float(value)
+
+
+def read_rows(path: str, columns: list) -> dict:
+    """The complete rows of a results file: sample index -> row. A file with other columns is
+    an error (another case or dispersion: use a new file); a torn last line is dropped and
+    cut off the file."""
+    with open(path, newline="") as fh:
+        text = fh.read()
+    lines = text.split("\n")
+    if not lines or lines[0].split(",") != columns:
+        raise InputError(f"--out {path!r}: its columns are not this case's ({', '.join(columns)});"
+                         " give a new file or remove it")
+    good_end = len(lines[0]) + 1
+    rows = {}
+    for line in lines[1:]:
+        if not line:
+            continue
+        if not text[good_end:].startswith(line + "\n"):
+            break  # no newline: torn
+        fields = next(csv.reader([line]))
+        if len(fields) != len(columns):
+            break
+        r = {c: _parse(v, c) for c, v in zip(columns, fields)}
+        rows.setdefault(r["sample"], r)
+        good_end += len(line) + 1
+    if good_end < len(text):  # cut the torn tail, so appends start on a line of their own
+        with open(path, "r+b") as fh:
+            fh.truncate(good_end)
+    return rows
+
+
+def _append(path: str, text: str) -> None:
+    fd = os.open(path, os.O_WRONLY | os.O_APPEND | os.O_CREAT, 0o644)
+    try:
+        os.write(fd, text.encode())
+        os.fsync(fd)
+    finally:
+        os.close(fd)
+
+
+def _batch(task) -> list:
+    case, seed, indices = task
+    return [run_sample(case, seed, i) for i in indices]
+
+
+@dataclass(frozen=True)
+class MonteCarlo:
+    """The rows of a run (sample index -> row, all samples ``0..samples-1``), the number
+    computed by this run, its wall time [s], the seed and the summary
+    (:func:`summarize`)."""
+
+    rows: dict
+    computed: int
+    wall_time: float
+    seed: int
+    summary: dict
+
+
+def run_montecarlo(case, samples: int, seed: int = 0, workers: int = 1, out: str | None = None,
+                   batch: int = 4, progress=None) -> MonteCarlo:
+    """Samples ``0..samples-1`` of the case's dispersion (module docstring); ``out``: the CSV
+    file to write and resume; ``workers`` processes; ``progress(done, total)`` after each
+    batch."""
+    if not case.dispersion:
+        raise InputError("montecarlo: the case has no [dispersion] table: nothing scatters")
+    if not (isinstance(samples, int) and samples >= 1):
+        raise InputError(f"--samples = {samples!r} must be an integer >= 1")
+    if not (isinstance(workers, int) and workers >= 1):
+        raise InputError(f"--workers = {workers!r} must be an integer >= 1")
+    columns = _columns(case)
+    rows = {}
+    if out is not None:
+        if os.path.exists(out) and os.path.getsize(out) > 0:
+            rows = {i: r for i, r in read_rows(out, columns).items() if i < samples}
+        else:
+            _append(out, ",".join(columns) + "\n")
+    todo = [i for i in range(samples) if i not in rows]
+    batches = [todo[k:k + batch] for k in range(0, len(todo), batch)]
+    t0 = time.perf_counter()
+
+    def take(new):
+        for r in new:
+            rows[r["sample"]] = r
+        if out is not None:
+            _append(out, _text(new, columns))
+        if progress:
+            progress(len(rows), samples)
+
+    plain = replace(case, text="")  # what a worker needs
+    if workers > 1 and len(batches) > 1:
+        ctx = multiprocessing.get_context("spawn")
+        with ProcessPoolExecutor(min(workers, len(batches)), mp_context=ctx) as pool:
+            futures = [pool.submit(_batch, (plain, seed, b)) for b in batches]
+            for f in as_completed(futures):
+                take(f.result())
+    else:
+        for b in batches:
+            take(_batch((plain, seed, b)))
+    wall = time.perf_counter() - t0
+    ordered = {i: rows[i] for i in sorted(rows)}
+    return MonteCarlo(rows=ordered, computed=len(todo), wall_time=wall, seed=seed,
+                      summary=summarize(list(ordered.values()), wall, len(todo)))
+
+
+def wilson(k: int, n: int, z: float = Z95) -> tuple:
+    """The Wilson score interval ``(low, high)`` of a proportion ``k/n`` (95 % by default):
+    ``(p + z^2/2n -+ z sqrt(p(1-p)/n + z^2/4n^2)) / (1 + z^2/n)``."""
+    if n == 0:
+        return (0.0, 1.0)
+    p = k / n
+    d = 1 + z * z / n
+    c = (p + z * z / (2 * n)) / d
+    h = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / d
+    return (max(0.0, c - h), min(1.0, c + h))
+
+
+def _quantiles(v) -> dict | None:
+    v = np.asarray([x for x in v if x is not None], float)
+    if not len(v):
+        return None
+    q = np.quantile(v, [0.05, 0.5, 0.95])
+    return {"q05": float(q[0]), "q50": float(q[1]), "q95": float(q[2])}
+
+
+def summarize(rows: list, wall_time: float = 0.0, computed: int = 0) -> dict:
+    """The summary of the rows (module docstring): ``probabilities`` (outcome -> {p, low,
+    high, count}), ``depth``, ``lateral``, ``peak_deceleration_g`` and ``margin`` quantiles,
+    ``p_margin_positive``, ``cep`` [m] (the median distance of the rest points of the
+    ``stopped`` samples from their mean point along the surface), ``failed`` and the timing."""
+    ok = [r for r in rows if r["outcome"]]
+    n = len(ok)
+    probs = {}
+    for o in OUTCOMES:
+        k = sum(r["outcome"] == o for r in ok)
+        lo, hi = wilson(k, n)
+        probs[o] = {"p": k / n if n else None, "low": lo, "high": hi, "count": k}
+    rest = np.array([(r["X"], r["Y"]) for r in ok if r["outcome"] == "stopped"], float)
+    cep = (float(np.median(np.linalg.norm(rest - rest.mean(axis=0), axis=1)))
+           if len(rest) else None)
+    margins = [r["margin"] for r in ok if r["margin"] is not None]
+    return {"samples": len(rows), "failed": len(rows) - n, "probabilities": probs,
+            "depth": _quantiles(r["depth"] for r in ok),
+            "lateral": _quantiles(r["lateral"] for r in ok),
+            "peak_deceleration_g": _quantiles(r["peak_deceleration_g"] for r in ok),
+            "margin": _quantiles(margins),
+            "p_margin_positive": (sum(m > 0 for m in margins) / len(margins)) if margins
+            else None,
+            "cep": cep, "wall_time": wall_time, "computed": computed,
+            "samples_per_second": computed / wall_time if wall_time > 0 else None}

@@ -1,0 +1,146 @@
+"""The Monte Carlo of impacts (design/montecarlo.py) on a cheap case (a steel cone, 300 m/s,
+clay over concrete, scattered speed, obliquity, angle of attack and clay strength).
+
+* The rows are the same bit for bit on 1 and 2 worker processes.
+* A run started again on its file computes only the missing samples; the file then holds
+  each sample once, equal to a run from scratch; a torn last line is dropped and redone.
+* The Wilson interval against scipy's (binomtest(...).proportion_ci(method="wilson"), a
+  second route); the summary's counts against the rows.
+* The command line prints the summary; a case without [dispersion] and a file of another
+  case are named errors.
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pytest
+from limstab.design.case import parse_penetration_case
+from limstab.design.montecarlo import read_rows, run_montecarlo, summarize, wilson
+from limstab.models.errors import InputError
+from scipy.stats import binomtest
+
+try:
+    import tomllib
+except ModuleNotFoundError:  # pragma: no cover - Python < 3.11
+    import tomli as tomllib
+
+pytestmark = pytest.mark.slow
+
+CASE = """
+[body]
+kind = "cone"
+length = 1.0
+beta_deg = 8.0
+[mass]
+density = 7850.0
+[[target.layer]]
+preset = "clay"
+thickness = 0.5
+[[target.layer]]
+preset = "concrete"
+[impact]
+velocity = 300.0
+obliquity_deg = 30.0
+[dispersion]
+"impact.velocity" = { dist = "normal", mean = 300.0, std = 30.0 }
+"impact.obliquity_deg" = { dist = "uniform", low = 0.0, high = 45.0 }
+"impact.alpha_deg" = { dist = "normal", mean = 0.0, std = 2.0 }
+"target.layer[0].C1" = { dist = "normal", mean = 4.2e5, std = 8.0e4 }
+"""
+
+
+def _case(text=CASE):
+    return parse_penetration_case(tomllib.loads(text))
+
+
+def _strip(rows):
+    return {i: r for i, r in rows.items()}
+
+
+def test_workers_do_not_change_the_rows():
+    case = _case()
+    one = run_montecarlo(case, 6, seed=9, workers=1, batch=2)
+    two = run_montecarlo(case, 6, seed=9, workers=2, batch=2)
+    assert one.rows == two.rows  # floats compared exactly
+    assert sorted(one.rows) == list(range(6))
+    for r in one.rows.values():  # an outcome, or a failure with its reason (a row all the same)
+        assert r["outcome"] in ("stopped", "ricochet", "perforated", "capsized") or (
+            r["outcome"] is None and r["error"])
+    assert sum(r["outcome"] is not None for r in one.rows.values()) >= 3
+
+
+def test_a_run_resumes_and_counts_each_sample_once(tmp_path):
+    case = _case()
+    out = str(tmp_path / "mc.csv")
+    first = run_montecarlo(case, 3, seed=9, out=out)
+    assert first.computed == 3
+    with open(out, "a") as fh:
+        fh.write("3,301.5,12.0")  # a run killed in the middle of a line
+    again = run_montecarlo(case, 6, seed=9, out=out)
+    assert again.computed == 3  # only 3, 4, 5
+    fresh = run_montecarlo(case, 6, seed=9)
+    assert again.rows == fresh.rows
+    cols = ["sample", *sorted(case.dispersion), "outcome", "depth", "lateral", "X", "Y",
+            "residual_speed", "peak_deceleration_g", "margin", "error"]
+    on_disk = read_rows(out, cols)
+    assert sorted(on_disk) == list(range(6))
+    lines = open(out).read().splitlines()
+    assert len(lines) == 7 and len({line.split(",")[0] for line in lines[1:]}) == 6
+    for i, r in on_disk.items():  # the file holds the values exactly
+        assert r == fresh.rows[i]
+    other = _case(CASE.replace('"impact.alpha_deg"', '"impact.omega"'))
+    with pytest.raises(InputError, match="columns"):
+        run_montecarlo(other, 6, seed=9, out=out)
+
+
+def test_a_failed_sample_is_a_row_with_its_reason(monkeypatch):
+    from limstab.design import montecarlo
+    from limstab.models.simulation import IntegrationError
+
+    def fail(*args, **kwargs):
+        raise IntegrationError("penetrate: LSODA stopped (injected)")
+
+    monkeypatch.setattr(montecarlo, "penetrate", fail)
+    mc = run_montecarlo(_case(), 2, seed=1)
+    assert all(r["outcome"] is None and "injected" in r["error"] for r in mc.rows.values())
+    assert mc.summary["failed"] == 2 and mc.summary["probabilities"]["stopped"]["p"] is None
+
+
+def test_wilson_interval_and_summary():
+    for k, n in ((0, 10), (3, 10), (10, 10), (37, 200), (1, 1000)):
+        ci = binomtest(k, n).proportion_ci(confidence_level=0.95, method="wilson")
+        lo, hi = wilson(k, n)
+        assert lo == pytest.approx(ci.low, abs=1e-12) and hi == pytest.approx(ci.high, abs=1e-12)
+    rows = [{"outcome": o, "depth": d, "lateral": 0.1, "X": x, "Y": 0.0, "residual_speed": 0.0,
+             "peak_deceleration_g": 100.0, "margin": m, "error": ""}
+            for o, d, x, m in (("stopped", 1.0, 0.0, 0.1), ("stopped", 2.0, 2.0, -0.1),
+                               ("ricochet", 0.0, 5.0, 0.2))]
+    rows.append({**rows[0], "outcome": None, "error": "injected"})
+    s = summarize(rows, 2.0, 4)
+    assert s["failed"] == 1 and s["probabilities"]["stopped"]["count"] == 2
+    assert s["probabilities"]["stopped"]["p"] == pytest.approx(2 / 3)
+    assert s["cep"] == pytest.approx(1.0)  # the rest points (0, 0), (2, 0): 1 m from the mean
+    assert s["p_margin_positive"] == pytest.approx(2 / 3) and s["samples_per_second"] == 2.0
+
+
+def test_command_line(tmp_path):
+    path = tmp_path / "case.toml"
+    path.write_text(CASE)
+    out = tmp_path / "rows.csv"
+    r = subprocess.run([sys.executable, "-m", "limstab.design.cli", "montecarlo", str(path),
+                        "--samples", "3", "--workers", "1", "--out", str(out), "--json"],
+                       capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr
+    s = json.loads(r.stdout)
+    assert s["samples"] == 3 and set(s["probabilities"]) == {"stopped", "ricochet",
+                                                             "perforated", "capsized"}
+    assert sum(p["count"] for p in s["probabilities"].values()) + s["failed"] == 3
+    bad = tmp_path / "nodisp.toml"
+    bad.write_text(CASE.split("[dispersion]")[0])
+    r = subprocess.run([sys.executable, "-m", "limstab.design.cli", "montecarlo", str(bad),
+                        "--samples", "2", "--out", str(tmp_path / "x.csv")],
+                       capture_output=True, text=True, timeout=600)
+    assert r.returncode == 2 and "no [dispersion]" in r.stderr
