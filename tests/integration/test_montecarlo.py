@@ -138,6 +138,12 @@ def test_command_line(tmp_path):
     assert s["samples"] == 3 and set(s["probabilities"]) == {"stopped", "ricochet",
                                                              "perforated", "capsized"}
     assert sum(p["count"] for p in s["probabilities"].values()) + s["failed"] == 3
+    # started again on its file: nothing left to compute; the plain summary
+    r = subprocess.run([sys.executable, "-m", "limstab.design.cli", "montecarlo", str(path),
+                        "--samples", "3", "--out", str(out)],
+                       capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr
+    assert "3 samples (0 computed now" in r.stdout and "P(" in r.stdout
     bad = tmp_path / "nodisp.toml"
     bad.write_text(CASE.split("[dispersion]")[0])
     r = subprocess.run([sys.executable, "-m", "limstab.design.cli", "montecarlo", str(bad),
