@@ -54,6 +54,7 @@ from .loads import (
     sorted_network,
     state_symbols,
     strip_contact,
+    strip_edge_velocities,
 )
 from .medium import FRICTION_MODELS, GENERAL, InputError
 from .safe_math import safe_acos
@@ -187,7 +188,9 @@ def _linear_root(c0, c1):
 def _ring_breaks(patch: RevolutionPatch, state, plane):
     """Meridian breaks in [0, 1] of a ring patch: the contact stations
     (:mod:`limstab.models.loads`), the plane's tangency stations and its crossings of the
-    contact boundary and of a sector's edges (module docstring)."""
+    contact boundary and of a sector's edges (module docstring); and the square-root stations
+    among them (the contact stations and the tangency stations), to which the rule is graded
+    (:func:`limstab.models.loads.axial_rule`): ``(breaks, singular)``."""
     g, h0, z = plane
     dx, dr = patch.x1 - patch.x0, patch.r1 - patch.r0
     gyz = ca.sqrt(g[1] ** 2 + g[2] ** 2 + _EPS**2)
@@ -205,12 +208,14 @@ def _ring_breaks(patch: RevolutionPatch, state, plane):
 
     (a0, b0, d0), (a_1, b_1, d_1) = coef(0.0), coef(1.0)
     a1, b1, d1 = a_1 - a0, b_1 - b0, d_1 - d0
-    breaks = list(quadratic_roots(a1**2 - b1**2 - d1**2, 2 * (a0 * a1 - b0 * b1 - d0 * d1),
-                                  a0**2 - b0**2 - d0**2))
+    singular = list(quadratic_roots(a1**2 - b1**2 - d1**2, 2 * (a0 * a1 - b0 * b1 - d0 * d1),
+                                    a0**2 - b0**2 - d0**2))
     A0, A1 = h0 + g[0] * patch.x0, g[0] * dx
     R0, R1 = gyz * patch.r0, gyz * dr  # amplitude of Z on the ring, affine in s
     psig = ca.atan2(g[2], g[1])
-    breaks += [_linear_root(A0 + R0 - z, A1 + R1), _linear_root(A0 - R0 - z, A1 - R1)]
+    # where the plane is tangent to the ring (the clipped arc's half-width is an arccos)
+    singular += [_linear_root(A0 + R0 - z, A1 + R1), _linear_root(A0 - R0 - z, A1 - R1)]
+    breaks = list(singular)
     for sign in (1.0, -1.0):
         def G(s, sign=sign):
             amp = R0 + R1 * s + _EPS
@@ -223,7 +228,7 @@ def _ring_breaks(patch: RevolutionPatch, state, plane):
                                   KINK_BISECTIONS))
         breaks.append(bisect_root(lambda s, e=e: h0 + ca.dot(g, e(s)[0]) - z, 0.0, 1.0,
                                   KINK_BISECTIONS))
-    return breaks
+    return breaks, singular
 
 
 def _strip_breaks(patch: PlanePatch, state, plane):
@@ -241,8 +246,7 @@ def _strip_breaks(patch: PlanePatch, state, plane):
     def line(k0, ku, ks, s_of):
         return lambda u: k0 + ku * (u - patch.u0) + ks * s_of(u)
 
-    breaks = [bisect_root(line(c00, cu, cs, f), patch.u0, patch.u1)
-              for f in (patch.s_lo, patch.s_hi)]
+    breaks = [bisect_root(g, patch.u0, patch.u1) for g in strip_edge_velocities(patch, state)]
     # full precision: on a strip parallel to the plane (zs = 0) the strip's integral jumps
     # where the plane crosses it, so the error is first order in the location
     breaks += [bisect_root(line(z00 - z, zu, zs, f), patch.u0, patch.u1)
@@ -272,7 +276,7 @@ def halfspace_stations_function(body, res: Resolution, base: bool = False,
     rings, rw, strips, sw = [], [], [], []
     for patch in patches:
         if isinstance(patch, RevolutionPatch):
-            sig, wts = axial_rule(res, _ring_breaks(patch, state, plane))
+            sig, wts = axial_rule(res, *_ring_breaks(patch, state, plane))
             dx, dr = patch.x1 - patch.x0, patch.r1 - patch.r0
             length = ca.fabs(patch.nr * dx - patch.nx * dr)
             for s, w in zip(sig, wts):

@@ -25,16 +25,19 @@ How the contact region is integrated (never by masking quadrature points):
   of the quadratic ``a^2 = b^2 + d^2`` (closed form); on a plane ``U.nu`` is affine in
   ``(u, s)`` and the stations are where the line ``U.nu = 0`` crosses the strip's edges
   (bisection, 48 halvings). Each patch's panels are cut there too, and each piece is
-  integrated by Gauss-Legendre after the smoothstep map (:mod:`models.quadrature`), which is
-  spectrally accurate on a piece with square-root ends. The cuts move continuously with the
-  state (a station leaving the range becomes an empty piece at its end), so the loads stay
-  continuous: the integrator sees no jumps of the quadrature error. Without this split a pitch rate comparable to
-  ``V sin(beta) / L`` put a kink inside a panel: 1e-3..1e-2 relative error in the loads of a
+  integrated by Gauss-Legendre after a map graded to the ring stations nearest its ends
+  (:func:`models.quadrature.graded_piece`), which is spectrally accurate whether a station's
+  square-root branch point lies at the piece's end or just beyond it. The cuts move
+  continuously with the state (a station leaving the range becomes an empty piece at its end),
+  so the loads stay continuous: the integrator sees no jumps of the quadrature error.
+  Without this split a pitch rate comparable to ``V sin(beta) / L`` put a kink inside a panel: 1e-3..1e-2 relative error in the loads of a
   slender cone at ``q = omega L / V = 0.05..0.5`` (found by the property-based tests,
   ``tests/property``). A finned body's cone sectors and fin-base halves are also cut where
   the contact boundary crosses their azimuth edges (without it, 8e-4 error in the loads of
-  the default finned body at alpha near beta in concrete). Not split (a smaller kink that
-  remains inside a piece): the mixed model's switch stations along the meridian.
+  the default finned body at alpha near beta in concrete). Where the strip kernel sweeps the
+  contact boundary (:func:`strip_slope`), a strip's stations are the swept boundary's
+  (:func:`strip_edge_velocities`). Not split (a smaller kink that remains inside a piece):
+  the mixed model's switch stations along the meridian.
 
 Each ring or strip is one call of a small kernel ``casadi.Function``; the kernels are mapped
 over all stations (``Function.map``), which keeps the graph small and fast to compile.
@@ -51,7 +54,7 @@ import numpy as np
 from .bodies.base import PlanePatch, RevolutionPatch
 from .jit import jit_options
 from .medium import FRICTION_MODELS, GENERAL, InputError, Medium
-from .quadrature import composite01, gauss01, smooth_gauss01
+from .quadrature import composite01, gauss01, graded_piece
 from .safe_math import safe_acos
 from .stress import planar_state, point_velocity, switch_velocity, traction  # noqa: F401
 
@@ -182,10 +185,10 @@ def ring_kernel(friction: str, n: int, split: int = 2) -> ca.Function:
     return fn
 
 
-def strip_contact(un0, un1, slo, shi):
-    """The contact interval ``[lo, hi]`` of a strip where ``U.nu = un0 + (un1 - un0) s`` (its
-    values at ``s = 0`` and ``1``) on ``[slo, shi]``, with the strip's middle ``s_mid``,
-    ``U.nu`` there and the effective slope: ``(lo, hi, s_mid, c_mid, c1e)``.
+def strip_slope(un0, un1, slo, shi):
+    """``(s_mid, c_mid, c1e)`` of a strip where ``U.nu = un0 + (un1 - un0) s`` (its values at
+    ``s = 0`` and ``1``) on ``[slo, shi]``: the strip's middle, ``U.nu`` there and the
+    effective slope.
 
     A face whose U.nu hardly varies across the strip would switch contact as a whole, a jump
     of C1 times its area in the loads (an unstable pyramid settles exactly there and the
@@ -197,7 +200,21 @@ def strip_contact(un0, un1, slo, shi):
     s_mid = (slo + shi) / 2
     c_mid = un0 + c1 * s_mid
     c_min = U_SWEEP / ca.fmax(shi - slo, 1e-12)
-    c1e = ca.if_else(ca.fabs(c1) < c_min, c_min, c1)
+    return s_mid, c_mid, ca.if_else(ca.fabs(c1) < c_min, c_min, c1)
+
+
+def swept_edge_velocities(un0, un1, slo, shi):
+    """The strip's effective ``U.nu`` (:func:`strip_slope`) at its two edges ``s = slo`` and
+    ``s = shi`` [m/s]: where one changes sign along the patch, the loaded part of the strip
+    reaches that edge (a kink of the strip integral, a station of :func:`_strip_stations`)."""
+    s_mid, c_mid, c1e = strip_slope(un0, un1, slo, shi)
+    return c_mid + c1e * (slo - s_mid), c_mid + c1e * (shi - s_mid)
+
+
+def strip_contact(un0, un1, slo, shi):
+    """The contact interval ``[lo, hi]`` of a strip (:func:`strip_slope`) with the strip's
+    middle, ``U.nu`` there and the effective slope: ``(lo, hi, s_mid, c_mid, c1e)``."""
+    s_mid, c_mid, c1e = strip_slope(un0, un1, slo, shi)
     rising = c1e > 0
     root = s_mid - c_mid / c1e
     lo = ca.if_else(rising, ca.fmax(slo, root), slo)
@@ -289,24 +306,29 @@ def sorted_network(values):
     return v
 
 
-def axial_rule(res: Resolution, stations):
+def axial_rule(res: Resolution, stations, singular=()):
     """Nodes and weights (expressions) on [0, 1]: ``panels`` equal panels, each further cut
-    at the contact ``stations`` (clipped to [0, 1]; None: no contact split), each piece with
-    an ``n_axial``-point smoothstep-Gauss rule. The breaks are sorted by a min/max network,
-    so the nodes move continuously with the stations, and a station at either end adds an
-    empty piece: the loads stay continuous in the state (a jump of the quadrature error
-    where a station appears would stall an integrator: an unstable pyramid took 184 000
-    load evaluations)."""
+    at the contact ``stations`` (clipped to [0, 1]; None: no contact split). The breaks are
+    sorted by a min/max network, so the nodes move continuously with the stations, and a
+    station at either end adds an empty piece: the loads stay continuous in the state (a
+    jump of the quadrature error where a station appears would stall an integrator: an
+    unstable pyramid took 184 000 load evaluations).
+
+    Each piece gets an ``n_axial``-point Gauss rule graded (:func:`graded_piece`) to the
+    stations in ``singular`` (those where the integrand has a square-root branch point; a
+    kink at a break needs no grading), which may lie inside, at the end of or just beyond the
+    patch's range. Without the contact split, the smoothstep rule of each panel."""
     if stations is None:
         sig, wts = composite01(res.n_axial, res.panels, True)
         return list(sig), list(wts)
-    u, w = smooth_gauss01(res.n_axial)
+    u, w = gauss01(res.n_axial)
     fixed = [k / res.panels for k in range(1, res.panels)]
     edges = [0.0, *sorted_network([ca.fmin(ca.fmax(r, 0.0), 1.0) for r in stations] + fixed), 1.0]
     nodes, weights = [], []
     for a, b in zip(edges[:-1], edges[1:]):
-        nodes += [a + (b - a) * float(x) for x in u]
-        weights += [(b - a) * float(wx) for wx in w]
+        n_k, w_k = graded_piece(a, b, singular, u, w)
+        nodes += n_k
+        weights += w_k
     return nodes, weights
 
 
@@ -347,7 +369,7 @@ def _ring_stations(patch: RevolutionPatch, res: Resolution, state):
     the meridian cut at the contact stations of ``state = (U_c, Omega, x_c)`` and where the
     contact boundary crosses the patch's azimuth edges."""
     dx, dr = patch.x1 - patch.x0, patch.r1 - patch.r0
-    breaks = None
+    breaks, roots = None, []
     if res.contact_split:
         coef = []  # (a, b, d) of U.nu = a + b cos phi + d sin phi at both ends of the meridian
         for sg in (0.0, 1.0):
@@ -362,12 +384,13 @@ def _ring_stations(patch: RevolutionPatch, res: Resolution, state):
             coef.append(((u0 + u180) / 2, (u0 - u180) / 2, u90 - (u0 + u180) / 2))
         (a0, b0, d0), (a_1, b_1, d_1) = coef
         a1, b1, d1 = a_1 - a0, b_1 - b0, d_1 - d0
-        breaks = list(quadratic_roots(a1**2 - b1**2 - d1**2, 2 * (a0 * a1 - b0 * b1 - d0 * d1),
-                                      a0**2 - b0**2 - d0**2))
+        roots = list(quadratic_roots(a1**2 - b1**2 - d1**2, 2 * (a0 * a1 - b0 * b1 - d0 * d1),
+                                     a0**2 - b0**2 - d0**2))
+        breaks = list(roots)
         # where the contact boundary crosses a sector's edge (a kink of the ring integral)
         breaks += [bisect_root(lambda s, e=e: normal_velocity(*e(s), state), 0.0, 1.0,
                                KINK_BISECTIONS) for e in patch_edges(patch)]
-    sig, wts = axial_rule(res, breaks)
+    sig, wts = axial_rule(res, breaks, roots)
     length = ca.fabs(patch.nr * dx - patch.nx * dr)  # meridian length (normal is unit)
     cols, ws = [], []
     for s, w in zip(sig, wts):
@@ -378,6 +401,24 @@ def _ring_stations(patch: RevolutionPatch, res: Resolution, state):
     return cols, ws
 
 
+def strip_edge_velocities(patch: PlanePatch, state) -> list:
+    """The effective ``U.nu`` at the two edges of the strip at ``u`` as functions ``u -> U.nu``
+    (:func:`swept_edge_velocities`; ``U.nu = c00 + cu (u - u0) + cs s`` on the plane): the
+    contact stations of a plane patch are their roots."""
+    O, e1, e2, nu = (ca.vertcat(*v) for v in (patch.origin, patch.e1, patch.e2, patch.nu))
+    c00 = normal_velocity(O + patch.u0 * e1, nu, state)
+    cu = (normal_velocity(O + patch.u1 * e1, nu, state) - c00) / (patch.u1 - patch.u0)
+    cs = normal_velocity(O + patch.u0 * e1 + e2, nu, state) - c00
+
+    def edge(k):
+        def g(u):
+            un0 = c00 + cu * (u - patch.u0)
+            return swept_edge_velocities(un0, un0 + cs, patch.s_lo(u), patch.s_hi(u))[k]
+        return g
+
+    return [edge(0), edge(1)]
+
+
 def _strip_stations(patch: PlanePatch, res: Resolution, state):
     """Columns ``[Q, e2, nu, s_lo, s_hi]`` and weights ``w du |e1 x e2|`` of a plane patch,
     the ``u`` range cut where the contact line ``U.nu = 0`` of ``state`` crosses an edge."""
@@ -386,14 +427,7 @@ def _strip_stations(patch: PlanePatch, res: Resolution, state):
     du = patch.u1 - patch.u0
     breaks = None
     if res.contact_split:
-        c00 = normal_velocity(O + patch.u0 * e1, nu, state)  # U.nu = c00 + cu (u - u0) + cs s
-        cu = (normal_velocity(O + patch.u1 * e1, nu, state) - c00) / du
-        cs = normal_velocity(O + patch.u0 * e1 + e2, nu, state) - c00
-
-        def edge(s_of):
-            return lambda u: c00 + cu * (u - patch.u0) + cs * s_of(u)
-
-        breaks = [bisect_root(edge(f), patch.u0, patch.u1) for f in (patch.s_lo, patch.s_hi)]
+        breaks = [bisect_root(g, patch.u0, patch.u1) for g in strip_edge_velocities(patch, state)]
     sig, wts = axial_rule(res, breaks)
     cols, ws = [], []
     for s, w in zip(sig, wts):

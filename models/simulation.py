@@ -87,7 +87,8 @@ class VerdictRules:
     motion carries a lateral perturbation of round-off size (~1e-14 rad from the quadrature's
     lateral residual), and growth is counted from this floor, so an unstable body (e-folding
     over a few body lengths) is caught within a penetration while round-off on a stable one
-    is not called growth."""
+    is not called growth; a motion that starts below the floor (rectilinear motion) is judged
+    by growth alone, since the decay of round-off is not a property of the body."""
 
     growth_max: float = 2.0
     decay: float = 0.5
@@ -428,7 +429,8 @@ def classify(kin: Kinematics, L: float, beta: float, alpha0: float, v_min: float
     s_j = float(path[n_j - 1])
     a, s = np.abs(alpha[:n_j]), path[:n_j]
     head = s <= rules.head_lengths * L
-    a0 = max(float(np.max(a[head])), abs(alpha0), rules.alpha_floor)
+    seen = max(float(np.max(a[head])), abs(alpha0))
+    a0 = max(seen, rules.alpha_floor)
     growth = float(np.max(a[~head])) / a0 if np.any(~head) else 1.0
     tail = s >= (1 - rules.tail_share) * s_j
     decay = float(np.max(a[tail])) / a0 if np.any(tail) else 1.0
@@ -441,7 +443,9 @@ def classify(kin: Kinematics, L: float, beta: float, alpha0: float, v_min: float
     # a stable body's path turns by up to turn_max while it aligns: allow for it
     lost = depth_H is not None and \
         depth[-1] < (1 - rules.depth_loss) * math.cos(min(turn_max, math.pi / 2)) * depth_H
-    unstable = growth > rules.growth_max or lost or turn > turn_max or decay > decay_max
+    # a motion that starts below the floor has nothing but round-off to decay: growth judges it
+    undamped = decay > decay_max and seen >= rules.alpha_floor
+    unstable = growth > rules.growth_max or lost or turn > turn_max or undamped
     reasons = [f"max |alpha| x{growth:.3g} of its first-body-length value over the judged "
                f"path ({s_j:.4g} m, V >= {v_min:g} m/s)",
                f"x{decay:.3g} over its last fifth (limit {decay_max:.3g})",

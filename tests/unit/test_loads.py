@@ -183,7 +183,8 @@ def test_strength_dominated_states_near_alpha_equal_beta(body, medium, d_alpha_d
     skidded along a concrete slab): a mixed-friction ring's pieces below the switch velocity,
     most of the ring at low speed, had n/2 Gauss points (3.4e-4 error, the cone); the contact
     boundary crossing a finned sector's edge was not a station (8e-4, the finned body). Both
-    are mended; default against a fine rule: 1e-6 (measured 3e-10 and 3e-8)."""
+    are mended; default against a fine rule: 1e-6 (measured 3e-10 and, with the graded axial
+    rule, 2e-14)."""
     m = preset(medium)
     a = body.beta + math.radians(d_alpha_deg)
     U, Om = [-100.0 * math.cos(a), 100.0 * math.sin(a), 0.0], [0.0, 0.0, omega]
@@ -191,3 +192,28 @@ def test_strength_dominated_states_near_alpha_equal_beta(body, medium, d_alpha_d
     Ff, Mf = patch_loads(body, m, 0.786, U, Om, Resolution(12, 24, 24, 8))
     assert np.linalg.norm(F - Ff) < 1e-6 * np.linalg.norm(Ff)
     assert np.linalg.norm(M - Mf) < 1e-6 * np.linalg.norm(Ff) * body.length
+
+
+@pytest.mark.parametrize("body", [
+    Cone(1.0, math.radians(1.69)),
+    FinnedBody(1.0, math.radians(1.69), 4, 0.5, math.radians(80.0)),
+], ids=["cone", "finned"])
+def test_band_alpha_near_beta_in_a_strong_medium(body):
+    """The band ``|alpha - beta| <= 0.3 deg``, small and moderate pitch rates, 100 m/s in
+    concrete (strength-dominated): default rule against a fine one, over a grid of states.
+    Two defects lived here: a contact station just beyond a piece's end (a square-root branch
+    point the smoothstep rule resolved slowly: 1.6e-4 on the finned body), and a fin face whose
+    ``U.nu`` is nearly uniform across its strips, whose stations were the unswept contact line's
+    and not the kernel's (1.4e-3 at 0.025 deg, 0.12 rad/s). Graded rule and swept stations:
+    measured 4e-13 (finned) and 6e-12 (cone); the bound 1e-9 is the fine rule's own error with
+    room."""
+    m = preset("concrete")
+    worst = 0.0
+    for d_alpha in np.r_[np.linspace(-0.3, 0.3, 9), 0.025]:
+        a = body.beta + math.radians(d_alpha)
+        for omega in (0.0, 0.12, 5.0):
+            U, Om = [-100.0 * math.cos(a), 100.0 * math.sin(a), 0.0], [0.0, 0.0, omega]
+            F = patch_loads(body, m, 0.786, U, Om)[0]
+            Ff = patch_loads(body, m, 0.786, U, Om, Resolution(12, 24, 24, 8))[0]
+            worst = max(worst, np.linalg.norm(F - Ff) / np.linalg.norm(Ff))
+    assert worst < 1e-9
