@@ -10,8 +10,8 @@
                                                   comparison bodies, simulations, PDF report
     limstab penetrate [CASE.toml] [--json] [--dof 3|6] [--out FILE] [--plot FILE]
                                                   an impact on a layered target
-    limstab montecarlo [CASE.toml] [--samples N] [--seed S] [--workers K] [--out FILE.csv]
-                       [--json]                   a Monte Carlo of impacts ([dispersion])
+    limstab montecarlo [CASE.toml] [--samples N] [--seed S] [--workers K | --scheduler ADDR]
+                       [--out FILE.csv] [--json] [--quiet]   a Monte Carlo of impacts
     limstab cache info|clear [--json]             the compiled-code cache
     limstab --version
 
@@ -19,7 +19,9 @@ Exit codes (:mod:`models.errors`): 0 done; 2 bad or infeasible input (an invalid
 TOML syntax error, a missing file, a bad option, a design no body can meet), one line
 ``limstab: error: <message>`` on stderr naming the parameter, its value and the allowed range;
 3 a numerical failure on valid input (IPOPT, the integrator), one line ``limstab: numerical
-failure: <message>`` saying what failed and what to change; 1 (with a traceback) a bug. No
+failure: <message>`` saying what failed and what to change; 4 the Dask cluster of
+``montecarlo --scheduler`` could not run the work (``limstab: cluster failure: <message>``;
+the rows written stand and the same command resumes); 1 (with a traceback) a bug. No
 traceback for 2 or 3; every input check runs before anything is written, and every file is
 written to a temporary name and renamed (:func:`models.files.atomic_output`).
 """
@@ -36,11 +38,13 @@ from limstab.models.serialize import json_ready
 
 from .analysis import RESULT_KEYS, analyze
 from .case import load_case
+from .engines import ClusterError
 
 PROG = "limstab"
 FIGURE_FORMATS = (".png", ".pdf", ".svg")  # = reports.figures.FORMATS (tested)
 EXIT_INPUT = 2
 EXIT_NUMERICAL = 3
+EXIT_CLUSTER = 4
 
 
 class _UsageError(Exception):
@@ -145,9 +149,13 @@ def build_parser() -> argparse.ArgumentParser:
     mc.add_argument("--seed", type=int, default=0, help="seed of the sample stream (default 0)")
     mc.add_argument("--workers", type=int, default=None,
                     help="worker processes (default: the machine's cores)")
+    mc.add_argument("--scheduler", metavar="ADDRESS", default=None,
+                    help="run the samples on the Dask cluster whose scheduler is at ADDRESS "
+                         "(tcp://host:port) instead of local processes")
     mc.add_argument("--out", metavar="FILE.csv", default="montecarlo.csv",
                     help="the rows (default montecarlo.csv; resumed if it exists)")
     mc.add_argument("--json", action="store_true", help="print the summary as one JSON object")
+    mc.add_argument("--quiet", action="store_true", help="no progress on stderr")
     mc.set_defaults(func=_cmd_montecarlo)
 
     c = sub.add_parser("cache", help="the compiled-code cache: where it is, its size; clear it",
@@ -170,11 +178,13 @@ def _cmd_montecarlo(args) -> int:
     case = load_penetration_case(args.case or _montecarlo_default())
     workers = args.workers if args.workers is not None else (os.cpu_count() or 1)
 
-    def progress(done, total):
-        print(f"limstab montecarlo: {done}/{total} samples", file=sys.stderr, flush=True)
-
-    mc = run_montecarlo(case, args.samples, seed=args.seed, workers=workers, out=args.out,
-                        progress=progress)
+    progress = None if args.quiet else sample_progress(sys.stderr)
+    try:
+        mc = run_montecarlo(case, args.samples, seed=args.seed, workers=workers, out=args.out,
+                            progress=progress, scheduler=args.scheduler)
+    finally:
+        if progress:
+            progress.close()
     out = {**mc.summary, "seed": args.seed, "out": args.out}
     if args.json:
         print(json.dumps(json_ready(out), indent=2))
@@ -190,6 +200,40 @@ def _cmd_montecarlo(args) -> int:
             print(f"  {key}: 5 % {q['q05']:.4g}, median {q['q50']:.4g}, 95 % {q['q95']:.4g} "
                   f"{unit}")
     return 0
+
+
+class sample_progress:
+    """Progress of a run of samples on ``stream``: a tqdm bar (rate, estimated time left) on a
+    terminal, else a line per tenth of the run with the rate; ``(done, total)`` calls, the
+    first one where a resumed run starts."""
+
+    def __init__(self, stream):
+        self.stream, self.bar, self.start, self.next_line = stream, None, None, 0
+
+    def __call__(self, done: int, total: int) -> None:
+        import time
+
+        if self.start is None:  # the first call: the samples already on file
+            self.start, self.t0 = done, time.perf_counter()
+            if self.stream.isatty():
+                from tqdm import tqdm
+
+                self.bar = tqdm(total=total, initial=done, unit="sample", file=self.stream,
+                                desc=PROG + " montecarlo", dynamic_ncols=True)
+            self.next_line = done
+        if self.bar is not None:
+            self.bar.update(done - self.bar.n)
+        elif done >= self.next_line or done == total:
+            dt = time.perf_counter() - self.t0
+            rate = (done - self.start) / dt if dt > 0 and done > self.start else 0.0
+            left = f", about {(total - done) / rate:.0f} s left" if rate > 0 else ""
+            print(f"{PROG} montecarlo: {done}/{total} samples ({rate:.3g}/s{left})",
+                  file=self.stream, flush=True)
+            self.next_line = done + max(total // 10, 1)
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.close()
 
 
 def _montecarlo_default() -> str:
@@ -479,6 +523,9 @@ def main(argv=None) -> int:
     except NumericalError as e:
         print(f"{PROG}: numerical failure: {one_line(e)}", file=sys.stderr)
         return EXIT_NUMERICAL
+    except ClusterError as e:
+        print(f"{PROG}: cluster failure: {one_line(e)}", file=sys.stderr)
+        return EXIT_CLUSTER
 
 
 if __name__ == "__main__":  # pragma: no cover

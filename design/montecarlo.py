@@ -6,8 +6,10 @@
   and file computes only the indices that are missing, and never writes one twice. Each batch
   of rows is appended with one ``write`` on a file opened for appending and flushed to disk
   (``fsync``); a torn last line (a run killed mid-write) is dropped on resume.
-* **Any number of workers.** Sample ``i`` depends only on the seed and ``i``, so the rows are
-  the same for 1 or K worker processes and in any order (tested bit for bit).
+* **Any number of workers, on one machine or a cluster.** Sample ``i`` depends only on the
+  seed and ``i``, so the rows are the same for 1 or K worker processes or a Dask cluster, in
+  any order (tested bit for bit; :mod:`limstab.design.engines`). A worker lost mid-run loses
+  no sample: its batch runs again elsewhere, and a row is written once (tested).
 * A sample the model rejects (a sampled value out of a medium's range) or a numerical failure
   is a row with its ``error``; the others stand.
 
@@ -21,10 +23,8 @@ from __future__ import annotations
 import csv
 import io
 import math
-import multiprocessing
 import os
 import time
-from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -32,6 +32,7 @@ from limstab.models.errors import InputError, NumericalError, one_line
 from limstab.models.impact import penetrate
 
 from .dispersion import apply_sample, sample_inputs
+from .engines import connect, run_tasks
 
 __all__ = ["OUTPUTS", "OUTCOMES", "run_sample", "run_montecarlo", "wilson", "summarize",
            "read_rows", "MonteCarlo"]
@@ -126,8 +127,9 @@ def _append(path: str, text: str) -> None:
         os.close(fd)
 
 
-def _batch(task) -> list:
-    case, seed, indices = task
+def _batch(shared, indices) -> list:
+    """The rows of the samples ``indices`` of ``shared = (case, seed)``."""
+    case, seed = shared
     return [run_sample(case, seed, i) for i in indices]
 
 
@@ -145,10 +147,11 @@ class MonteCarlo:
 
 
 def run_montecarlo(case, samples: int, seed: int = 0, workers: int = 1, out: str | None = None,
-                   batch: int = 4, progress=None) -> MonteCarlo:
+                   batch: int = 4, progress=None, scheduler: str | None = None) -> MonteCarlo:
     """Samples ``0..samples-1`` of the case's dispersion (module docstring); ``out``: the CSV
-    file to write and resume; ``workers`` processes; ``progress(done, total)`` after each
-    batch."""
+    file to write and resume; ``workers`` local processes, or the Dask cluster whose
+    scheduler is at ``scheduler`` (``tcp://host:port``; :mod:`limstab.design.engines`);
+    ``progress(done, total)`` before the first batch and after each."""
     if not case.dispersion:
         raise InputError("montecarlo: the case has no [dispersion] table: nothing scatters")
     if not (isinstance(samples, int) and samples >= 1):
@@ -156,6 +159,15 @@ def run_montecarlo(case, samples: int, seed: int = 0, workers: int = 1, out: str
     if not (isinstance(workers, int) and workers >= 1):
         raise InputError(f"--workers = {workers!r} must be an integer >= 1")
     columns = _columns(case)
+    client = connect(scheduler) if scheduler is not None else None  # before writing anything
+    try:
+        return _run(case, samples, seed, workers, out, batch, progress, client, columns)
+    finally:
+        if client is not None:
+            client.close()
+
+
+def _run(case, samples, seed, workers, out, batch, progress, client, columns) -> MonteCarlo:
     rows = {}
     if out is not None:
         if os.path.exists(out) and os.path.getsize(out) > 0:
@@ -167,6 +179,7 @@ def run_montecarlo(case, samples: int, seed: int = 0, workers: int = 1, out: str
     t0 = time.perf_counter()
 
     def take(new):
+        new = [r for r in new if r["sample"] not in rows]  # each sample once, whatever happens
         for r in new:
             rows[r["sample"]] = r
         if out is not None:
@@ -174,16 +187,11 @@ def run_montecarlo(case, samples: int, seed: int = 0, workers: int = 1, out: str
         if progress:
             progress(len(rows), samples)
 
+    if progress:
+        progress(len(rows), samples)  # where a resumed run starts
     plain = replace(case, text="")  # what a worker needs
-    if workers > 1 and len(batches) > 1:
-        ctx = multiprocessing.get_context("spawn")
-        with ProcessPoolExecutor(min(workers, len(batches)), mp_context=ctx) as pool:
-            futures = [pool.submit(_batch, (plain, seed, b)) for b in batches]
-            for f in as_completed(futures):
-                take(f.result())
-    else:
-        for b in batches:
-            take(_batch((plain, seed, b)))
+    for new in run_tasks(_batch, (plain, seed), batches, workers, client):
+        take(new)
     wall = time.perf_counter() - t0
     ordered = {i: rows[i] for i in sorted(rows)}
     return MonteCarlo(rows=ordered, computed=len(todo), wall_time=wall, seed=seed,

@@ -22,6 +22,8 @@ from limstab.design.montecarlo import read_rows, run_montecarlo, summarize, wils
 from limstab.models.errors import InputError
 from scipy.stats import binomtest
 
+from .impact_cases import MONTECARLO_CASE as CASE
+
 try:
     import tomllib
 except ModuleNotFoundError:  # pragma: no cover - Python < 3.11
@@ -29,27 +31,7 @@ except ModuleNotFoundError:  # pragma: no cover - Python < 3.11
 
 pytestmark = pytest.mark.slow
 
-CASE = """
-[body]
-kind = "cone"
-length = 1.0
-beta_deg = 8.0
-[mass]
-density = 7850.0
-[[target.layer]]
-preset = "clay"
-thickness = 0.5
-[[target.layer]]
-preset = "concrete"
-[impact]
-velocity = 300.0
-obliquity_deg = 30.0
-[dispersion]
-"impact.velocity" = { dist = "normal", mean = 300.0, std = 30.0 }
-"impact.obliquity_deg" = { dist = "uniform", low = 0.0, high = 45.0 }
-"impact.alpha_deg" = { dist = "normal", mean = 0.0, std = 2.0 }
-"target.layer[0].C1" = { dist = "normal", mean = 4.2e5, std = 8.0e4 }
-"""
+
 
 
 def _case(text=CASE):
@@ -150,3 +132,38 @@ def test_command_line(tmp_path):
                         "--samples", "2", "--out", str(tmp_path / "x.csv")],
                        capture_output=True, text=True, timeout=600)
     assert r.returncode == 2 and "no [dispersion]" in r.stderr
+    # no scheduler at the address: exit 2 naming --scheduler, nothing written, no traceback
+    r = subprocess.run([sys.executable, "-m", "limstab.design.cli", "montecarlo", str(path),
+                        "--samples", "2", "--scheduler", "tcp://127.0.0.1:1",
+                        "--out", str(tmp_path / "y.csv")],
+                       capture_output=True, text=True, timeout=600)
+    assert r.returncode == 2 and "--scheduler = 'tcp://127.0.0.1:1'" in r.stderr
+    assert "Traceback" not in r.stderr and not (tmp_path / "y.csv").exists()
+
+
+def test_progress_lines_and_bar(tmp_path):
+    """Not a terminal: a line at the start and per tenth, with the rate; on a terminal a tqdm
+    bar that starts at the samples already on file."""
+    import io
+
+    from limstab.design.cli import sample_progress
+
+    class Tty(io.StringIO):
+        def isatty(self):
+            return True
+
+    plain = io.StringIO()
+    p = sample_progress(plain)
+    for done in (5, 6, 10, 20, 30):  # a resumed run: 5 on file
+        p(done, 30)
+    p.close()
+    lines = plain.getvalue().splitlines()
+    assert lines[0].startswith("limstab montecarlo: 5/30 samples")
+    assert lines[-1].startswith("limstab montecarlo: 30/30 samples") and "/s" in lines[-1]
+    assert len(lines) == 4  # 5, 10 (the first tenth after 5 is 8), 20, 30; not 6
+    tty = Tty()
+    p = sample_progress(tty)
+    p(5, 30)
+    p(30, 30)
+    p.close()
+    assert p.bar.n == 30 and p.bar.total == 30 and "30/30" in tty.getvalue()

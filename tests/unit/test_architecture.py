@@ -20,7 +20,9 @@ ALLOWED = {"models": {"models"}, "reports": {"models", "reports"},
            "design": {"models", "reports", "design"}}
 THIRD_PARTY = {"models": {"casadi", "numpy", "scipy", "sympy"},
                "reports": {"casadi", "numpy", "scipy", "matplotlib", "mpl_toolkits"},
-               "design": {"casadi", "numpy", "scipy", "matplotlib", "tomli", "tomllib"}}
+               # design runs the work: a progress bar (tqdm) and Dask clusters (distributed)
+               "design": {"casadi", "numpy", "scipy", "matplotlib", "tomli", "tomllib", "tqdm",
+                          "distributed"}}
 
 
 def _modules():
