@@ -11,7 +11,8 @@
     limstab penetrate [CASE.toml] [--json] [--dof 3|6] [--out FILE] [--plot FILE]
                                                   an impact on a layered target
     limstab montecarlo [CASE.toml] [--samples N] [--seed S] [--workers K | --scheduler ADDR]
-                       [--out FILE.csv] [--json] [--quiet]   a Monte Carlo of impacts
+                       [--out FILE.csv] [--report FILE.pdf] [--json] [--quiet]
+                                                  a Monte Carlo of impacts ([dispersion])
     limstab cache info|clear [--json]             the compiled-code cache
     limstab --version
 
@@ -154,6 +155,8 @@ def build_parser() -> argparse.ArgumentParser:
                          "(tcp://host:port) instead of local processes")
     mc.add_argument("--out", metavar="FILE.csv", default="montecarlo.csv",
                     help="the rows (default montecarlo.csv; resumed if it exists)")
+    mc.add_argument("--report", metavar="FILE.pdf", default="montecarlo.pdf",
+                    help="the PDF report (default montecarlo.pdf)")
     mc.add_argument("--json", action="store_true", help="print the summary as one JSON object")
     mc.add_argument("--quiet", action="store_true", help="no progress on stderr")
     mc.set_defaults(func=_cmd_montecarlo)
@@ -175,6 +178,7 @@ def _cmd_montecarlo(args) -> int:
     from .montecarlo import run_montecarlo
 
     _check_out(args.out, (".csv",), "out")
+    _check_out(args.report, (".pdf",), "report")
     case = load_penetration_case(args.case or _montecarlo_default())
     workers = args.workers if args.workers is not None else (os.cpu_count() or 1)
 
@@ -185,10 +189,26 @@ def _cmd_montecarlo(args) -> int:
     finally:
         if progress:
             progress.close()
-    out = {**mc.summary, "seed": args.seed, "out": args.out}
+    failure = None
+    try:  # the rows are on file already: a report that cannot be written loses nothing
+        from limstab.reports.montecarlo_report import write_montecarlo_report
+
+        from .montecarlo import sensitivity
+
+        sens = sensitivity(list(mc.rows.values()), sorted(case.dispersion))
+        write_montecarlo_report(mc, case, sens, args.report, _version())
+    except OSError as e:
+        failure = InputError(f"cannot write {args.report!r}: {e.strerror or e}; the rows are "
+                             f"in {args.out!r} and the summary is printed")
+    out = {**mc.summary, "seed": args.seed, "out": args.out,
+           "report": None if failure else args.report}
+    code = 0
+    if failure is not None:
+        print(f"{PROG}: error: {one_line(failure)}", file=sys.stderr)
+        code = EXIT_INPUT
     if args.json:
         print(json.dumps(json_ready(out), indent=2))
-        return 0
+        return code
     print(f"{out['samples']} samples ({out['computed']} computed now, {out['failed']} failed) "
           f"in {out['wall_time']:.1f} s; rows in {args.out}")
     for o, p in out["probabilities"].items():
@@ -199,7 +219,9 @@ def _cmd_montecarlo(args) -> int:
         if q:
             print(f"  {key}: 5 % {q['q05']:.4g}, median {q['q50']:.4g}, 95 % {q['q95']:.4g} "
                   f"{unit}")
-    return 0
+    if out["report"]:
+        print(f"  report: {out['report']}")
+    return code
 
 
 class sample_progress:

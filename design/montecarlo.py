@@ -35,7 +35,7 @@ from .dispersion import apply_sample, sample_inputs
 from .engines import connect, run_tasks
 
 __all__ = ["OUTPUTS", "OUTCOMES", "run_sample", "run_montecarlo", "wilson", "summarize",
-           "read_rows", "MonteCarlo"]
+           "read_rows", "MonteCarlo", "rest_ellipse", "sensitivity"]
 
 OUTCOMES = ("stopped", "ricochet", "perforated", "capsized")
 OUTPUTS = ("outcome", "depth", "lateral", "X", "Y", "residual_speed", "peak_deceleration_g",
@@ -218,11 +218,74 @@ def _quantiles(v) -> dict | None:
     return {"q05": float(q[0]), "q50": float(q[1]), "q95": float(q[2])}
 
 
+CHI2_2_95 = 5.991464547107979  # the 95 % quantile of chi-square with 2 degrees of freedom
+
+
+def rest_ellipse(rows: list) -> dict | None:
+    """The 95 % dispersion ellipse of the rest points ``(X, Y)`` [m] of the ``stopped`` samples
+    (None below 3): their mean, covariance, and the ellipse ``(P - mean)' C^-1 (P - mean) =
+    chi2_2(0.95)``: semi-axes ``sqrt(chi2 lambda_i)`` [m] along the eigenvectors of C, the
+    major axis at ``angle_deg`` from X. For normal rest points it holds 95 % of them."""
+    pts = np.array([(r["X"], r["Y"]) for r in rows if r["outcome"] == "stopped"], float)
+    if len(pts) < 3:
+        return None
+    mean, cov = pts.mean(axis=0), np.cov(pts.T)
+    lam, vec = np.linalg.eigh(cov)  # ascending
+    major = vec[:, 1]
+    return {"mean": mean.tolist(), "cov": cov.tolist(), "count": int(len(pts)),
+            "semi_axes": np.sqrt(CHI2_2_95 * np.clip(lam[::-1], 0.0, None)).tolist(),
+            "angle_deg": math.degrees(math.atan2(major[1], major[0]))}
+
+
+def _indicators(ok: list) -> dict:
+    """The 0/1 indicators whose rates the sensitivity bins: each outcome, and ``stable``
+    (Delta > 0 in the first layer; a sample without a Delta has none)."""
+    ind = {o: [r["outcome"] == o for r in ok] for o in OUTCOMES}
+    ind["stable"] = [None if r["margin"] is None else r["margin"] > 0 for r in ok]
+    return ind
+
+
+def sensitivity(rows: list, inputs, bins: int = 5) -> dict:
+    """The rate of each indicator (:func:`_indicators`) in ``bins`` equal-count bins of each
+    sampled input, with the 95 % Wilson interval: ``input -> {"edges", "centres", "rates":
+    {indicator -> [(p, low, high, n), ...]}, "influence"}``. ``influence`` is the largest
+    spread (highest minus lowest bin rate) over the outcomes and ``stable``: the input whose
+    bins differ most in what happens. An input that is fixed (one value) is left out."""
+    ok = [r for r in rows if r["outcome"]]
+    ind = _indicators(ok)
+    out = {}
+    for name in inputs:
+        x = np.array([r[name] for r in ok], float)
+        if len(x) < 2 * bins or np.ptp(x) == 0:
+            continue
+        edges = np.quantile(x, np.linspace(0.0, 1.0, bins + 1))
+        which = np.clip(np.searchsorted(edges, x, side="right") - 1, 0, bins - 1)
+        rates, spread = {}, 0.0
+        for key, flags in ind.items():
+            per = []
+            for b in range(bins):
+                f = [v for v, w in zip(flags, which) if w == b and v is not None]
+                k, n = sum(f), len(f)
+                per.append((k / n if n else None, *wilson(k, n), n))
+            got = [p for p, *_ in per if p is not None]
+            rates[key] = per
+            if got:
+                spread = max(spread, max(got) - min(got))
+        out[name] = {"edges": edges.tolist(),
+                     "centres": [float(np.median(x[which == b])) if np.any(which == b)
+                                 else None for b in range(bins)],
+                     "rates": rates, "influence": spread}
+    return out
+
+
 def summarize(rows: list, wall_time: float = 0.0, computed: int = 0) -> dict:
     """The summary of the rows (module docstring): ``probabilities`` (outcome -> {p, low,
     high, count}), ``depth``, ``lateral``, ``peak_deceleration_g`` and ``margin`` quantiles,
-    ``p_margin_positive``, ``cep`` [m] (the median distance of the rest points of the
-    ``stopped`` samples from their mean point along the surface), ``failed`` and the timing."""
+    ``p_margin_positive`` (and ``stable``, the same with its Wilson interval and counts),
+    ``residual_speed`` quantiles of the samples that left the target
+    (perforated or ricochet), ``cep`` [m] (the median distance of the rest points of the
+    ``stopped`` samples from their mean point along the surface), their 95 % ``ellipse``
+    (:func:`rest_ellipse`), ``failed`` and the timing."""
     ok = [r for r in rows if r["outcome"]]
     n = len(ok)
     probs = {}
@@ -234,12 +297,18 @@ def summarize(rows: list, wall_time: float = 0.0, computed: int = 0) -> dict:
     cep = (float(np.median(np.linalg.norm(rest - rest.mean(axis=0), axis=1)))
            if len(rest) else None)
     margins = [r["margin"] for r in ok if r["margin"] is not None]
+    k_st = sum(m > 0 for m in margins)
+    lo_st, hi_st = wilson(k_st, len(margins))
     return {"samples": len(rows), "failed": len(rows) - n, "probabilities": probs,
             "depth": _quantiles(r["depth"] for r in ok),
             "lateral": _quantiles(r["lateral"] for r in ok),
             "peak_deceleration_g": _quantiles(r["peak_deceleration_g"] for r in ok),
             "margin": _quantiles(margins),
-            "p_margin_positive": (sum(m > 0 for m in margins) / len(margins)) if margins
-            else None,
-            "cep": cep, "wall_time": wall_time, "computed": computed,
+            "p_margin_positive": k_st / len(margins) if margins else None,
+            "stable": {"p": k_st / len(margins) if margins else None, "low": lo_st,
+                       "high": hi_st, "count": k_st, "n": len(margins)},
+            "residual_speed": _quantiles(r["residual_speed"] for r in ok
+                                         if r["outcome"] in ("perforated", "ricochet")),
+            "cep": cep, "ellipse": rest_ellipse(ok), "wall_time": wall_time,
+            "computed": computed,
             "samples_per_second": computed / wall_time if wall_time > 0 else None}

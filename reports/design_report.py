@@ -519,22 +519,12 @@ def _nlp_page(doc):
         ax.axhline(0, color="0.3", lw=0.7)
         ax.set_xlabel("fin count N")
         ax.set_ylabel("\u0394 at the optimum")
-        _style(ax)
+        lay.style_axes(ax)
         lay.caption(fig, y - 0.02, "Figure 5.", "\u0394 at the optimum for each fin count "
                     "(dark: the best). Read the gain of adding fins: each fin count has its own "
                     "optimum x_f and \u03b3; failed or infeasible counts are listed in the "
                     "table.", x=0.64, width=lay.RIGHT - 0.64)
     return fig
-
-
-def _style(ax, size=7.5):
-    ax.tick_params(labelsize=size)
-    ax.xaxis.label.set_size(size + 0.5)
-    ax.yaxis.label.set_size(size + 0.5)
-    for s in ("top", "right"):
-        ax.spines[s].set_visible(False)
-    ax.grid(True, color="0.9", lw=0.5)
-    ax.set_axisbelow(True)
 
 
 # -- page 5: comparison ------------------------------------------------------------------------
@@ -599,7 +589,7 @@ def _comparison_page(doc):
         a2.axvline(0, color="0.3", lw=0.7)
         a2.set_xlabel("margin of stability \u0394")
         for ax in (a1, a2):
-            _style(ax)
+            lay.style_axes(ax)
             ax.grid(True, axis="x", color="0.9", lw=0.5)
         a1.tick_params(axis="y", labelsize=7.5)
         lay.caption(fig, yb - 0.045, "Figure 6.",
@@ -648,7 +638,7 @@ def _studies_page(doc):
                           width=0.7, color=lay.MUTED)
             continue
         draw(ax, data)
-        _style(ax)
+        lay.style_axes(ax)
         if key == "map":
             mm = data
             text = (f"The best \u0394* of a finned body (fins {sorted(mm.per_fin_count)}) at "
@@ -689,7 +679,7 @@ def _alpha_linear(ax, res, names=None, size=7.5, zoom=False):
     L = float(res.case.spec.length)
     ax.set_xlim(0, min(s_end, max(2 * s_max, 20 * L)) if zoom else s_end)
     ax.legend(fontsize=size - 0.5, frameon=False)
-    _style(ax, size)
+    lay.style_axes(ax, size)
 
 
 def _simulated(ax, res, names) -> bool:
@@ -721,7 +711,7 @@ def _path_plot(ax, res, names=None, size=7.5):
     ax.set_ylabel("depth along the initial velocity [m]")
     ax.invert_yaxis()
     ax.legend(fontsize=size - 0.5, frameon=False, loc="lower left")
-    _style(ax, size)
+    lay.style_axes(ax, size)
 
 
 def _simulation_page(doc):
@@ -817,22 +807,13 @@ def _alpha_log(ax, res, alpha0, size=7.5):
     ax.set_xlabel("path s [m]")
     ax.set_ylabel("|\u03b1| [deg], log scale")
     ax.legend(fontsize=size - 0.5, frameon=False, loc="upper right")
-    _style(ax, size)
+    lay.style_axes(ax, size)
 
 
 # -- the impact page (cases with [impact]) -------------------------------------------------------
 
-OUTCOME_STYLE = {"stopped": (GOOD, "o"), "perforated": ("#2166ac", "s"),
-                 "ricochet": (BAD, "^"), "capsized": ("#e08214", "X")}
-"""Colour and marker of each impact outcome in the figure."""
-
-
 def _layers_text(study) -> str:
-    parts = []
-    for la in study.target.layers:
-        what = "void gap" if la.medium is None else la.medium.name
-        parts.append(f"{what} {'half-space' if math.isinf(la.thickness) else f'{la.thickness:g} m'}")
-    return ", over ".join(parts)
+    return lay.target_text(study.target)
 
 
 def _impact_page(doc):
@@ -891,7 +872,7 @@ def _outcome_map(ax, study, name, first):
     for r in study.rows:
         if r["body"] != name or r["error"]:
             continue
-        color, marker = OUTCOME_STYLE[r["outcome"]]
+        color, marker = lay.OUTCOME_STYLE[r["outcome"]]
         ax.scatter(r["obliquity_deg"], r["alpha_deg"], color=color, marker=marker, s=40,
                    label=None if r["outcome"] in seen else r["outcome"], zorder=3)
         seen.add(r["outcome"])
@@ -995,19 +976,6 @@ def _matrix(fig, y) -> float:
 
 # -- page 9: provenance ------------------------------------------------------------------------
 
-def _versions() -> str:
-    import platform
-    from importlib.metadata import PackageNotFoundError, version
-
-    out = [f"Python {platform.python_version()}"]
-    for name in ("casadi", "numpy", "scipy", "matplotlib"):
-        try:
-            out.append(f"{name} {version(name)}")
-        except PackageNotFoundError:  # pragma: no cover - installed with limstab
-            out.append(f"{name} ?")
-    return ", ".join(out)
-
-
 def _provenance_page(doc, text, sha):
     res = doc.res
     fig = doc.page("provenance")
@@ -1017,7 +985,7 @@ def _provenance_page(doc, text, sha):
             ["case file", str(res.case.source)],
             ["SHA-256 of the case text", sha],
             ["written", datetime.datetime.now().isoformat(timespec="seconds")],
-            ["software", _versions()]]
+            ["software", lay.software_versions()]]
     y -= lay.table(fig, y, cols, rows, size=8.0) + 0.02
     y -= lay.heading(fig, y, "Case text")
     lines = text.splitlines() or ["(empty)"]

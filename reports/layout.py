@@ -9,6 +9,7 @@ Nothing here knows any physics.
 
 from __future__ import annotations
 
+import math
 import textwrap
 from dataclasses import dataclass
 
@@ -25,6 +26,9 @@ MUTED = "0.38"
 RULE = "0.55"
 ACCENT = "#1f4e79"
 FONT = 8.6  # body text [pt]
+OUTCOME_STYLE = {"stopped": ("#1b7837", "o"), "perforated": ("#2166ac", "s"),
+                 "ricochet": ("#b2182b", "^"), "capsized": ("#e08214", "X")}
+"""Colour and marker of each impact outcome in the figures."""
 
 
 def pt(size: float) -> float:
@@ -165,3 +169,38 @@ def box(fig, x, y, w, h, facecolor, edgecolor):
     fig.add_artist(FancyBboxPatch((x, y), w, h, boxstyle="round,pad=0.004,rounding_size=0.008",
                                   transform=fig.transFigure, facecolor=facecolor,
                                   edgecolor=edgecolor, lw=1.0, zorder=-1))
+
+
+def style_axes(ax, size: float = 7.5) -> None:
+    """The reports' look of a plot: small tick labels, no top and right spines, a light
+    grid behind the data."""
+    ax.tick_params(labelsize=size)
+    ax.xaxis.label.set_size(size + 0.5)
+    ax.yaxis.label.set_size(size + 0.5)
+    for s in ("top", "right"):
+        ax.spines[s].set_visible(False)
+    ax.grid(True, color="0.9", lw=0.5)
+    ax.set_axisbelow(True)
+
+
+def software_versions() -> str:
+    """The Python and library versions, for a report's provenance."""
+    import platform
+    from importlib.metadata import PackageNotFoundError, version
+
+    out = [f"Python {platform.python_version()}"]
+    for name in ("casadi", "numpy", "scipy", "matplotlib"):
+        try:
+            out.append(f"{name} {version(name)}")
+        except PackageNotFoundError:  # pragma: no cover - installed with limstab
+            out.append(f"{name} ?")
+    return ", ".join(out)
+
+
+def target_text(target) -> str:
+    """A layered target in words, top layer first: "soft_clay 3 m, over concrete 0.5 m"."""
+    parts = []
+    for la in target.layers:
+        what = "void gap" if la.medium is None else la.medium.name
+        parts.append(f"{what} {'half-space' if math.isinf(la.thickness) else f'{la.thickness:g} m'}")
+    return ", over ".join(parts)

@@ -167,3 +167,39 @@ def test_progress_lines_and_bar(tmp_path):
     p(30, 30)
     p.close()
     assert p.bar.n == 30 and p.bar.total == 30 and "30/30" in tty.getvalue()
+
+
+def test_report_pages_and_a_report_that_cannot_be_written(tmp_path, monkeypatch, capsys):
+    """The report has its three pages with the figures' captions and the run's own numbers;
+    where it cannot be written, the rows stay on file, the summary is printed, and the exit
+    code is 2 with the reason (the computation is not thrown away)."""
+    from limstab.design import cli
+    from pypdf import PdfReader
+
+    path = tmp_path / "case.toml"
+    path.write_text(CASE)
+    out, pdf = tmp_path / "rows.csv", tmp_path / "mc.pdf"
+    code = cli.main(["montecarlo", str(path), "--samples", "12", "--workers", "1", "--out",
+                     str(out), "--report", str(pdf), "--json", "--quiet"])
+    assert code == 0
+    s = json.loads(capsys.readouterr().out)
+    assert s["report"] == str(pdf)
+    pages = [p.extract_text() for p in PdfReader(str(pdf)).pages]
+    assert len(pages) == 3
+    assert "Monte Carlo of impacts: summary" in pages[0] and "Wilson" in pages[0]
+    stopped = s["probabilities"]["stopped"]
+    assert f"{stopped['low']:.3f} \u2013 {stopped['high']:.3f}" in pages[0]
+    assert "Figure 1." in pages[1] and "Figure 3." in pages[2]
+    assert "impact.obliquity_deg" in pages[2]  # an input of the sensitivity
+
+    def fail(*args, **kwargs):
+        raise OSError(28, "No space left on device")
+
+    import limstab.reports.montecarlo_report as rep
+    monkeypatch.setattr(rep, "write_montecarlo_report", fail)
+    code = cli.main(["montecarlo", str(path), "--samples", "14", "--workers", "1", "--out",
+                     str(out), "--report", str(tmp_path / "other.pdf"), "--quiet"])
+    captured = capsys.readouterr()
+    assert code == 2 and "No space left on device" in captured.err
+    assert "14 samples (2 computed now" in captured.out  # the summary, of the rows on file
+    assert len(open(out).read().splitlines()) == 15
