@@ -7,7 +7,7 @@ results as they finish (in any order); the caller writes them as they arrive.
   once and loads each compiled library once (the compile cache is shared and locked,
   :mod:`limstab.models.jit`), then runs many tasks.
 * **Dask** (``scheduler = "tcp://host:port"``): the tasks are submitted to the cluster's
-  scheduler through a ``dask.distributed.Client``; ``shared`` is scattered to the workers once.
+  scheduler through a ``dask.distributed.Client``, each with its copy of ``shared``.
   The workers need the same limstab installed (they import ``fn`` by name). A worker that dies
   takes its running task with it, and the scheduler runs the task again elsewhere: a result is
   yielded once per task (its future completes once), so a lost worker loses no task and
@@ -95,8 +95,9 @@ def _dask(fn, shared, tasks, client):
     failures = _cluster_failures()
     if not tasks:
         return
-    remote = client.scatter(shared, broadcast=True)
-    futures = [client.submit(fn, remote, t, pure=False) for t in tasks]
+    # ``shared`` goes with each task (a case is a few kB): scattered data lost with the
+    # workers that held it would fail every task still to run
+    futures = [client.submit(fn, shared, t, pure=False) for t in tasks]
     try:
         for f in completed(futures):
             try:

@@ -111,7 +111,9 @@ def test_a_task_lost_on_every_worker_is_a_cluster_error(cluster):
 
     cloudpickle.register_pickle_by_value(sys.modules[__name__])  # the workers cannot import it
     with distributed.Client(cluster.scheduler_address) as client:
-        with pytest.raises(ClusterError, match="could not run a task.*KilledWorker"):
+        # KilledWorker, or a cancellation where the scheduler gave up on the task first
+        with pytest.raises(ClusterError, match=r"the Dask cluster at tcp://127\.0\.0\.1:\d+ "
+                                               "could not run a task"):
             list(run_tasks(_die, None, [0], client=client))
         cluster.wait_for_workers(2, timeout=60)  # the nannies restart them
 
