@@ -473,7 +473,7 @@ def _simulation(t: dict, motion: Motion) -> SimulationSpec:
 DESIGN_DEFAULT_CASE = "design_default.toml"
 _DESIGN_KEYS = ("mass", "length", "base_area", "fins", "objective", "margin_target",
                 "speed_min", "speed_max", "fin_gamma_max_deg", "span_max", "density_min",
-                "density_max")
+                "density_max", "medium_box")
 _IMPACT_KEYS = ("velocity", "obliquity_deg", "alpha_deg", "attack_plane_deg", "omega",
                 "roll_deg")
 _STUDY_KEYS = ("obliquities_deg", "alphas_deg")
@@ -560,6 +560,21 @@ def _fin_counts(fins: list) -> tuple:
     return tuple(fins)
 
 
+def _medium_box(t) -> tuple:
+    """``[design.medium_box]``: ``A1 = [low, high]`` (and ``C1``, ``k``) as ``((name, low,
+    high), ...)``; the value rules are :class:`limstab.design.nlp.DesignSpec`'s."""
+    if not isinstance(t, dict):
+        raise InputError(f"design.medium_box must be a table [design.medium_box] of [low, high]"
+                         f" pairs, got {t!r}")
+    out = []
+    for name, pair in t.items():
+        if (not isinstance(pair, list) or len(pair) != 2
+                or any(isinstance(v, bool) or not isinstance(v, (int, float)) for v in pair)):
+            raise InputError(f"design.medium_box.{name} = {pair!r} must be [low, high]")
+        out.append((name, float(pair[0]), float(pair[1])))
+    return tuple(out)
+
+
 def parse_design_case(data: dict, source: str = "<dict>", text: str = "") -> DesignCase:
     from .nlp import OBJECTIVES, DesignSpec
 
@@ -603,13 +618,14 @@ def parse_design_case(data: dict, source: str = "<dict>", text: str = "") -> Des
     span_max = _number("design", d, "span_max", 0.0, None, lo_open=True, unit=" [m]")
     rmin = _number("design", d, "density_min", 0.0, None, lo_open=True, unit=" [kg/m^3]")
     rmax = _number("design", d, "density_max", 0.0, None, lo_open=True, unit=" [kg/m^3]")
+    box = _medium_box(d.get("medium_box", {}))
     # the value rules across fields (fins, min_span's target, margin_worst's speeds, the
     # density bounds) are DesignSpec's own
     spec = DesignSpec(mass=req["mass"], length=req["length"], base_area=req["base_area"],
                       fins=_fin_counts(fins), objective=objective,
                       margin_target=target, speed_min=vmin, speed_max=vmax,
                       gamma_max=math.radians(gmax), span_max=span_max, density_min=rmin,
-                      density_max=rmax)
+                      density_max=rmax, medium_box=box)
     target = impact = None
     grid = (None, None)
     if "impact" in tables:

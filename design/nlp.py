@@ -9,6 +9,10 @@ the prescribed mass ``m``, length ``L`` and base area ``S``, choose the fin para
   (:func:`models.stability.high_speed_medium`);
 * ``margin_worst``: maximize ``t`` subject to ``Delta(V_k) >= t`` on speeds geometric in
   ``[speed_min, speed_max]`` (epigraph form);
+* ``margin_robust``: maximize ``t`` subject to ``Delta(V_k; medium_c) >= t`` at the same
+  speeds and at every corner ``c`` of the medium's scatter box ``medium_box`` (bounds of
+  ``A1``, ``C1``, ``k``; epigraph form): the worst Delta the design meets anywhere in the box
+  and the speed range;
 * ``min_span``: minimize the span ``(L - x_f) tan(beta) / cos(gamma)`` subject to
   ``Delta(V) >= margin_target``;
 
@@ -33,9 +37,10 @@ optimum body of this length can have, that of the optimum cone ``pi (L tan beta)
 
 from __future__ import annotations
 
+import itertools
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import casadi as ca
 import numpy as np
@@ -57,7 +62,9 @@ from limstab.models.stability import high_speed_medium, stability_margin, worst_
 __all__ = ["DesignSpec", "FinDesign", "DesignError", "OBJECTIVES", "solve_fins",
            "margin_expression", "NLP_RESOLUTION"]
 
-OBJECTIVES = ("margin", "margin_high_speed", "margin_worst", "min_span")
+OBJECTIVES = ("margin", "margin_high_speed", "margin_worst", "margin_robust", "min_span")
+BOX_KEYS = ("A1", "C1", "k")
+"""The medium coefficients a robust design's scatter box may bound (section 11)."""
 RIDGE_MARGIN = 1e-3
 """The ridge must start before ``(1 - RIDGE_MARGIN) L`` (a fin of zero length is no fin)."""
 NLP_RESOLUTION = Resolution(panels=1, n_axial=6, n_azimuth=6, azimuth_split=2,
@@ -97,8 +104,10 @@ class SolverError(NumericalError):
 class DesignSpec:
     """The ``[design]`` table in SI: ``mass`` [kg], ``length`` [m], ``base_area`` [m^2],
     ``fins`` (fin counts to try), ``objective`` (:data:`OBJECTIVES`), ``margin_target``
-    (``min_span``), ``speed_min``/``speed_max`` [m/s] (``margin_worst``), ``gamma_max``
-    [rad], ``span_max`` [m] or None, ``density_min``/``density_max`` [kg/m^3] or None.
+    (``min_span``), ``speed_min``/``speed_max`` [m/s] (``margin_worst``, ``margin_robust``),
+    ``medium_box`` (``margin_robust``: ``((name, low, high), ...)`` with names from
+    :data:`BOX_KEYS`, in kg/m^3, Pa and 1), ``gamma_max`` [rad], ``span_max`` [m] or None,
+    ``density_min``/``density_max`` [kg/m^3] or None.
     Checked on construction (the same rules and messages as a case file).
 
     Examples
@@ -123,6 +132,7 @@ class DesignSpec:
     span_max: float | None = None
     density_min: float | None = None
     density_max: float | None = None
+    medium_box: tuple = ()
 
     def __post_init__(self):
         """Every value check of the design problem, in one place (a script and a case file
@@ -141,10 +151,11 @@ class DesignSpec:
         if self.objective == "min_span" and self.margin_target is None:
             raise InputError("design.margin_target is missing: objective = 'min_span' needs "
                              "the required Delta")
-        if self.objective == "margin_worst" and not (
+        if self.objective in ("margin_worst", "margin_robust") and not (
                 self.speed_min and self.speed_max and 0 < self.speed_min < self.speed_max):
             raise InputError("design.speed_min < design.speed_max [m/s] are needed by "
-                             "objective = 'margin_worst'")
+                             f"objective = {self.objective!r}")
+        self._check_box()
         check_finite("design.fin_gamma_max_deg", math.degrees(self.gamma_max), 0.0, 90.0,
                      True, True)
         for key in ("span_max", "density_min", "density_max"):
@@ -155,12 +166,46 @@ class DesignSpec:
             raise InputError(f"design.density_min = {self.density_min:g} must be below "
                              f"design.density_max = {self.density_max:g} [kg/m^3]")
 
+    def _check_box(self) -> None:
+        box = self.medium_box
+        if not isinstance(box, tuple) or any(not (isinstance(e, tuple) and len(e) == 3)
+                                             for e in box):
+            raise InputError(f"design.medium_box = {box!r} must be a table of [low, high] "
+                             "pairs of " + ", ".join(BOX_KEYS))
+        names = [e[0] for e in box]
+        for name, lo, hi in box:
+            if name not in BOX_KEYS:
+                raise InputError(f"design.medium_box.{name} is unknown; allowed: "
+                                 + ", ".join(BOX_KEYS))
+            low = check_finite(f"design.medium_box.{name}[0]", lo, 0.0, None,
+                               lo_open=name == "A1")
+            check_finite(f"design.medium_box.{name}[1]", hi, low, None)
+        if len(set(names)) != len(names):
+            raise InputError(f"design.medium_box names a coefficient twice: {names}")
+        if self.objective == "margin_robust" and not box:
+            raise InputError("design.medium_box is missing: objective = 'margin_robust' needs "
+                             "the scatter box of the medium, e.g. A1 = [1800.0, 2200.0] "
+                             "[kg/m^3], C1 = [3.4e5, 5.0e5] [Pa]")
+
+    def corner_media(self, medium: Medium) -> list:
+        """The media at the corners of ``medium_box`` (the other coefficients the case's):
+        ``2^n`` of them for ``n`` bounded coefficients (fewer where a low equals its high),
+        the nominal medium alone without a box."""
+        axes = [sorted({lo, hi}) for _, lo, hi in self.medium_box]
+        names = [name for name, _, _ in self.medium_box]
+        out = []
+        for values in itertools.product(*axes):
+            out.append(replace(medium, **dict(zip(names, values)),
+                               name=f"{medium.name} corner " + ", ".join(
+                                   f"{n} = {v:g}" for n, v in zip(names, values))))
+        return out
+
     def structure(self) -> tuple:
         """The fields that shape the built NLP, the key of its cached solver: not ``mass``,
         ``length`` and ``base_area`` (NLP parameters), ``gamma_max`` (a bound on the
         variables) or ``fins`` (one NLP per fin count)."""
         return (self.objective, self.margin_target, self.speed_min, self.speed_max,
-                self.span_max, self.density_min, self.density_max)
+                self.span_max, self.density_min, self.density_max, self.medium_box)
 
 
 @dataclass(frozen=True)
@@ -255,6 +300,30 @@ def margin_function(N: int, beta: float, medium: Medium, V: float) -> ca.Functio
         fn = ca.Function(f"margin_{N}", [z, m, L], [ca.vertcat(*ds)], ["z", "m", "L"],
                          ["Delta"])
         fn = remember(_MARGIN_FUNCTIONS, key, fn.expand())
+    return fn
+
+
+_MEDIUM_MARGIN_FUNCTIONS: dict = {}
+
+
+def medium_margin_function(N: int, beta: float, friction: str) -> ca.Function:
+    """``(z = [x_f m, gamma rad], m kg, L m, V m/s, mp) -> Delta`` (one row per analysed
+    plane, as :func:`margin_function`) with the speed and the medium's parameter vector ``mp``
+    as inputs, expanded to SX once per (N, beta, friction): the robust NLP calls it at every
+    corner and speed, so its graph (and that of its derivatives) exists once, not once per
+    call."""
+    key = (N, beta, friction)
+    fn = recall(_MEDIUM_MARGIN_FUNCTIONS, key)
+    if fn is None:
+        tmpl = _template(N, beta)
+        z, m, L = ca.MX.sym("z", 2), ca.MX.sym("m"), ca.MX.sym("L")
+        V, mp = ca.MX.sym("V"), ca.MX.sym("mp", 5)
+        p = ca.vertcat(beta, L, z[0], z[1], 0.0)
+        chis = (0.0, math.pi / 2) if N == 2 else (0.0,)
+        ds = [margin_expression(tmpl, friction, p, mp, m, V, chi) for chi in chis]
+        fn = ca.Function(f"margin_{N}_{friction}", [z, m, L, V, mp], [ca.vertcat(*ds)],
+                         ["z", "m", "L", "V", "mp"], ["Delta"])
+        fn = remember(_MEDIUM_MARGIN_FUNCTIONS, key, fn.expand())
     return fn
 
 
@@ -365,12 +434,22 @@ def build_problem(N: int, beta: float, medium: Medium, V: float, spec: DesignSpe
             rows += [Constraint(f"margin_plane_{k}", mk - t, 0.0, ca.inf,
                                 f"Delta in plane {k} >= the objective")
                      for k, mk in enumerate(ms)]
-    elif obj == "margin_worst":
+    elif obj in ("margin_worst", "margin_robust"):
+        # calls of one expanded Function at each speed (and corner): inlined, 24 copies of
+        # the margin graph with their exact Hessians did not fit in 24 GB
         speeds = np.geomspace(spec.speed_min, spec.speed_max, WORST_SPEEDS)
         x, f = ca.vertcat(z, t), -t
-        rows += [Constraint(f"margin_at_speed_{k}", mk - t, 0.0, ca.inf,
-                            f"Delta at speed {k} >= the objective")
-                 for k, mk in enumerate(margins(medium, speeds))]
+        fn = medium_margin_function(N, beta, medium.friction)
+        robust = obj == "margin_robust"
+        for c, med in enumerate(spec.corner_media(medium) if robust else [medium]):
+            for k, v in enumerate(speeds):
+                d = fn(z, m, L, float(v), med.params())
+                at = f"corner_{c}_" if robust else ""
+                what = f"medium corner {c} ({med.name}), " if robust else ""
+                rows += [Constraint(f"margin_at_{at}speed_{k}" + (f"_plane_{j}" if j else ""),
+                                    d[j] - t, 0.0, ca.inf,
+                                    f"Delta at {what}speed {v:.4g} m/s >= the objective")
+                         for j in range(d.numel())]
     else:  # min_span
         x, f = z, span / L
         rows += [Constraint(f"margin_target_{k}", mk, spec.margin_target, ca.inf,
@@ -378,7 +457,11 @@ def build_problem(N: int, beta: float, medium: Medium, V: float, spec: DesignSpe
                  for k, mk in enumerate(margins(medium, [V]))]
     g = ca.vertcat(*[r.expr for r in rows])
     nlp = {"x": x, "p": par, "f": f, "g": g}
-    opts = {**IPOPT_OPTIONS, "ipopt.bound_relax_factor": 1e-12,
+    calls = {} if obj not in ("margin_worst", "margin_robust") else {
+        # measured, N = 4, 4 corners x 6 speeds: exact Hessians through the calls 14 s to build
+        # and 76 s to solve from 3 starts; quasi-Newton 5 s and 23 s, the same optimum to 2e-12
+        "expand": False, "ipopt.hessian_approximation": "limited-memory"}
+    opts = {**IPOPT_OPTIONS, **calls, "ipopt.bound_relax_factor": 1e-12,
             # a small initial barrier keeps a start near a bound there: Delta along the
             # feasible curve can have its maximum at the ribbed end (see _starts)
             "ipopt.mu_init": 1e-6, "ipopt.bound_push": 1e-9, "ipopt.bound_frac": 1e-9}

@@ -1,7 +1,8 @@
 """Benchmarks of the load routes (issue 2) and of the stability analysis and the Cauchy problem
 (issue 3, :mod:`stability`) and of the design job (issue 4, :mod:`design_job`). Run all:
 ``python tests/benchmarks/run.py``; one part: ``python tests/benchmarks/run.py loads``,
-``... stability``, ``... design`` or ``... impact`` (:mod:`impact`).
+``... stability``, ``... design``, ``... impact`` (:mod:`impact`) or ``... montecarlo``
+(:mod:`montecarlo`; ``... montecarlo 16`` for 16 samples per engine).
 
 Prints, in one run: build and JIT-compile times and the time of one load evaluation by
 (a) the symbolic patch route (compiled CasADi Function), at its default resolution, with its
@@ -109,7 +110,7 @@ def main():
 if __name__ == "__main__":
     import sys
 
-    which = sys.argv[1:] or ["loads", "stability", "design", "impact"]
+    which = sys.argv[1:] or ["loads", "stability", "design", "impact", "montecarlo"]
     if "loads" in which:
         main()
     if "stability" in which:
@@ -133,3 +134,11 @@ if __name__ == "__main__":
         import impact
 
         impact.main()
+    if "montecarlo" in which:
+        import os
+
+        sys.path.insert(0, os.path.dirname(__file__))
+        import montecarlo
+
+        n = [int(a) for a in sys.argv[1:] if a.isdigit()]
+        montecarlo.main(*n[:1])

@@ -15,6 +15,7 @@ import pytest
 from limstab.design.nlp import DesignError, DesignSpec, solve_fins
 from limstab.models.bodies import FinnedBody
 from limstab.models.bodies.finned import finned_base_area as _area
+from limstab.models.errors import InputError
 from limstab.models.medium import preset
 from limstab.models.optimum import drag_optimum_angle
 from limstab.models.stability import worst_plane
@@ -118,3 +119,72 @@ def test_many_fins_do_not_crash_the_template():
     spec = DesignSpec(mass=SPEC.mass, length=1.0, base_area=SPEC.base_area, fins=(12,))
     r = solve_fins(12, BETA, CLAY, V, spec)  # S is inside the 12-fin range: it must solve
     assert r.body.fins == 12 and r.margin > 0 and r.status == "Solve_Succeeded"
+
+
+BOX = (("A1", 0.9 * CLAY.A1, 1.1 * CLAY.A1), ("C1", 0.7 * CLAY.C1, 1.3 * CLAY.C1))
+ROBUST = DesignSpec(mass=9.45, length=1.0, base_area=0.00496, objective="margin_robust",
+                    speed_min=400.0, speed_max=600.0, medium_box=BOX)
+
+
+def _worst(body, spec):
+    """The worst Delta over the box's corners and the NLP's speeds, by the numeric linear
+    analysis at the default resolution (the second route)."""
+    from limstab.design.nlp import WORST_SPEEDS
+
+    mp = body.mass_properties(mass=spec.mass)
+    return min(worst_plane(body, med, mp, float(v)).margin for med in spec.corner_media(CLAY)
+               for v in np.geomspace(spec.speed_min, spec.speed_max, WORST_SPEEDS))
+
+
+def test_robust_design_against_a_scan_of_the_worst_corner():
+    """margin_robust: the NLP's objective is the worst Delta over the 4 corners of the (A1,
+    C1) box and 6 speeds, recomputed by the numeric analysis (the NLP's resolution differs
+    from the default by up to 2e-6 of Delta, theory section 5: bound 1e-5), and no point of
+    a scan of the feasible curve does better (the optimum sits on the gamma bound, which the
+    scan includes)."""
+    media = ROBUST.corner_media(CLAY)
+    assert len(media) == 4 and {(m.A1, m.C1) for m in media} == {
+        (a, c) for a in BOX[0][1:] for c in BOX[1][1:]}
+    sol = solve_fins(4, BETA, CLAY, V, ROBUST)
+    worst = _worst(sol.body, ROBUST)
+    assert sol.objective_value == pytest.approx(worst, rel=1e-5)
+    best = -np.inf
+    for gdeg in (70.0, 75.0, 80.0, 82.5, 85.0):
+        xf = _x_f_for_area(4, math.radians(gdeg), ROBUST)
+        if xf is not None:
+            best = max(best, _worst(FinnedBody(1.0, BETA, 4, xf, math.radians(gdeg)), ROBUST))
+    assert sol.objective_value >= best - 1e-5 * abs(best)
+    assert sol.objective_value - best < 1e-4
+    # the box's worst corner is below the nominal medium's worst speed (a margin_worst design)
+    nominal = min(worst_plane(sol.body, CLAY, sol.body.mass_properties(mass=9.45), v).margin
+                  for v in (400.0, 600.0))
+    assert worst < nominal
+
+
+@pytest.mark.parametrize("box, message", [
+    ((), "design.medium_box is missing"),
+    ((("A2", 1.0, 2.0),), "design.medium_box.A2 is unknown"),
+    ((("C1", 5.0, 1.0),), r"design.medium_box.C1\[1\]"),
+    ((("A1", 0.0, 1.0),), r"design.medium_box.A1\[0\]"),
+    ((("k", 0.1, 0.2), ("k", 0.1, 0.3)), "twice"),
+])
+def test_robust_spec_names_a_bad_box(box, message):
+    with pytest.raises(InputError, match=message):
+        DesignSpec(mass=9.45, length=1.0, base_area=0.00496, objective="margin_robust",
+                   speed_min=400.0, speed_max=600.0, medium_box=box)
+
+
+def test_case_file_medium_box():
+    """[design.medium_box] in a case file: pairs in SI, the objective's other keys; a pair
+    that is not [low, high] is named."""
+    import tomllib
+    from limstab.design.case import default_design_case_text, parse_design_case
+
+    text = default_design_case_text().replace(
+        'objective = "margin"', 'objective = "margin_robust"\nspeed_min = 400.0\n'
+        'speed_max = 600.0')
+    case = parse_design_case(tomllib.loads(text + "\n[design.medium_box]\n"
+                                           "A1 = [2430.0, 2970.0]\nC1 = [3e5, 5e5]\n"))
+    assert case.spec.medium_box == (("A1", 2430.0, 2970.0), ("C1", 3e5, 5e5))
+    with pytest.raises(InputError, match=r"design.medium_box.C1 = \[300000.0\] must be"):
+        parse_design_case(tomllib.loads(text + "\n[design.medium_box]\nC1 = [3e5]\n"))
