@@ -626,6 +626,7 @@ def parse_design_case(data: dict, source: str = "<dict>", text: str = "") -> Des
                       margin_target=target, speed_min=vmin, speed_max=vmax,
                       gamma_max=math.radians(gmax), span_max=span_max, density_min=rmin,
                       density_max=rmax, medium_box=box)
+    spec.corner_media(medium)  # every corner of the box a valid medium, before any work
     target = impact = None
     grid = (None, None)
     if "impact" in tables:

@@ -23,7 +23,7 @@ TOML syntax error, a missing file, a bad option, a design no body can meet), one
 failure: <message>`` saying what failed and what to change; 4 the Dask cluster of
 ``montecarlo --scheduler`` could not run the work (``limstab: cluster failure: <message>``;
 the rows written stand and the same command resumes); 1 (with a traceback) a bug. No
-traceback for 2 or 3; every input check runs before anything is written, and every file is
+traceback for 2, 3 or 4; every input check runs before anything is written, and every file is
 written to a temporary name and renamed (:func:`models.files.atomic_output`).
 """
 
@@ -148,11 +148,12 @@ def build_parser() -> argparse.ArgumentParser:
                          "design/cases/montecarlo_default.toml)")
     mc.add_argument("--samples", type=int, default=200, help="number of samples (default 200)")
     mc.add_argument("--seed", type=int, default=0, help="seed of the sample stream (default 0)")
-    mc.add_argument("--workers", type=int, default=None,
-                    help="worker processes (default: the machine's cores)")
-    mc.add_argument("--scheduler", metavar="ADDRESS", default=None,
-                    help="run the samples on the Dask cluster whose scheduler is at ADDRESS "
-                         "(tcp://host:port) instead of local processes")
+    where = mc.add_mutually_exclusive_group()
+    where.add_argument("--workers", type=int, default=None,
+                       help="worker processes (default: the machine's cores)")
+    where.add_argument("--scheduler", metavar="ADDRESS", default=None,
+                       help="run the samples on the Dask cluster whose scheduler is at "
+                            "ADDRESS (tcp://host:port) instead of local processes")
     mc.add_argument("--out", metavar="FILE.csv", default="montecarlo.csv",
                     help="the rows (default montecarlo.csv; resumed if it exists)")
     mc.add_argument("--report", metavar="FILE.pdf", default="montecarlo.pdf",

@@ -17,8 +17,10 @@ results as they finish (in any order); the caller writes them as they arrive.
 from __future__ import annotations
 
 import multiprocessing
+import pickle
 import socket
 from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures.process import BrokenProcessPool
 
 from limstab.models.errors import InputError, one_line
 
@@ -31,8 +33,9 @@ PROBE_TIMEOUT = 5.0
 
 
 class ClusterError(RuntimeError):
-    """The cluster could not run the work (the scheduler went away, a task was lost on every
-    worker it was given to): what failed; the results already yielded stand."""
+    """The workers could not run the work (a Dask scheduler went away, a task was lost on every
+    worker it was given to, a local worker process died): what failed; the results already
+    yielded stand. Exit code 4."""
 
 
 def run_tasks(fn, shared, tasks: list, workers: int = 1, client=None):
@@ -42,10 +45,20 @@ def run_tasks(fn, shared, tasks: list, workers: int = 1, client=None):
         yield from _dask(fn, shared, tasks, client)
     elif workers > 1 and len(tasks) > 1:
         ctx = multiprocessing.get_context("spawn")
-        with ProcessPoolExecutor(min(workers, len(tasks)), mp_context=ctx) as pool:
+        pool = ProcessPoolExecutor(min(workers, len(tasks)), mp_context=ctx)
+        try:
             futures = [pool.submit(fn, shared, t) for t in tasks]
             for f in as_completed(futures):
-                yield f.result()
+                try:
+                    result = f.result()
+                except BrokenProcessPool as e:  # a worker killed (out of memory, a signal)
+                    raise ClusterError(f"a local worker process died ({one_line(e)}); the "
+                                       "results written so far stand: run the same command "
+                                       "again to resume, with fewer --workers if memory ran "
+                                       "out") from None
+                yield result
+        finally:  # on an error or an abandoned run, do not wait for the queued tasks
+            pool.shutdown(wait=False, cancel_futures=True)
     else:
         for t in tasks:
             yield fn(shared, t)
@@ -86,7 +99,9 @@ def _cluster_failures() -> tuple:
     from distributed import KilledWorker
     from distributed.client import ClosedClientError
 
-    return (KilledWorker, CancelledError, ClosedClientError, OSError, TimeoutError)
+    # ImportError, UnpicklingError: a worker without limstab (or another version of it)
+    return (KilledWorker, CancelledError, ClosedClientError, OSError, TimeoutError, ImportError,
+            pickle.UnpicklingError)
 
 
 def _dask(fn, shared, tasks, client):
@@ -98,15 +113,22 @@ def _dask(fn, shared, tasks, client):
     # ``shared`` goes with each task (a case is a few kB): scattered data lost with the
     # workers that held it would fail every task still to run
     futures = [client.submit(fn, shared, t, pure=False) for t in tasks]
+    address = client.scheduler.address
     try:
-        for f in completed(futures):
+        done = completed(futures)
+        while True:
             try:
-                result = f.result()
+                f = next(done, None)
+                result = None if f is None else f.result()
             except failures as e:  # a task lost on every worker it was given, a lost scheduler
-                raise ClusterError(f"the Dask cluster at {client.scheduler.address} could not "
-                                   f"run a task ({type(e).__name__}: {one_line(e)}); the "
-                                   "results written so far stand: run the same command again "
-                                   "to resume") from None
+                hint = (" (do the workers have the same limstab installed?)"
+                        if isinstance(e, (ImportError, pickle.UnpicklingError)) else "")
+                raise ClusterError(f"the Dask cluster at {address} could not run a task "
+                                   f"({type(e).__name__}: {one_line(e)}){hint}; the results "
+                                   "written so far stand: run the same command again to "
+                                   "resume") from None
+            if f is None:
+                return
             f.release()
             yield result
     finally:

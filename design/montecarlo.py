@@ -238,10 +238,10 @@ def rest_ellipse(rows: list) -> dict | None:
 
 
 def _indicators(ok: list) -> dict:
-    """The 0/1 indicators whose rates the sensitivity bins: each outcome, and ``stable``
-    (Delta > 0 in the first layer; a sample without a Delta has none)."""
+    """The 0/1 indicators whose rates the sensitivity bins: each outcome, and
+    ``margin_positive`` (Delta > 0 in the first layer; a sample without a Delta has none)."""
     ind = {o: [r["outcome"] == o for r in ok] for o in OUTCOMES}
-    ind["stable"] = [None if r["margin"] is None else r["margin"] > 0 for r in ok]
+    ind["margin_positive"] = [None if r["margin"] is None else r["margin"] > 0 for r in ok]
     return ind
 
 
@@ -249,7 +249,7 @@ def sensitivity(rows: list, inputs, bins: int = 5) -> dict:
     """The rate of each indicator (:func:`_indicators`) in ``bins`` equal-count bins of each
     sampled input, with the 95 % Wilson interval: ``input -> {"edges", "centres", "rates":
     {indicator -> [(p, low, high, n), ...]}, "influence"}``. ``influence`` is the largest
-    spread (highest minus lowest bin rate) over the outcomes and ``stable``: the input whose
+    spread (highest minus lowest bin rate) over the outcomes and ``margin_positive``: the input whose
     bins differ most in what happens. An input that is fixed (one value) is left out."""
     ok = [r for r in rows if r["outcome"]]
     ind = _indicators(ok)
@@ -281,7 +281,8 @@ def sensitivity(rows: list, inputs, bins: int = 5) -> dict:
 def summarize(rows: list, wall_time: float = 0.0, computed: int = 0) -> dict:
     """The summary of the rows (module docstring): ``probabilities`` (outcome -> {p, low,
     high, count}), ``depth``, ``lateral``, ``peak_deceleration_g`` and ``margin`` quantiles,
-    ``p_margin_positive`` (and ``stable``, the same with its Wilson interval and counts),
+    ``p_margin_positive`` (and ``margin_positive``, the same with its Wilson interval and
+    counts),
     ``residual_speed`` quantiles of the samples that left the target
     (perforated or ricochet), ``cep`` [m] (the median distance of the rest points of the
     ``stopped`` samples from their mean point along the surface), their 95 % ``ellipse``
@@ -305,7 +306,7 @@ def summarize(rows: list, wall_time: float = 0.0, computed: int = 0) -> dict:
             "peak_deceleration_g": _quantiles(r["peak_deceleration_g"] for r in ok),
             "margin": _quantiles(margins),
             "p_margin_positive": k_st / len(margins) if margins else None,
-            "stable": {"p": k_st / len(margins) if margins else None, "low": lo_st,
+            "margin_positive": {"p": k_st / len(margins) if margins else None, "low": lo_st,
                        "high": hi_st, "count": k_st, "n": len(margins)},
             "residual_speed": _quantiles(r["residual_speed"] for r in ok
                                          if r["outcome"] in ("perforated", "ricochet")),

@@ -53,7 +53,7 @@ from limstab.models.bodies.finned import (
     ridge_fin_vertex,
     ridge_start,
 )
-from limstab.models.errors import InputError, NumericalError
+from limstab.models.errors import InputError, NumericalError, one_line
 from limstab.models.loads import Resolution
 from limstab.models.medium import Medium, check_finite
 from limstab.models.motion import linear_system
@@ -193,11 +193,18 @@ class DesignSpec:
         the nominal medium alone without a box."""
         axes = [sorted({lo, hi}) for _, lo, hi in self.medium_box]
         names = [name for name, _, _ in self.medium_box]
+        if "k" in names and medium.friction in ("none", "constant"):
+            raise InputError(f"design.medium_box.k: the medium's friction model "
+                             f"{medium.friction!r} has no k; bound k only with coulomb or mixed")
         out = []
         for values in itertools.product(*axes):
-            out.append(replace(medium, **dict(zip(names, values)),
-                               name=f"{medium.name} corner " + ", ".join(
-                                   f"{n} = {v:g}" for n, v in zip(names, values))))
+            label = ", ".join(f"{n} = {v:g}" for n, v in zip(names, values))
+            try:
+                out.append(replace(medium, **dict(zip(names, values)),
+                                   name=f"{medium.name} corner {label}"))
+            except InputError as e:
+                raise InputError(f"design.medium_box: the corner {label} is not a valid "
+                                 f"medium ({one_line(e)})") from None
         return out
 
     def structure(self) -> tuple:
@@ -446,7 +453,8 @@ def build_problem(N: int, beta: float, medium: Medium, V: float, spec: DesignSpe
                 d = fn(z, m, L, float(v), med.params())
                 at = f"corner_{c}_" if robust else ""
                 what = f"medium corner {c} ({med.name}), " if robust else ""
-                rows += [Constraint(f"margin_at_{at}speed_{k}" + (f"_plane_{j}" if j else ""),
+                plane = d.numel() > 1  # N = 2: both planes, each named
+                rows += [Constraint(f"margin_at_{at}speed_{k}" + (f"_plane_{j}" if plane else ""),
                                     d[j] - t, 0.0, ca.inf,
                                     f"Delta at {what}speed {v:.4g} m/s >= the objective")
                          for j in range(d.numel())]

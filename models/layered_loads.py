@@ -55,6 +55,7 @@ from .loads import (
     state_symbols,
     strip_contact,
     strip_edge_velocities,
+    strip_slope,
 )
 from .medium import FRICTION_MODELS, GENERAL, InputError
 from .safe_math import safe_acos
@@ -246,16 +247,24 @@ def _strip_breaks(patch: PlanePatch, state, plane):
     def line(k0, ku, ks, s_of):
         return lambda u: k0 + ku * (u - patch.u0) + ks * s_of(u)
 
-    breaks = [bisect_root(g, patch.u0, patch.u1) for g in strip_edge_velocities(patch, state)]
+    breaks = [bisect_root(edge, patch.u0, patch.u1)
+              for edge in strip_edge_velocities(patch, state)]
     # full precision: on a strip parallel to the plane (zs = 0) the strip's integral jumps
     # where the plane crosses it, so the error is first order in the location
     breaks += [bisect_root(line(z00 - z, zu, zs, f), patch.u0, patch.u1)
                for f in (patch.s_lo, patch.s_hi)]
-    # the two lines c00 + cu v + cs s = 0 and z00 - z + zu v + zs s = 0, v = u - u0
-    det = cu * zs - cs * zu
-    ok = ca.fabs(det) > 1e-300
-    v = (cs * (z00 - z) - zs * c00) / ca.if_else(ok, det, 1.0)
-    breaks.append(ca.if_else(ok, v / du, 2.0))
+    # where the kernel's (swept) contact boundary crosses the plane's line z00 - z + zu v +
+    # zs s = 0, v = u - u0: its effective U.nu (loads.strip_slope) is 0 at the plane's s; a
+    # plane along the strips (zs = 0) crosses each strip whole, at the edge stations above
+    ok = ca.fabs(zs) > 1e-300
+
+    def at_plane(u):
+        un0 = c00 + cu * (u - patch.u0)
+        s_mid, c_mid, c1e = strip_slope(un0, un0 + cs, patch.s_lo(u), patch.s_hi(u))
+        s_z = -(z00 - z + zu * (u - patch.u0)) / ca.if_else(ok, zs, 1.0)
+        return c_mid + c1e * (s_z - s_mid)
+
+    breaks.append(ca.if_else(ok, bisect_root(at_plane, patch.u0, patch.u1, KINK_BISECTIONS), 2.0))
     return breaks
 
 

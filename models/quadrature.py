@@ -47,13 +47,15 @@ GRADE_REACH = 1.0
 further away is left to Gauss, which resolves a branch point one width beyond the ends of an
 8-point piece to about 5e-13 (Bernstein ellipse rho = 3 + sqrt 8)."""
 
-_MIN_RATIO = 1e-16  # below this, an offset ratio is taken as 0 (bounds its derivative)
+_MIN_RATIO = 1e-16
+"""An offset below this share of the piece (with its offsets) is taken as 0: the map is then
+graded to the piece's end, consistently in its value and its derivative."""
 
 
 def _ratio_sqrt(x):
-    """``sqrt(x)`` for a ratio in [0, 1], 0 below :data:`_MIN_RATIO` with a zero derivative
-    there (an offset that is identically 0 has a finite derivative, not inf * 0)."""
-    return ca.if_else(x > _MIN_RATIO, ca.sqrt(ca.fmax(x, _MIN_RATIO)), 0.0)
+    """``sqrt(x)`` for a ratio that is 0 or above :data:`_MIN_RATIO`, with a zero derivative
+    at 0 (an offset that is identically 0 has a finite derivative, not inf * 0)."""
+    return ca.if_else(x > 0, ca.sqrt(ca.fmax(x, _MIN_RATIO)), 0.0)
 
 
 def graded_piece(lo, hi, singular, u, w):
@@ -75,6 +77,11 @@ def graded_piece(lo, hi, singular, u, w):
     for r in singular:
         e_lo = ca.fmin(e_lo, ca.if_else(r <= mid, ca.fmax(lo - r, 0.0), reach))
         e_hi = ca.fmin(e_hi, ca.if_else(r > mid, ca.fmax(r - hi, 0.0), reach))
+    # a station within round-off of an end is at the end: the offset itself is 0, so the
+    # nodes, D and theta agree (a shifted start with theta_0 = 0 would move the rule's range)
+    D0 = width + e_lo + e_hi
+    e_lo = ca.if_else(e_lo > _MIN_RATIO * D0, e_lo, 0.0)
+    e_hi = ca.if_else(e_hi > _MIN_RATIO * D0, e_hi, 0.0)
     D = width + e_lo + e_hi
     safe_D = ca.if_else(D > 0, D, 1.0)  # D = 0: an empty piece, whose weights are 0
     th0 = ca.asin(_ratio_sqrt(e_lo / safe_D))

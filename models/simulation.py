@@ -448,7 +448,9 @@ def classify(kin: Kinematics, L: float, beta: float, alpha0: float, v_min: float
     unstable = growth > rules.growth_max or lost or turn > turn_max or undamped
     reasons = [f"max |alpha| x{growth:.3g} of its first-body-length value over the judged "
                f"path ({s_j:.4g} m, V >= {v_min:g} m/s)",
-               f"x{decay:.3g} over its last fifth (limit {decay_max:.3g})",
+               f"x{decay:.3g} over its last fifth (limit {decay_max:.3g})"
+               if seen >= rules.alpha_floor else
+               "decay not judged (it started below the round-off floor)",
                f"the path turned by {math.degrees(turn):.3g} deg "
                f"(limit {math.degrees(turn_max):.3g} deg)"]
     if depth_H is not None:

@@ -1,8 +1,8 @@
 """The PDF report of a Monte Carlo of impacts (``limstab montecarlo --report``): what was run and
 what scattered, the probability of each outcome with its interval and the quantiles (page 1),
 the spread of the results and the rest points' ellipse (page 2), and what decides the outcome:
-the outcome against the two most influential inputs and the binned rates against every input
-(page 3). It plots the rows and the statistics the design layer computed
+the outcome against the two most influential inputs, their ranking, and the binned rates
+against the six most influential inputs (page 3). It plots the rows and the statistics the design layer computed
 (:func:`limstab.design.montecarlo.summarize`, :func:`~limstab.design.montecarlo.sensitivity`);
 it computes nothing physical. Written to a temporary file and renamed.
 """
@@ -28,10 +28,10 @@ PAGES = ("Monte Carlo of impacts: summary", "Spread of the results", "What decid
 UNITS = {"impact.velocity": "m/s", "impact.obliquity_deg": "deg", "impact.alpha_deg": "deg",
          "impact.attack_plane_deg": "deg", "impact.omega": "rad/s", "impact.roll_deg": "deg",
          "A1": "kg/m^3", "C1": "Pa", "k": "", "mass.mass": "kg", "mass.x_c": "m"}
-INDICATORS = ("stable", "stopped", "perforated", "ricochet", "capsized")
-LABELS = {"stable": "\u0394 > 0", "stopped": "stopped", "perforated": "perforated",
+INDICATORS = ("margin_positive", "stopped", "perforated", "ricochet", "capsized")
+LABELS = {"margin_positive": "\u0394 > 0", "stopped": "stopped", "perforated": "perforated",
           "ricochet": "ricochet", "capsized": "capsized"}
-COLOURS = {"stable": "0.15", **{o: c for o, (c, _) in lay.OUTCOME_STYLE.items()}}
+COLOURS = {"margin_positive": "0.15", **{o: c for o, (c, _) in lay.OUTCOME_STYLE.items()}}
 
 
 def _unit(name: str) -> str:
@@ -99,7 +99,7 @@ def _summary_page(fig, mc, case, rows, sens):
     for o, p in s["probabilities"].items():
         orows.append([o, f"{p['count']}", _g(p["p"], ".3f"),
                       f"{p['low']:.3f} \u2013 {p['high']:.3f}"])
-    st = s["stable"]
+    st = s["margin_positive"]
     orows.append(["\u0394 > 0 (stable)", f"{st['count']} of {st['n']}", _g(st["p"], ".3f"),
                   f"{st['low']:.3f} \u2013 {st['high']:.3f}"])
     y -= lay.table(fig, y, cols, orows, notes=[
@@ -231,7 +231,9 @@ def _decides_page(fig, mc, case, rows, sens):
                   x=0.66, size=7.2)
         y -= 0.33
     else:
-        y -= lay.paragraph(fig, y, "Fewer than two inputs scatter: no outcome map.") + 0.01
+        y -= lay.paragraph(fig, y, "No outcome map: it needs two scattered inputs with a "
+                           "sensitivity, and a sensitivity needs at least 10 successful samples "
+                           "(five bins of two).") + 0.01
     shown = ranked[:6]
     ncol = 2
     w, h = 0.38, 0.13
@@ -253,18 +255,20 @@ def _rates(ax, s, name, first):
     x = s["centres"]
     for key in INDICATORS:
         per = s["rates"].get(key)
-        if not per or (key != "stable" and not any(n and p for p, _, _, n in per)):
+        if not per or (key != "margin_positive" and not any(n and p for p, _, _, n in per)):
             continue  # an outcome no sample had
         pts = [(xi, p, lo, hi) for xi, (p, lo, hi, n) in zip(x, per) if p is not None]
+        if not pts:  # no sample of this input has a Delta
+            continue
         xi, p, lo, hi = (np.array(v, float) for v in zip(*pts))
-        ls = "--" if key == "stable" else "-"
+        ls = "--" if key == "margin_positive" else "-"
         ax.errorbar(xi, p, yerr=np.maximum([p - lo, hi - p], 0.0), color=COLOURS[key], ls=ls, lw=1.0, ms=3,
                     marker="o", capsize=2, label=LABELS[key])
     ax.set_ylim(-0.03, 1.03)
     ax.set_xlabel(f"{name} [{_unit(name)}]" if _unit(name) else name)
     ax.set_ylabel("rate")
     if first:
-        ax.legend(handles=[Line2D([], [], color=COLOURS[k], ls="--" if k == "stable" else "-",
+        ax.legend(handles=[Line2D([], [], color=COLOURS[k], ls="--" if k == "margin_positive" else "-",
                                   label=LABELS[k]) for k in INDICATORS],
                   fontsize=6, frameon=False, ncol=3, loc="lower left",
                   bbox_to_anchor=(0.0, 1.02))

@@ -203,3 +203,10 @@ def test_report_pages_and_a_report_that_cannot_be_written(tmp_path, monkeypatch,
     assert code == 2 and "No space left on device" in captured.err
     assert "14 samples (2 computed now" in captured.out  # the summary, of the rows on file
     assert len(open(out).read().splitlines()) == 15
+
+
+def test_workers_and_scheduler_exclude_each_other(capsys):
+    from limstab.design import cli
+
+    assert cli.main(["montecarlo", "--workers", "2", "--scheduler", "tcp://127.0.0.1:1"]) == 2
+    assert "not allowed with argument" in capsys.readouterr().err

@@ -188,3 +188,12 @@ def test_case_file_medium_box():
     assert case.spec.medium_box == (("A1", 2430.0, 2970.0), ("C1", 3e5, 5e5))
     with pytest.raises(InputError, match=r"design.medium_box.C1 = \[300000.0\] must be"):
         parse_design_case(tomllib.loads(text + "\n[design.medium_box]\nC1 = [3e5]\n"))
+
+
+def test_a_box_corner_that_is_no_medium_is_named():
+    spec = DesignSpec(mass=9.45, length=1.0, base_area=0.00496, objective="margin_robust",
+                      speed_min=400.0, speed_max=600.0, medium_box=(("k", 0.1, 9.0),))
+    with pytest.raises(InputError, match=r"design.medium_box: the corner k = 9 .*medium.k"):
+        spec.corner_media(CLAY)
+    with pytest.raises(InputError, match="friction model 'none' has no k"):
+        spec.corner_media(preset("concrete"))

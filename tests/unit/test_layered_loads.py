@@ -213,3 +213,23 @@ def test_impact_rhs_jacobian_against_central_differences():
             assert scale == 0 and np.all(fd == 0)
             continue
         assert np.abs(fd - Jn[:, i]).max() < 1e-6 * scale, i
+
+
+@pytest.mark.parametrize("tilt_deg", [-5.0, -60.0])
+def test_clipped_loads_near_alpha_equal_beta_in_a_strong_medium(tilt_deg):
+    """The clipped route in the band where the unclipped one had its defects (a station just
+    beyond a piece, a fin face whose u_n is nearly uniform so its strips are swept): the
+    default finned body at 100 m/s, alpha within 0.2 deg of beta, cut by a concrete interface
+    tilted by 5 and 60 deg; default rule against a fine one to 1e-9 (measured 4e-11)."""
+    body = FinnedBody(1.0, math.radians(1.69), 4, 0.5, math.radians(80.0))
+    target = Target((Layer(None, 3.0), Layer(preset("concrete"))))
+    th = math.radians(tilt_deg)
+    g = np.array([math.sin(th), math.cos(th), 0.0])
+    for d_alpha in (0.025, -0.1, 0.2):
+        a = body.beta + math.radians(d_alpha)
+        U = [-100.0 * math.cos(a), 100.0 * math.sin(a), 0.0]
+        F = target_loads(body, target, 0.786, U, [0.0, 0.0, 0.12], g, 3.02)[0]
+        Ff = target_loads(body, target, 0.786, U, [0.0, 0.0, 0.12], g, 3.02,
+                          res=Resolution(12, 24, 24, 8))[0]
+        assert np.linalg.norm(Ff) > 0
+        assert np.linalg.norm(F - Ff) < 1e-9 * np.linalg.norm(Ff), d_alpha

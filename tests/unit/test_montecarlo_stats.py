@@ -55,6 +55,6 @@ def test_sensitivity_ranks_the_input_that_decides():
     assert 0.3 < ric[2] < 0.7  # the bin across the step: about half
     assert s["x1"]["influence"] > 0.95 and s["x2"]["influence"] > 0.95
     assert s["x3"]["influence"] < 0.15
-    for p, lo, hi, n in s["x3"]["rates"]["stable"]:  # each rate within its Wilson interval
+    for p, lo, hi, n in s["x3"]["rates"]["margin_positive"]:  # each rate within its Wilson interval
         assert lo <= p <= hi and n > 0
     assert sum(n for *_, n in s["x1"]["rates"]["stopped"]) == 2000

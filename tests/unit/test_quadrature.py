@@ -74,6 +74,12 @@ def test_derivative_of_the_rule_in_the_station():
         exact = math.sqrt(rv) - math.sqrt(rv - 1.0)
         # the integrand's derivative 1/(2 sqrt(r - s)) is resolved like the integrand
         assert abs(float(dQ(rv)) - exact) < 1e-9 * max(1.0, 1.0 / math.sqrt(rv - 1.0)), rv
+    # the rule's range is [0, 1] wherever the station is: the weights sum to 1 and their sum
+    # does not move with it, also within round-off of an end (found by a review: d(sum w)/dr
+    # was -1 for r = -1e-17, where the offset was kept but the map graded to the end)
+    total = ca.Function("total", [r], [ca.jacobian(sum(weights), r)])
+    for rv in (-1e-17, -1e-15, -1e-9, 1.0 + 1e-17, 1.0 + 1e-12):
+        assert abs(float(total(rv))) < 1e-6, rv
     # piece ends exactly at the station: the rule itself stays differentiable
     nodes_fn = ca.Function("n", [r], [ca.jacobian(ca.vertcat(*nodes, *weights), r)])
     assert np.isfinite(np.array(nodes_fn(1.0))).all()
