@@ -477,11 +477,33 @@ _DESIGN_KEYS = ("mass", "length", "base_area", "fins", "objective", "margin_targ
 _IMPACT_KEYS = ("velocity", "obliquity_deg", "alpha_deg", "attack_plane_deg", "omega",
                 "roll_deg")
 _STUDY_KEYS = ("obliquities_deg", "alphas_deg")
+_MONTECARLO_KEYS = ("samples", "seed")
 _DESIGN_TABLES = {"medium": _MEDIUM_KEYS, "body": ("criterion", "beta_deg"),
                   "motion": ("velocity",), "design": _DESIGN_KEYS,
                   "simulation": _SIMULATION_KEYS, "target": ("layer",),
-                  "impact": (*_IMPACT_KEYS, *_STUDY_KEYS)}
-_OPTIONAL_DESIGN_TABLES = ("target", "impact")
+                  "impact": (*_IMPACT_KEYS, *_STUDY_KEYS), "dispersion": None,
+                  "montecarlo": _MONTECARLO_KEYS}
+_OPTIONAL_DESIGN_TABLES = ("target", "impact", "dispersion", "montecarlo")
+
+
+@dataclass(frozen=True)
+class MonteCarloSpec:
+    """The optional ``[montecarlo]`` table of a design case with ``[dispersion]``: the number
+    of ``samples`` of each design's Monte Carlo (default 100) and the ``seed`` (default 0).
+    Both designs take the same samples (common random numbers)."""
+
+    samples: int = 100
+    seed: int = 0
+
+
+def _montecarlo(t: dict) -> MonteCarloSpec:
+    out = {}
+    for key, lo in (("samples", 1), ("seed", 0)):
+        v = t.get(key, getattr(MonteCarloSpec, key))
+        if isinstance(v, bool) or not isinstance(v, int) or v < lo:
+            raise InputError(f"montecarlo.{key} = {v!r} must be an integer >= {lo}")
+        out[key] = v
+    return MonteCarloSpec(**out)
 
 
 @dataclass(frozen=True)
@@ -502,6 +524,8 @@ class DesignCase:
     target: object = None
     impact: object = None
     impact_grid: tuple = (None, None)
+    dispersion: dict = field(default_factory=dict)
+    montecarlo: MonteCarloSpec = MonteCarloSpec()
 
     @classmethod
     def create(cls, medium: Medium, velocity: float, spec, beta: float | None = None,
@@ -591,7 +615,8 @@ def parse_design_case(data: dict, source: str = "<dict>", text: str = "") -> Des
             raise InputError(f"table [{name}] is missing; it takes the keys " + ", ".join(keys))
         if not isinstance(t, dict):
             raise InputError(f"{name} must be a table [{name}], got {t!r}")
-        _check_keys(name, t, keys)
+        if keys is not None:  # [dispersion] names parameters: parse_dispersion checks them
+            _check_keys(name, t, keys)
         tables[name] = t
     medium = _medium(tables["medium"])
     motion = _motion(tables["motion"])
@@ -638,13 +663,32 @@ def parse_design_case(data: dict, source: str = "<dict>", text: str = "") -> Des
                 _angle_list("impact", it, "alphas_deg", -90.0, 90.0))
         target = (Target(tuple(_layers(tables["target"].get("layer")))) if "target" in tables
                   else half_space(medium))
-    elif "target" in tables:
-        raise InputError("[[target.layer]] without [impact]: give the impact state "
-                         "(impact.velocity, obliquity_deg, alpha_deg, ...)")
-    return DesignCase(medium=medium, velocity=motion.velocity, beta=beta, beta_source=bsrc,
+    else:
+        for name in ("target", "dispersion"):
+            if name in tables:
+                what = "[[target.layer]]" if name == "target" else "[dispersion]"
+                raise InputError(f"{what} without [impact]: give the impact state "
+                                 "(impact.velocity, obliquity_deg, alpha_deg, ...)")
+    dispersion = {}
+    if "dispersion" in tables:
+        from .dispersion import parse_dispersion
+
+        dispersion = parse_dispersion(tables["dispersion"], len(target.layers), spec.length)
+    elif "montecarlo" in tables:
+        raise InputError("[montecarlo] without [dispersion]: give the scatter of the inputs "
+                         "(e.g. \"impact.velocity\" = { dist = \"normal\", mean = 600.0, "
+                         "std = 20.0 })")
+    mc = _montecarlo(tables.get("montecarlo", {}))
+    case = DesignCase(medium=medium, velocity=motion.velocity, beta=beta, beta_source=bsrc,
                       criterion=criterion, spec=spec,
                       simulation=_simulation(tables["simulation"], motion), source=source,
-                      text=text, target=target, impact=impact, impact_grid=grid)
+                      text=text, target=target, impact=impact, impact_grid=grid,
+                      dispersion=dispersion, montecarlo=mc)
+    if dispersion:
+        from .robust_study import robust_spec
+
+        robust_spec(case)  # the robust design's box and speeds, named before any work
+    return case
 
 
 # -- impact cases (limstab penetrate) -----------------------------------------------------------

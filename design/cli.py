@@ -460,6 +460,15 @@ def _print_design(out: dict) -> None:
                 f"{r['residual_speed']:.4g} m/s")
         print(f"  impact {r['body']:18s} obliquity {r['obliquity_deg']:g} deg, alpha "
               f"{r['alpha_deg']:g} deg: {what}")
+    mc = out.get("montecarlo") or {}
+    for name, d in mc.get("designs", {}).items():
+        s = d["summary"]
+        if s is None:
+            continue
+        st, p = s["margin_positive"], s["probabilities"]["stopped"]
+        print(f"  Monte Carlo {name:8s} ({mc['samples']} samples): P(Delta > 0) = "
+              f"{_fmt(st['p'])} [{st['low']:.3f}, {st['high']:.3f}], P(stopped) = "
+              f"{_fmt(p['p'])} [{p['low']:.3f}, {p['high']:.3f}]")
     for name, why in out["failures"].items():
         print(f"  {name}: not computed: {why}")
     print(f"report: {out['report'] or 'not written'}")

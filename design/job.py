@@ -49,8 +49,10 @@ could not be computed)."""
 class DesignResult:
     """What ``limstab design`` found: ``best`` and ``per_fin_count`` (FinDesign, or an error
     string per fin count), ``rows`` (comparison table: name -> summary dict), the bodies, the
-    simulated trajectories, and ``notes``; ``failures``: what could not be computed (a
-    simulation or a study: name -> reason; failed comparison rows carry their ``error``)."""
+    simulated trajectories, the impact study and the Monte Carlo of the nominal and robust
+    designs (cases with ``[impact]``, ``[dispersion]``), and ``notes``; ``failures``: what
+    could not be computed (a simulation, a study, a design of the Monte Carlo: name ->
+    reason; failed comparison rows carry their ``error``)."""
 
     case: object
     best: FinDesign
@@ -62,6 +64,9 @@ class DesignResult:
     studies: dict = field(repr=False, default_factory=dict)
     failures: dict = field(default_factory=dict)
     impact: object = field(repr=False, default=None)
+    scattered: object = field(repr=False, default=None)
+    """The nominal and robust designs' Monte Carlo
+    (:class:`limstab.design.robust_study.DesignComparison`), for a case with [dispersion]."""
 
 
 def failed_row(kind: str, reason: str, **known) -> dict:
@@ -214,11 +219,21 @@ def _run(case, say, map_result, parallel: bool = False) -> DesignResult:
     if case.impact is not None:
         say("impacts on the target ...")
         impact = run_impact_study(case, bodies, rows, say, parallel)
+    scattered = None
+    if case.dispersion:
+        from .robust_study import compare_designs
+
+        say(f"scattered impacts: Monte Carlo of the nominal and the robust designs "
+            f"({case.montecarlo.samples} samples each) ...")
+        scattered = compare_designs(case, best, say,
+                                    workers=(os.cpu_count() or 1) if parallel else 1)
+        failures.update(scattered.failures)
+        notes.extend(scattered.notes)
     for name, why in failures.items():
         notes.append(f"{name}: not computed: {why}")
     return DesignResult(case=case, best=best, per_fin_count=per, rows=rows, bodies=bodies,
                         trajectories=trajs, notes=tuple(notes), studies=studies,
-                        failures=failures, impact=impact)
+                        failures=failures, impact=impact, scattered=scattered)
 
 
 IMPACT_BODIES = ("finned", "cone", "skirt (same Delta)", "skirt (best Delta)")
@@ -389,4 +404,5 @@ def result_json(res: DesignResult, report: str | None) -> dict:
             "notes": list(res.notes),
             "failures": dict(res.failures),
             "impact": None if res.impact is None else res.impact.to_dict(),
+            "montecarlo": None if res.scattered is None else res.scattered.to_dict(),
             "report": report}

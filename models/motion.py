@@ -23,7 +23,9 @@ angle of attack ``alpha`` and ``q = omega L / V`` in a plane of motion at roll a
 (the plane spanned by ``e_x`` and ``e_y' = (0, cos chi, sin chi)``; ``chi = 0`` is the x-y
 plane): ``U_c = -V (cos a, sin a e_y')``, ``Omega = omega e_z'``, ``e_z' = e_x x e_y'``; the
 planar equations in these components give ``dalpha/dsbar`` and ``dq/dsbar`` exactly (not
-linearized). :func:`linear_system` takes their CasADi Jacobian at ``alpha = q = 0``.
+linearized). :func:`linear_system` gives the loads' coefficients at ``alpha = q = 0`` and the
+matrix of the linearized equations from them (:func:`plane_matrix`); the tests compare it
+with the CasADi Jacobian of :func:`path_equations`.
 """
 
 from __future__ import annotations
@@ -273,31 +275,48 @@ def path_equations(body, friction: str, res: Resolution = DEFAULT_RESOLUTION) ->
     return _CACHE[key]
 
 
+def plane_matrix(coef, length, m, J):
+    """The matrix ``A`` of ``dz/dsbar = A z`` (theory section 7) from ``coef = (d0, Y_a, Y_q,
+    M_a, M_q)`` (per ``V^2``: kg/m, kg/m, kg/m, kg, kg), the length ``L`` [m], mass ``m``
+    [kg] and inertia ``J`` [kg m^2] about the plane's normal::
+
+        A = [[(L/m)(d0 - Y_a),  -(1 + L Y_q/m)     ],
+             [L^2 M_a / J,      L^2 M_q / J + L d0/m]]
+
+    CasADi expressions or numbers. The tests check it against the CasADi Jacobian of
+    :func:`path_equations` at ``z = 0`` (the linearization of the exact path equations)."""
+    d0, Ya, Yq, Ma, Mq = (coef[i] for i in range(5))
+    L = length
+    return ca.vertcat(ca.horzcat(L / m * (d0 - Ya), -(1 + L * Yq / m)),
+                      ca.horzcat(L**2 * Ma / J, L**2 * Mq / J + L * d0 / m))
+
+
 def linear_system(body, friction: str, res: Resolution = DEFAULT_RESOLUTION) -> ca.Function:
     """``(V, chi, p, x_c, mp, m, J) -> (A[2x2], coef[5])`` at rectilinear motion.
 
-    ``A = d(dz/dsbar)/dz`` at ``z = 0`` by CasADi's algorithmic differentiation of
-    :func:`path_equations`; ``coef = (d0, Y_a, Y_q, M_a, M_q)`` of theory section 7, from
-    the Jacobian of the loads in the same plane: ``d0 = F_x / V^2`` [kg/m],
+    ``coef = (d0, Y_a, Y_q, M_a, M_q)`` of theory section 7, from the Jacobian of the loads
+    in the plane at roll ``chi`` (CasADi AD): ``d0 = F_x / V^2`` [kg/m],
     ``Y_a = dF_y/dalpha / V^2`` [kg/m], ``Y_q = dF_y/dq / V^2`` [kg/m],
-    ``M_a = dM_z/dalpha / V^2`` [kg], ``M_q = dM_z/dq / V^2`` [kg], ``q = omega L / V``.
+    ``M_a = dM_z/dalpha / V^2`` [kg], ``M_q = dM_z/dq / V^2`` [kg], ``q = omega L / V``;
+    ``A`` from them (:func:`plane_matrix`). One evaluation of the loads and their Jacobian:
+    half the work of differentiating :func:`path_equations` as well, which gives the same
+    ``A`` to round-off (tested).
     """
     key = ("linear", type(body), body.structure(), friction, res)
     if key not in _CACHE:
-        pe = path_equations(body, friction, res)
         loads = loads_function(body, friction, res)
         z, V, chi = ca.MX.sym("z", 2), ca.MX.sym("V"), ca.MX.sym("chi")
         p, xc, mp = _syms(body)
         m, J = ca.MX.sym("m"), ca.MX.sym("J")
-        dz, _ = pe(z, V, chi, p, xc, mp, m, J)
-        A = ca.substitute(ca.jacobian(dz, z), z, ca.DM.zeros(2))
-        Uc, Om = plane_state(V, z[0], z[1], _length(body, p), chi)
+        L = _length(body, p)
+        Uc, Om = plane_state(V, z[0], z[1], L, chi)
         F, M = loads(Uc, Om, p, xc, mp)
         ey, ez = plane_axes(chi)
         lat = ca.vertcat(ca.dot(F, ey), ca.dot(M, ez))
         Jl = ca.substitute(ca.jacobian(lat, z), z, ca.DM.zeros(2)) / V**2
         d0 = ca.substitute(F[0], z, ca.DM.zeros(2)) / V**2
         coef = ca.vertcat(d0, Jl[0, 0], Jl[0, 1], Jl[1, 0], Jl[1, 1])
+        A = plane_matrix(coef, L, m, J)
         _CACHE[key] = ca.Function("linear_system", [V, chi, p, xc, mp, m, J], [A, coef],
                                   ["V", "chi", "p", "x_c", "mp", "m", "J"], ["A", "coef"])
     return _CACHE[key]

@@ -1,9 +1,10 @@
 """Linearized stability of rectilinear motion (theory section 7).
 
-The matrix ``A`` of ``dz/dsbar = A z``, ``z = (alpha, q = omega L / V)``, ``sbar = s / L``, is
-the CasADi Jacobian of the exact path equations (:func:`models.motion.linear_system`); the load
-coefficients ``d0, Y_a, Y_q, M_a, M_q`` (per ``V^2``, body-axis lateral force, moment about C)
-come from the Jacobian of the loads. From them:
+The load coefficients ``d0, Y_a, Y_q, M_a, M_q`` (per ``V^2``, body-axis lateral force, moment
+about C) come from the CasADi Jacobian of the loads, and the matrix ``A`` of ``dz/dsbar = A
+z``, ``z = (alpha, q = omega L / V)``, ``sbar = s / L``, from them
+(:func:`models.motion.linear_system`, :func:`models.motion.plane_matrix`; the tests check it
+against the Jacobian of the exact path equations). From them:
 
 * stability iff ``tr A < 0`` (damping) and ``det A > 0``;
 * centre of pressure ``x_cp = x_c + M_a / Y_a`` [m] and static margin ``h = M_a / (L Y_a)``
@@ -35,6 +36,7 @@ speed-range criterion :func:`speed_range` starts at ``V_min`` (:func:`default_v_
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -192,11 +194,14 @@ def mapped_margins(body, medium: Medium, V, chi: float, x_c, mass, J,
     """Frozen ``(Delta, h, tr A)`` as arrays over columns of speed ``V`` [m/s], centre of mass
     ``x_c`` [m], mass [kg] and inertia ``J`` [kg m^2] (each a number or an array; numbers are
     shared by every column) in the plane at roll ``chi`` [rad]: one mapped call of the linear
-    system (``Function.map``)."""
+    system (``Function.map``, on one thread per core)."""
     cols = [np.atleast_1d(np.asarray(v, float)) for v in (V, x_c, mass, J)]
     n = max(c.size for c in cols)
     Vs, xs, ms, Js = (np.broadcast_to(c, (n,)) for c in cols)
-    f = linear_system_function(body, medium.friction, res, compiled).map(n)
+    # the columns are independent: on the machine's cores (the same numbers as in series)
+    threads = min(n, os.cpu_count() or 1)
+    f = linear_system_function(body, medium.friction, res, compiled).map(
+        n, *(("thread", threads) if threads > 1 else ()))
     A, coef = f(Vs[None, :], chi, body.params(), xs[None, :], medium.params(), ms[None, :],
                 Js[None, :])
     A = np.array(A).reshape(2, n, 2)  # A[:, k, :] is the k-th matrix

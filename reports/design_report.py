@@ -26,6 +26,7 @@ from matplotlib.lines import Line2D
 from . import layout as lay
 from .drawings import Outline, draw_3d, draw_base, draw_view, frame_view
 from .layout import Column
+from .scattered_page import draw_scattered_page
 from .study_figures import draw_centre_sweeps, draw_margin_map, draw_mass_sweeps
 
 SECTIONS = (("summary", "Summary"),
@@ -36,11 +37,12 @@ SECTIONS = (("summary", "Summary"),
             ("studies", "Studies: the seed's claims"),
             ("simulation", "Simulated motion"),
             ("impact", "Impact on the target"),
+            ("scattered", "Scattered impacts: the nominal and the robust design"),
             ("formulas", "Key formulas"),
             ("provenance", "Provenance"))
 SHORT = {"summary": "Summary", "inputs": "Inputs", "drawings": "Drawings", "nlp": "NLP",
          "comparison": "Comparison", "studies": "Studies", "simulation": "Simulation",
-         "impact": "Impact", "formulas": "Formulas", "provenance": "Provenance"}
+         "impact": "Impact", "scattered": "Monte Carlo", "formulas": "Formulas", "provenance": "Provenance"}
 PAGES = tuple(title for _, title in SECTIONS)
 NOT_COMPUTED = "not computed"
 GOOD, BAD, NEUTRAL = "#1b7837", "#b2182b", "0.35"
@@ -109,8 +111,10 @@ class _Doc:
 
     def __init__(self, res, version):
         self.res, self.version = res, version
-        # the impact page only for a case with an [impact] table
-        self.keys = [k for k, _ in SECTIONS if k != "impact" or res.impact is not None]
+        # the impact page only for a case with an [impact] table, the scattered impacts'
+        # only with [dispersion]
+        optional = {"impact": res.impact, "scattered": getattr(res, "scattered", None)}
+        self.keys = [k for k, _ in SECTIONS if optional.get(k, True) is not None]
         self.total = len(self.keys)
         c = res.case
         self.footer = (f"limstab {version} \u00b7 design report \u00b7 case {c.source} "
@@ -137,6 +141,7 @@ def write_design_report(res, path: str, version: str = "") -> str:
     builders = {"summary": _summary_page, "inputs": _inputs_page, "drawings": _drawings_page,
                 "nlp": _nlp_page, "comparison": _comparison_page, "studies": _studies_page,
                 "simulation": _simulation_page, "impact": _impact_page,
+                "scattered": _scattered_page,
                 "formulas": _formulas_page,
                 "provenance": lambda d: _provenance_page(d, text, sha)}
     with atomic_output(path, ".pdf") as tmp, PdfPages(tmp) as pdf:
@@ -863,6 +868,12 @@ def _impact_page(doc):
                 "(marker: the outcome; label: the depth of C [m]); the case's own impact state "
                 "is ringed. A body that ricochets at an obliquity where the design stops has "
                 "the narrower window of use.")
+    return fig
+
+
+def _scattered_page(doc):
+    fig = doc.page("scattered")
+    draw_scattered_page(fig, doc.res.scattered, doc.res.case, figure=13)
     return fig
 
 

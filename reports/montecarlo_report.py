@@ -22,7 +22,7 @@ from matplotlib.ticker import MaxNLocator
 from . import layout as lay
 from .layout import Column
 
-__all__ = ["write_montecarlo_report", "PAGES"]
+__all__ = ["write_montecarlo_report", "PAGES", "dispersion_table", "LABELS", "COLOURS"]
 
 PAGES = ("Monte Carlo of impacts: summary", "Spread of the results", "What decides the outcome")
 UNITS = {"impact.velocity": "m/s", "impact.obliquity_deg": "deg", "impact.alpha_deg": "deg",
@@ -36,6 +36,25 @@ COLOURS = {"margin_positive": "0.15", **{o: c for o, (c, _) in lay.OUTCOME_STYLE
 
 def _unit(name: str) -> str:
     return UNITS.get(name, UNITS.get(name.rsplit(".", 1)[-1], ""))
+
+
+DISPERSION_COLUMNS = (Column("parameter", 0.3, "left"), Column("distribution", 0.14, "left"),
+                      Column("parameters", 0.3, "left"), Column("unit", 0.1, "left"))
+
+
+def dispersion_table(fig, y, dispersion: dict, size: float = 8.2) -> float:
+    """The table of the scattered inputs (name, distribution, its parameters, unit) at ``y``;
+    returns the height used."""
+    rows = []
+    for name in sorted(dispersion):
+        d = dispersion[name]
+        par = {"normal": f"mean {d.a:.6g}, std {d.b:.6g}", "uniform": f"{d.a:.6g} to {d.b:.6g}",
+               "fixed": f"{d.a:.6g}"}[d.kind]
+        kind = d.kind + (" (truncated)" if d.kind == "normal" else "")
+        rows.append([name, kind, par, _unit(name)])
+    return lay.table(fig, y, DISPERSION_COLUMNS, rows, size=size, notes=[
+        "A normal is truncated to the parameter's valid range (e.g. a strength stays positive) "
+        "by drawing its quantile from the truncated range."])
 
 
 def _g(v, spec=".4g", missing="n/a") -> str:
@@ -80,18 +99,7 @@ def _summary_page(fig, mc, case, rows, sens):
         f"and the run can be extended. {s['failed']} samples failed (their reasons are in the "
         "rows file) and are left out of every figure below.") + 0.006
     y -= lay.heading(fig, y, "Scattered inputs")
-    cols = [Column("parameter", 0.3, "left"), Column("distribution", 0.14, "left"),
-            Column("parameters", 0.3, "left"), Column("unit", 0.1, "left")]
-    drows = []
-    for name in sorted(case.dispersion):
-        d = case.dispersion[name]
-        par = {"normal": f"mean {d.a:.6g}, std {d.b:.6g}", "uniform": f"{d.a:.6g} to {d.b:.6g}",
-               "fixed": f"{d.a:.6g}"}[d.kind]
-        kind = d.kind + (" (truncated)" if d.kind == "normal" else "")
-        drows.append([name, kind, par, _unit(name)])
-    y -= lay.table(fig, y, cols, drows, notes=[
-        "A normal is truncated to the parameter's valid range (e.g. a strength stays positive) "
-        "by drawing its quantile from the truncated range."]) + 0.01
+    y -= dispersion_table(fig, y, case.dispersion) + 0.01
     y -= lay.heading(fig, y, "Outcomes")
     cols = [Column("outcome", 0.2, "left"), Column("samples", 0.12), Column("probability", 0.14),
             Column("95 % interval", 0.22)]

@@ -36,7 +36,7 @@ def _trajectory(decay: float, verdict: str):
         growth=0.2, decay=1e-6, judged_path=58.0, final_speed=0.5, v_min=40.0)
 
 
-def _result(finned_fails=False):
+def hand_made_result(finned_fails=False):
     case = load_design_case()
     body = FinnedBody(1.0, case.beta, 4, 0.6, math.radians(80.0))
     best = FinDesign(fins=4, body=body, objective="margin", objective_value=0.0512345,
@@ -69,12 +69,13 @@ def _text(path):
     return [p.extract_text() for p in pypdf.PdfReader(str(path)).pages]
 
 
-WITHOUT_IMPACT = [title for key, title in SECTIONS if key != "impact"]
+WITHOUT_IMPACT = [title for key, title in SECTIONS if key not in ("impact", "scattered")]
+WITH_IMPACT = [title for key, title in SECTIONS if key != "scattered"]
 
 
 def test_report_of_a_result_with_failures(tmp_path):
     path = tmp_path / "r.pdf"
-    assert write_design_report(_result(), str(path), "9.9") == str(path)
+    assert write_design_report(hand_made_result(), str(path), "9.9") == str(path)
     assert os.listdir(tmp_path) == ["r.pdf"]  # atomic: no temporary file left
     pages = _text(path)
     assert len(pages) == len(WITHOUT_IMPACT)  # no [impact] in the case: no impact page
@@ -96,7 +97,7 @@ def test_report_of_a_result_with_failures(tmp_path):
 
 def test_report_when_the_designed_body_has_no_analysis(tmp_path):
     path = tmp_path / "r.pdf"
-    write_design_report(_result(finned_fails=True), str(path))
+    write_design_report(hand_made_result(finned_fails=True), str(path))
     pages = _text(path)
     summary = " ".join(pages[0].split())
     assert "NOT COMPUTED" in summary
@@ -137,12 +138,12 @@ def test_report_with_an_impact_study(tmp_path):
     from dataclasses import replace
 
     path = tmp_path / "r.pdf"
-    write_design_report(replace(_result(), impact=_impact_study()), str(path))
+    write_design_report(replace(hand_made_result(), impact=_impact_study()), str(path))
     pages = _text(path)
-    assert len(pages) == len(SECTIONS)
+    assert len(pages) == len(WITH_IMPACT)
     n = [k for k, _ in SECTIONS].index("impact")
     page = " ".join(pages[n].split())
-    assert f"page {n + 1} of {len(SECTIONS)}" in page and "Impact on the target" in page
+    assert f"page {n + 1} of {len(WITH_IMPACT)}" in page and "Impact on the target" in page
     for s in ("soft_clay 3 m, over concrete 0.5 m", "3.568", "0.0123", "ricochet",
               "perforated", "123.4", "20123", "Figure 12.", IMPACT_WHY):
         assert s in page, s

@@ -45,13 +45,32 @@ BODIES = {
 }
 
 
+def path_jacobian(body, medium, mp, V, chi=0.0):
+    """The second route to A: the CasADi Jacobian of the exact path equations at z = 0."""
+    import casadi as ca
+    from limstab.models.motion import path_equations
+
+    pe = path_equations(body, medium.friction)
+    z = ca.MX.sym("z", 2)
+    dz, _ = pe(z, V, chi, body.params(), mp.x_c, medium.params(), mp.mass,
+               mp.plane_inertia(chi))
+    return np.array(ca.Function("A", [z], [ca.jacobian(dz, z)])(np.zeros(2)))
+
+
 @pytest.mark.parametrize("name", BODIES)
 @pytest.mark.parametrize("friction", ["none", "coulomb", "mixed"])
 def test_jacobian_matches_explicit_form(name, friction):
+    """The product's A (typed from the coefficients, plane_matrix) against the Jacobian of the
+    exact path equations, and the explicit form written out here (all three are algebraic
+    routes from the same load derivatives: round-off, 1e-10)."""
     body = BODIES[name]
     medium = CLAY.with_(friction=friction)
-    r = linear_stability(body, medium, body.mass_properties(density=7850.0), 500.0)
-    assert np.allclose(r.A, explicit_A(r), rtol=1e-10, atol=1e-12 * np.abs(r.A).max())
+    mp = body.mass_properties(density=7850.0)
+    r = linear_stability(body, medium, mp, 500.0)
+    scale = np.abs(r.A).max()
+    assert np.allclose(r.A, explicit_A(r), rtol=1e-10, atol=1e-12 * scale)
+    assert np.allclose(r.A, path_jacobian(body, medium, mp, 500.0), rtol=1e-10,
+                       atol=1e-12 * scale)
 
 
 def test_frictionless_cone_closed_forms():
@@ -193,14 +212,19 @@ def _finite_difference_margin(body, medium, mp, V, h=1e-5):
 
 
 def test_margin_vs_speed_against_finite_differences_and_high_speed_limit():
-    """The mapped frozen Delta(V) and tr A(V) (CasADi Jacobian of the path equations) against
-    central differences of the patch loads with A from the theory's closed form: truncation
-    O(h^2) ~ 1e-10 and round-off ~ 1e-16 / h ~ 1e-11 of the loads, so 1e-6 relative."""
+    """The mapped frozen Delta(V) and tr A(V) (the loads' CasADi Jacobian, on one thread per
+    core) against central differences of the patch loads with A from the theory's closed
+    form: truncation O(h^2) ~ 1e-10 and round-off ~ 1e-16 / h ~ 1e-11 of the loads, so 1e-6
+    relative; and against one call per speed (to round-off)."""
     body = BODIES["finned4"]
     mp = body.mass_properties(density=7850.0)
     speeds = np.array([50.0, 200.0, 800.0])
     margins, traces = margin_vs_speed(body, CLAY, mp, speeds)
     for v, d, t in zip(speeds, margins, traces):
+        one = linear_stability(body, CLAY, mp, float(v))
+        # the same coefficients; Delta and tr A by numpy in another order: round-off
+        assert d == pytest.approx(one.margin, rel=1e-13)
+        assert t == pytest.approx(one.trace, rel=1e-13)
         d_fd, t_fd = _finite_difference_margin(body, CLAY, mp, v)
         assert d == pytest.approx(d_fd, rel=1e-6)
         assert t == pytest.approx(t_fd, rel=1e-6)
