@@ -114,7 +114,7 @@ def test_command_line(tmp_path):
     out = tmp_path / "rows.csv"
     r = subprocess.run([sys.executable, "-m", "limstab.design.cli", "montecarlo", str(path),
                         "--samples", "3", "--workers", "1", "--out", str(out), "--json"],
-                       capture_output=True, text=True, timeout=600)
+                       capture_output=True, text=True, timeout=600, cwd=tmp_path)
     assert r.returncode == 0, r.stderr
     s = json.loads(r.stdout)
     assert s["samples"] == 3 and set(s["probabilities"]) == {"stopped", "ricochet",
@@ -123,20 +123,21 @@ def test_command_line(tmp_path):
     # started again on its file: nothing left to compute; the plain summary
     r = subprocess.run([sys.executable, "-m", "limstab.design.cli", "montecarlo", str(path),
                         "--samples", "3", "--out", str(out)],
-                       capture_output=True, text=True, timeout=600)
+                       capture_output=True, text=True, timeout=600, cwd=tmp_path)
     assert r.returncode == 0, r.stderr
     assert "3 samples (0 computed now" in r.stdout and "P(" in r.stdout
+    assert (tmp_path / "montecarlo.pdf").is_file()  # the default report, in the working dir
     bad = tmp_path / "nodisp.toml"
     bad.write_text(CASE.split("[dispersion]")[0])
     r = subprocess.run([sys.executable, "-m", "limstab.design.cli", "montecarlo", str(bad),
                         "--samples", "2", "--out", str(tmp_path / "x.csv")],
-                       capture_output=True, text=True, timeout=600)
+                       capture_output=True, text=True, timeout=600, cwd=tmp_path)
     assert r.returncode == 2 and "no [dispersion]" in r.stderr
     # no scheduler at the address: exit 2 naming --scheduler, nothing written, no traceback
     r = subprocess.run([sys.executable, "-m", "limstab.design.cli", "montecarlo", str(path),
                         "--samples", "2", "--scheduler", "tcp://127.0.0.1:1",
                         "--out", str(tmp_path / "y.csv")],
-                       capture_output=True, text=True, timeout=600)
+                       capture_output=True, text=True, timeout=600, cwd=tmp_path)
     assert r.returncode == 2 and "--scheduler = 'tcp://127.0.0.1:1'" in r.stderr
     assert "Traceback" not in r.stderr and not (tmp_path / "y.csv").exists()
 
