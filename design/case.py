@@ -673,7 +673,8 @@ def parse_design_case(data: dict, source: str = "<dict>", text: str = "") -> Des
     if "dispersion" in tables:
         from .dispersion import parse_dispersion
 
-        dispersion = parse_dispersion(tables["dispersion"], len(target.layers), spec.length)
+        dispersion = parse_dispersion(tables["dispersion"], len(target.layers), spec.length,
+                                      tuple(la.medium for la in target.layers))
     elif "montecarlo" in tables:
         raise InputError("[montecarlo] without [dispersion]: give the scatter of the inputs "
                          "(e.g. \"impact.velocity\" = { dist = \"normal\", mean = 600.0, "
@@ -685,7 +686,7 @@ def parse_design_case(data: dict, source: str = "<dict>", text: str = "") -> Des
                       text=text, target=target, impact=impact, impact_grid=grid,
                       dispersion=dispersion, montecarlo=mc)
     if dispersion:
-        from .robust_study import robust_spec
+        from .robust_box import robust_spec
 
         robust_spec(case)  # the robust design's box and speeds, named before any work
     return case
@@ -855,7 +856,8 @@ def parse_penetration_case(data: dict, source: str = "<dict>", text: str = "") -
         from .dispersion import parse_dispersion
 
         dispersion = parse_dispersion(data["dispersion"], len(target.layers),
-                                      float(body.length))
+                                      float(body.length),
+                                      tuple(la.medium for la in target.layers))
     return PenetrationCase(body=body, mass=mass, target=target, impact=impact, medium=medium,
                            beta_source=bsrc, dof=int(dof), v_stop=v_stop, source=source,
                            text=text, dispersion=dispersion)

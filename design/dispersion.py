@@ -39,7 +39,7 @@ PARAMETERS = {
     "impact.roll_deg": (-math.inf, math.inf, True, True),
     "target.layer[i].A1": (0.0, math.inf, True, True),
     "target.layer[i].C1": (0.0, math.inf, False, True),
-    "target.layer[i].k": (0.0, math.inf, False, True),
+    "target.layer[i].k": (0.0, 5.0, False, False),
     "mass.mass": (0.0, math.inf, True, True),
     "mass.x_c": (0.0, math.inf, True, True),
 }
@@ -106,10 +106,13 @@ def _inside(x, lo, hi, lo_open, hi_open) -> bool:
     return (x > lo if lo_open else x >= lo) and (x < hi if hi_open else x <= hi)
 
 
-def parse_dispersion(table: dict, n_layers: int, length: float | None = None) -> dict:
+def parse_dispersion(table: dict, n_layers: int, length: float | None = None,
+                     media: tuple | None = None) -> dict:
     """The distributions of a ``[dispersion]`` table (module docstring): name ->
     :class:`Distribution`, checked against the case (``n_layers`` target layers, the body
-    ``length`` [m] bounding ``mass.x_c``). Each error names the parameter and its range."""
+    ``length`` [m] bounding ``mass.x_c``; ``media``: each layer's Medium or None for a void
+    one, where a layer's coefficient must have something to scatter). Each error names the
+    parameter and its range."""
     if not isinstance(table, dict):
         raise InputError(f"dispersion must be a table [dispersion], got {table!r}")
     out = {}
@@ -120,6 +123,15 @@ def parse_dispersion(table: dict, n_layers: int, length: float | None = None) ->
         if m and int(m.group(1)) >= n_layers:
             raise InputError(f"dispersion: {name!r}: the target has {n_layers} layers "
                              f"(indices 0 to {n_layers - 1})")
+        if m and media is not None:
+            med = media[int(m.group(1))]
+            if med is None:
+                raise InputError(f"dispersion: {name!r}: layer {m.group(1)} is void; only a "
+                                 "layer with a medium has coefficients to scatter")
+            if m.group(2) == "k" and med.friction in ("none", "constant"):
+                raise InputError(f"dispersion: {name!r}: layer {m.group(1)}'s friction model "
+                                 f"{med.friction!r} has no k; scatter k only with coulomb or "
+                                 "mixed friction")
         if name == "mass.x_c" and length is not None:
             hi = float(length)
         if not isinstance(t, dict):

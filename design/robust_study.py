@@ -28,94 +28,25 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 from limstab.models.errors import InputError, NumericalError, one_line
 from limstab.models.stability import worst_plane
-from scipy.stats import binomtest
 
 from .case import MassSpec, PenetrationCase
-from .montecarlo import OUTCOMES, run_montecarlo
-from .nlp import BOX_KEYS, WORST_SPEEDS, solve_fins
+from .impact_study import OUTCOMES
+from .nlp import WORST_SPEEDS, solve_fins
+from .robust_box import first_medium_layer, nominal_spec, robust_spec, sources
 
-__all__ = ["CENTRAL", "robust_spec", "nominal_spec", "box_worst", "penetration_case",
-           "paired", "DesignComparison", "compare_designs", "INDICATORS"]
+__all__ = ["box_worst", "penetration_case", "paired", "DesignComparison", "compare_designs",
+           "INDICATORS"]
 
-CENTRAL = (0.025, 0.975)
-"""The quantiles of a scattered input that bound the derived box and speed range."""
 INDICATORS = ("margin_positive", *OUTCOMES)
 """The 0/1 indicators compared pair by pair: Delta > 0 in the first medium layer, and each
 outcome."""
 
 
-def _first_medium_layer(case) -> int:
-    return next(i for i, la in enumerate(case.target.layers) if la.medium is not None)
-
-
-def _central(dist) -> tuple:
-    return (dist.value(CENTRAL[0]), dist.value(CENTRAL[1]))
-
-
-def derived_box(case) -> tuple:
-    """``((name, low, high), ...)``: ``[design.medium_box]``, else the central 95 % of the
-    dispersion of the first medium layer's A1, C1 and k (k only where ``[medium]``'s friction
-    model has one; a ``fixed`` coefficient does not scatter)."""
-    if case.spec.medium_box:
-        return case.spec.medium_box
-    j = _first_medium_layer(case)
-    out = []
-    for key in BOX_KEYS:
-        d = case.dispersion.get(f"target.layer[{j}].{key}")
-        if d is None or d.kind == "fixed":
-            continue
-        if key == "k" and case.medium.friction in ("none", "constant"):
-            continue
-        out.append((key, *_central(d)))
-    return tuple(out)
-
-
-def derived_speeds(case) -> tuple | None:
-    """``(speed_min, speed_max)`` [m/s]: the case's, else the central 95 % of the dispersion
-    of ``impact.velocity`` (None if neither)."""
-    sp = case.spec
-    if sp.speed_min and sp.speed_max:
-        return (sp.speed_min, sp.speed_max)
-    d = case.dispersion.get("impact.velocity")
-    if d is None or d.kind == "fixed":
-        return None
-    return _central(d)
-
-
-def robust_spec(case):
-    """The :class:`limstab.design.nlp.DesignSpec` of the robust design (module docstring),
-    or ``(None, why)`` as ``(spec, note)``: ``spec`` None and ``note`` saying what is
-    missing when there is no box or no speed range. Raises InputError for a box whose corner
-    is not a medium."""
-    sp = case.spec
-    if sp.objective == "margin_robust":
-        return sp, ""
-    box, speeds = derived_box(case), derived_speeds(case)
-    missing = [what for what, ok in (
-        ("a scatter box of the medium ([design.medium_box], or a dispersion of A1, C1 or k of "
-         f"target.layer[{_first_medium_layer(case)}])", box),
-        ("a speed range (design.speed_min and speed_max, or a dispersion of impact.velocity)",
-         speeds)) if not ok]
-    if missing:
-        return None, ("no robust design: margin_robust needs " + " and ".join(missing))
-    spec = replace(sp, objective="margin_robust", medium_box=box, speed_min=speeds[0],
-                   speed_max=speeds[1], margin_target=None)
-    spec.corner_media(case.medium)
-    return spec, ""
-
-
-def nominal_spec(case):
-    """The spec of the nominal design when the case's objective is ``margin_robust``: the
-    ``margin`` objective at the design speed (no box, no speed range)."""
-    return replace(case.spec, objective="margin", medium_box=(), speed_min=None,
-                   speed_max=None)
-
-
 def box_worst(body, medium, spec) -> dict:
     """The least Delta of ``body`` (homogeneous, ``spec.mass``) over the corners of
     ``spec.medium_box`` and the NLP's speeds (``WORST_SPEEDS`` from ``speed_min`` to
-    ``speed_max``, geometric), by the numeric linear analysis (:func:`worst_plane`):
-    ``{"margin", "medium", "speed"}`` at the worst point."""
+    ``speed_max`` [m/s], geometric), by the numeric linear analysis (:func:`worst_plane`):
+    ``{"margin", "medium", "speed" [m/s]}`` at the worst point."""
     mp = body.mass_properties(mass=spec.mass)
     best = None
     for med in spec.corner_media(medium):
@@ -153,6 +84,8 @@ def paired(rows_a: dict, rows_b: dict) -> dict:
     both runs have a value for; ``p_value``: McNemar's exact test, the two-sided binomial
     probability of a split of the ``a_only + b_only`` discordant pairs at least this uneven
     if each were equally likely either way (1 with no discordant pair)."""
+    from scipy.stats import binomtest  # here: reading a case needs none of scipy.stats
+
     out = {}
     for key in INDICATORS:
         fa, fb = _flags(rows_a, key), _flags(rows_b, key)
@@ -186,6 +119,10 @@ class DesignComparison:
     seed: int
     notes: tuple = ()
     failures: dict = field(default_factory=dict)
+    nominal_objective: str = "the case's objective"
+    """What the nominal design is, in words."""
+    box_source: str = ""
+    """Where the box and the speeds come from, in words (empty without a robust design)."""
 
     def to_dict(self) -> dict:
         """JSON: per design its geometry, Delta, worst Delta and Monte Carlo summary."""
@@ -201,6 +138,7 @@ class DesignComparison:
         return {"samples": self.samples, "seed": self.seed,
                 "box": [list(e) for e in self.box],
                 "speeds": None if self.speeds is None else list(self.speeds),
+                "nominal_objective": self.nominal_objective, "box_source": self.box_source,
                 "designs": per, "paired": self.paired, "notes": list(self.notes),
                 "failures": dict(self.failures)}
 
@@ -225,12 +163,14 @@ def compare_designs(case, best, say=lambda msg: None, workers: int = 1,
     """The module's comparison for the job's ``best`` FinDesign (``designs``: name ->
     FinDesign to use instead of solving, for a script or a test). A design that cannot be
     solved, or a Monte Carlo that fails, is a ``failures`` entry; the rest stands."""
+    from .montecarlo import run_montecarlo
+
     mc = case.montecarlo
     notes, failures = [], {}
     spec, why = robust_spec(case)
     if why:
         notes.append(why)
-    layer = case.target.layers[_first_medium_layer(case)].medium
+    layer = case.target.layers[first_medium_layer(case)].medium
     if spec is not None and not case.spec.medium_box and layer.name != case.medium.name:
         notes.append(f"the robust design's box comes from the dispersion of the first layer "
                      f"({layer.name}) and bounds the coefficients of [medium] "
@@ -256,7 +196,10 @@ def compare_designs(case, best, say=lambda msg: None, workers: int = 1,
     worst = {}
     if spec is not None:
         for name, d in designs.items():
-            worst[name] = box_worst(d.body, case.medium, spec)
+            try:
+                worst[name] = box_worst(d.body, case.medium, spec)
+            except FAILURES as e:
+                failures[f"least Delta over the box: {name} design"] = one_line(e)
     runs = {}
     same = _same_body(designs)
     if same:
@@ -286,4 +229,10 @@ def compare_designs(case, best, say=lambda msg: None, workers: int = 1,
     return DesignComparison(designs=designs, box=() if spec is None else spec.medium_box,
                             speeds=None if spec is None else (spec.speed_min, spec.speed_max),
                             worst=worst, runs=runs, paired=pairs, samples=mc.samples,
-                            seed=mc.seed, notes=tuple(notes), failures=failures)
+                            seed=mc.seed, notes=tuple(notes), failures=failures,
+                            nominal_objective=(
+                                "the margin objective at the design speed (the case's own "
+                                "objective is the robust one)"
+                                if case.spec.objective == "margin_robust" else
+                                f"the case's objective ({case.spec.objective})"),
+                            box_source="" if spec is None else sources(case))

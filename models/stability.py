@@ -199,7 +199,8 @@ def mapped_margins(body, medium: Medium, V, chi: float, x_c, mass, J,
     n = max(c.size for c in cols)
     Vs, xs, ms, Js = (np.broadcast_to(c, (n,)) for c in cols)
     # the columns are independent: on the machine's cores (the same numbers as in series)
-    threads = min(n, os.cpu_count() or 1)
+    threads = min(n, len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity")
+                  else os.cpu_count() or 1)
     f = linear_system_function(body, medium.friction, res, compiled).map(
         n, *(("thread", threads) if threads > 1 else ()))
     A, coef = f(Vs[None, :], chi, body.params(), xs[None, :], medium.params(), ms[None, :],

@@ -13,12 +13,11 @@ import numpy as np
 
 from . import layout as lay
 from .layout import Column
-from .montecarlo_report import COLOURS, LABELS, dispersion_table
+from .montecarlo_report import COLOURS, INDICATORS, LABELS, dispersion_table
 
 __all__ = ["draw_scattered_page", "DESIGN_COLOURS"]
 
 DESIGN_COLOURS = {"nominal": "#b35806", "robust": "#542788"}
-INDICATORS = ("margin_positive", "stopped", "perforated", "ricochet", "capsized")
 
 
 def _g(v, spec=".4g") -> str:
@@ -30,12 +29,16 @@ def _p_text(p) -> str:
     return "n/a" if p["p"] is None else f"{p['p']:.3f} ({p['low']:.3f}\u2013{p['high']:.3f})"
 
 
-def _box_text(cmp) -> str:
+def _designs_text(cmp) -> str:
+    """What the two designs are."""
     if not cmp.box:
-        return ""
+        return (f"The nominal design is {cmp.nominal_objective}; there is no robust design "
+                "(see the note).")
     parts = [f"{n} in [{lo:.5g}, {hi:.5g}]" for n, lo, hi in cmp.box]
-    return (f"the robust design maximizes the least \u0394 over the corners of the box "
-            f"{', '.join(parts)} (SI) times {cmp.speeds[0]:.4g} to {cmp.speeds[1]:.4g} m/s")
+    return (f"The nominal design is {cmp.nominal_objective}; the robust design maximizes the "
+            f"least \u0394 over the corners of the box {', '.join(parts)} (SI) times "
+            f"{cmp.speeds[0]:.4g} to {cmp.speeds[1]:.4g} m/s ({cmp.box_source}; a central 95 % "
+            "runs from the 2.5 % to the 97.5 % quantile).")
 
 
 def draw_scattered_page(fig, cmp, case, figure: int) -> None:
@@ -46,10 +49,7 @@ def draw_scattered_page(fig, cmp, case, figure: int) -> None:
         fig, y, f"Each design ({' and '.join(names)}), homogeneous with the design mass, "
         f"strikes the target ({lay.target_text(case.target)}) in {cmp.samples} samples (seed "
         f"{cmp.seed}) of the scattered inputs below; sample i has the same inputs for both "
-        "designs, so the columns are paired. The nominal design is the case's objective; "
-        f"{_box_text(cmp) or 'there is no robust design (see the note)'}: where the case gives "
-        "no box or speed range, they are the central 95 % (2.5 % to 97.5 % quantiles) of the "
-        "dispersion of the first layer's coefficients and of the impact speed.") + 0.004
+        f"designs, so the columns are paired. {_designs_text(cmp)}") + 0.004
     y -= dispersion_table(fig, y, case.dispersion, size=7.4) + 0.006
     cols = [Column("", 0.3, "left"), *(Column(n, 0.27) for n in names)]
     rows = [["fins, x_f [m], \u03b3 [deg]", *(
@@ -78,7 +78,7 @@ def draw_scattered_page(fig, cmp, case, figure: int) -> None:
                                      for r in runs)])
     y -= lay.table(fig, y, cols, rows, size=7.6, notes=[
         "Intervals: 95 % Wilson score intervals. \u0394: the margin of stability of motion in "
-        "the first layer at its entry speed for the sample's medium and mass (> 0: stable). "
+        "the first layer with a medium at its entry speed for the sample's medium and mass (> 0: stable). "
         "CEP: the median distance of the rest points from their mean."]) + 0.004
     if cmp.paired is not None:
         pc = [Column("paired samples", 0.2, "left"), Column("both", 0.08),
@@ -99,14 +99,15 @@ def draw_scattered_page(fig, cmp, case, figure: int) -> None:
     axes = [fig.add_axes([lay.LEFT + 0.045 + k * (w + 0.05), y - h - 0.01, w, h])
             for k in range(3)]
     _probabilities(axes[0], cmp, names)
-    for ax, key, xlabel in ((axes[1], "margin", "\u0394 in the first layer"),
+    for ax, key, xlabel in ((axes[1], "margin", "\u0394 in the first medium layer"),
                             (axes[2], "depth", "depth of C [m]")):
         _overlaid(ax, cmp, names, key, xlabel)
     lay.caption(fig, y - h - 0.055, f"Figure {figure}.",
                 "Left: the probability of \u0394 > 0 and of each outcome with its 95 % "
                 "interval, per design. Middle and right: the distributions of \u0394 and of "
-                "the final depth of C over the samples (same bins for both designs). A robust "
-                "design moves the left tail of \u0394 to the right.")
+                "the final depth of C over the samples (same bins for both designs). The robust "
+                "design is meant to move the left tail of \u0394 to the right: the pairs "
+                "table says whether it did beyond chance.")
 
 
 def _probabilities(ax, cmp, names):
@@ -129,7 +130,10 @@ def _probabilities(ax, cmp, names):
         t.set_color(COLOURS[key])
     ax.set_ylim(-0.03, 1.03)
     ax.set_ylabel("probability")
-    ax.legend(fontsize=6, frameon=False)
+    if cmp.runs:
+        ax.legend(fontsize=6, frameon=False)
+    else:
+        ax.text(0.5, 0.5, "no Monte Carlo", transform=ax.transAxes, ha="center", fontsize=7)
     lay.style_axes(ax, 6.5)
 
 

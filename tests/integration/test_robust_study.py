@@ -24,14 +24,8 @@ import pytest
 from limstab.design.case import default_design_case_text, parse_design_case, parse_penetration_case
 from limstab.design.montecarlo import run_montecarlo
 from limstab.design.nlp import FinDesign
-from limstab.design.robust_study import (
-    CENTRAL,
-    compare_designs,
-    derived_box,
-    derived_speeds,
-    paired,
-    robust_spec,
-)
+from limstab.design.robust_box import CENTRAL, derived_box, derived_speeds, robust_spec
+from limstab.design.robust_study import compare_designs, paired
 from limstab.models import InputError
 from scipy.stats import truncnorm
 
@@ -134,13 +128,46 @@ def test_without_medium_scatter_there_is_no_robust_design():
     assert spec is None and "scatter box" in note and "speed range" not in note
 
 
-def test_a_box_corner_that_is_no_medium_is_named_when_the_case_is_read():
-    bad = DISPERSION.replace('"target.layer[0].A1" = { dist = "uniform", low = 2160.0, '
-                             'high = 2640.0 }', '"target.layer[0].k" = { dist = "uniform", '
-                             'low = 0.1, high = 9.0 }')
-    assert bad != DISPERSION
-    with pytest.raises(InputError, match=r"design.medium_box: the corner .*k = 8"):
-        _case(TARGET + bad)
+def test_a_layer_coefficient_needs_a_layer_that_has_it():
+    """A void layer has no coefficient to scatter, a frictionless one no k, and k stays in
+    the medium's range [0, 5]: named when the case is read (design and impact cases)."""
+    void = TARGET.replace('[[target.layer]]\npreset = "soft_clay"',
+                          '[[target.layer]]\nvoid = true\nthickness = 1.0\n'
+                          '[[target.layer]]\npreset = "soft_clay"')
+    assert void != TARGET
+    with pytest.raises(InputError, match=r"layer 0 is void"):
+        _case(void + DISPERSION)
+    k = '[dispersion]\n"target.layer[0].k" = { dist = "uniform", low = 0.1, high = 0.3 }\n'
+    concrete = TARGET.replace('preset = "soft_clay"', 'preset = "concrete"')
+    with pytest.raises(InputError, match=r"friction model 'none' has no k"):
+        _case(concrete + k)
+    with pytest.raises(InputError, match=r"dispersion.target.layer\[0\].k.high = 9 is outside"):
+        _case(TARGET + k.replace("high = 0.3", "high = 9.0"))
+    with pytest.raises(InputError, match=r"layer 0 is void"):
+        parse_penetration_case(tomllib.loads(FINNED.format(beta=2.0, xf=0.5, gamma=80.0)
+                                             + void.replace(STUDY_GRID, "") + DISPERSION))
+    # k scattered on the soft clay: a box of three coefficients
+    box = derived_box(_case(TARGET + DISPERSION + k.replace("[dispersion]\n", "")))
+    assert [n for n, _, _ in box] == ["A1", "C1", "k"]
+
+
+def test_half_a_speed_range_is_named():
+    text = default_design_case_text().replace('objective = "margin"',
+                                              'objective = "margin"\nspeed_min = 500.0')
+    with pytest.raises(InputError, match="design.speed_min is given without design.speed_max"):
+        _case(TARGET + DISPERSION, text=text)
+
+
+def test_the_shipped_scatter_case_parses():
+    from importlib.resources import files
+
+    from limstab.design.case import load_design_case
+
+    case = load_design_case(str(files("limstab.design.cases") / "design_scatter.toml"))
+    spec, note = robust_spec(case)
+    assert note == "" and case.montecarlo.samples == 100
+    assert [n for n, _, _ in spec.medium_box] == ["A1", "C1"]
+    assert case.medium.name == case.target.layers[0].medium.name  # no mixed media
 
 
 def _rows(flags):
@@ -262,7 +289,7 @@ def test_the_report_page_of_the_comparison(tmp_path):
 def test_a_job_without_a_robust_design_runs_the_nominal_one_alone(monkeypatch):
     """No medium scatter: the comparison has the nominal design and its Monte Carlo, no pairs,
     and the note; a Monte Carlo that fails is a failure entry, not the end of the job."""
-    from limstab.design import robust_study
+    from limstab.design import montecarlo
 
     case = _case(TARGET + '[dispersion]\n"impact.alpha_deg" = { dist = "normal", mean = 0.0, '
                  'std = 2.0 }\n[montecarlo]\nsamples = 2\n')
@@ -272,7 +299,7 @@ def test_a_job_without_a_robust_design_runs_the_nominal_one_alone(monkeypatch):
         calls.append((pc.body, samples, seed))
         raise InputError("montecarlo: injected")
 
-    monkeypatch.setattr(robust_study, "run_montecarlo", fake)
+    monkeypatch.setattr(montecarlo, "run_montecarlo", fake)
     from limstab.models.bodies import FinnedBody
 
     body = FinnedBody(1.0, case.beta, 4, 0.6, math.radians(80.0))
@@ -319,7 +346,7 @@ def test_one_body_for_both_designs_runs_one_monte_carlo(monkeypatch):
     """The robust optimum on the same body as the nominal one (both on the gamma bound, x_f
     set by the area): one Monte Carlo for both, every pair concordant, and a note. Bodies
     further apart than SAME_BODY are two designs."""
-    from limstab.design import robust_study
+    from limstab.design import montecarlo, robust_study
     from limstab.design.montecarlo import MonteCarlo, summarize
     from limstab.models.bodies import FinnedBody
 
@@ -334,7 +361,7 @@ def test_one_body_for_both_designs_runs_one_monte_carlo(monkeypatch):
         return MonteCarlo(rows=rows, computed=3, wall_time=1.0, seed=seed,
                           summary=summarize(list(rows.values()), 1.0, 3))
 
-    monkeypatch.setattr(robust_study, "run_montecarlo", fake)
+    monkeypatch.setattr(montecarlo, "run_montecarlo", fake)
     monkeypatch.setattr(robust_study, "box_worst", lambda body, medium, spec: {
         "margin": 0.0, "medium": medium.name, "speed": spec.speed_min})
     g = math.radians(85.0)
@@ -350,3 +377,114 @@ def test_one_body_for_both_designs_runs_one_monte_carlo(monkeypatch):
     compare_designs(case, None, designs={"nominal": _design(a, "margin", 0.02),
                                          "robust": _design(c, "margin_robust", 0.01)})
     assert calls == [a, c]
+
+
+def _fake_runs(monkeypatch, calls):
+    """run_montecarlo replaced by three stopped samples (the comparison's logic is under
+    test, not the impacts)."""
+    from limstab.design import montecarlo
+    from limstab.design.montecarlo import MonteCarlo, summarize
+
+    def fake(pc, samples, seed, workers, progress):
+        calls.append(pc.body)
+        rows = {i: {"sample": i, "outcome": "stopped", "depth": 1.0, "lateral": 0.0,
+                    "X": 0.0, "Y": 0.0, "residual_speed": None, "peak_deceleration_g": 1e3,
+                    "margin": 0.01, "error": ""} for i in range(samples)}
+        return MonteCarlo(rows=rows, computed=samples, wall_time=1.0, seed=seed,
+                          summary=summarize(list(rows.values()), 1.0, samples))
+
+    monkeypatch.setattr(montecarlo, "run_montecarlo", fake)
+
+
+def test_which_designs_are_solved_and_what_a_failure_leaves(monkeypatch):
+    """The case's objective margin: the robust design is solved (margin_robust, the best's fin
+    count, the derived box); the case's objective margin_robust: the nominal one is (margin,
+    no box). A design that cannot be solved, or whose least Delta cannot be computed, is a
+    failure entry, and the rest of the comparison stands."""
+    from limstab.design import robust_study
+    from limstab.design.nlp import DesignError
+    from limstab.models.bodies import FinnedBody
+    from limstab.models.simulation import IntegrationError
+
+    solved, calls = [], []
+    body = FinnedBody(1.0, 0.03, 4, 0.6, math.radians(80.0))
+    other = FinnedBody(1.0, 0.03, 4, 0.65, math.radians(82.0))
+
+    def solve(N, beta, medium, V, spec):
+        solved.append((N, spec.objective, spec.fins, spec.medium_box))
+        return _design(other, spec.objective, 0.01)
+
+    monkeypatch.setattr(robust_study, "solve_fins", solve)
+    monkeypatch.setattr(robust_study, "box_worst", lambda b, m, s: {"margin": 0.0,
+                                                                    "medium": m.name,
+                                                                    "speed": s.speed_min})
+    _fake_runs(monkeypatch, calls)
+    case = _case(TARGET + DISPERSION + "[montecarlo]\nsamples = 3\n")
+    cmp = compare_designs(case, _design(body, "margin", 0.02))
+    assert solved == [(4, "margin_robust", (4,), derived_box(case))]
+    assert cmp.designs["robust"].body is other and calls == [body, other]
+    assert "case's objective (margin)" in cmp.nominal_objective and "target.layer[0]" in \
+        cmp.box_source
+    # the case's own objective is the robust one
+    text = default_design_case_text().replace(
+        'objective = "margin"', 'objective = "margin_robust"\nspeed_min = 500.0\n'
+        'speed_max = 650.0')
+    rcase = _case(TARGET + DISPERSION + "[design.medium_box]\nC1 = [1.0e5, 2.0e5]\n",
+                  text=text)
+    solved.clear()
+    cmp = compare_designs(rcase, _design(body, "margin_robust", 0.02))
+    assert solved == [(4, "margin", (4,), ())]
+    assert cmp.designs["robust"].body is body and cmp.designs["nominal"].body is other
+    assert "robust one" in cmp.nominal_objective and "[design.medium_box]" in cmp.box_source
+
+    def fail(N, beta, medium, V, spec):
+        raise DesignError("IPOPT: Infeasible_Problem_Detected (injected)")
+
+    def worst_fails(b, m, s):
+        raise IntegrationError("stability: injected")
+
+    monkeypatch.setattr(robust_study, "solve_fins", fail)
+    monkeypatch.setattr(robust_study, "box_worst", worst_fails)
+    calls.clear()
+    cmp = compare_designs(case, _design(body, "margin", 0.02))
+    assert cmp.failures == {"robust design": "IPOPT: Infeasible_Problem_Detected (injected)",
+                            "least Delta over the box: nominal design": "stability: injected"}
+    assert list(cmp.runs) == ["nominal"] and cmp.paired is None and calls == [body]
+
+
+def test_the_plain_output_and_the_page_of_one_design(tmp_path, monkeypatch, capsys):
+    """limstab design without --json prints a line per design's Monte Carlo; the report
+    page of a comparison with one design and a failed Monte Carlo says "not computed"."""
+    from dataclasses import replace
+
+    import pypdf
+    from limstab.design import job
+    from limstab.design.cli import main
+    from limstab.design.robust_study import DesignComparison
+    from limstab.models.bodies import FinnedBody
+
+    from .test_report import hand_made_result
+
+    calls = []
+    _fake_runs(monkeypatch, calls)
+    case = _case(TARGET + '[dispersion]\n"impact.alpha_deg" = { dist = "normal", mean = 0.0, '
+                 'std = 2.0 }\n[montecarlo]\nsamples = 3\n')
+    body = FinnedBody(1.0, case.beta, 4, 0.6, math.radians(80.0))
+    cmp = compare_designs(case, _design(body, "margin", 0.02))
+    # (the hand-made trajectories are for the report only: no simulations in the JSON)
+    res = replace(hand_made_result(), case=case, scattered=cmp, trajectories={})
+    monkeypatch.setattr(job, "run_design", lambda *a, **kw: res)
+    pdf = tmp_path / "r.pdf"
+    assert main(["design", "--quiet", "--report", str(pdf)]) == 0
+    out = capsys.readouterr().out
+    assert "Monte Carlo nominal  (3 samples): P(Delta > 0) = 1 [" in out
+    failed = DesignComparison(designs=cmp.designs, box=(), speeds=None, worst={}, runs={},
+                              paired=None, samples=3, seed=0, notes=cmp.notes,
+                              failures={"Monte Carlo: nominal design": "injected"})
+    write_path = tmp_path / "f.pdf"
+    from limstab.reports.design_report import write_design_report
+
+    write_design_report(replace(res, scattered=failed), str(write_path))
+    text = " ".join(p.extract_text() for p in pypdf.PdfReader(str(write_path)).pages)
+    assert "there is no robust design" in text and "not computed" in text
+    assert "Monte Carlo: nominal design: not computed: injected" in " ".join(text.split())
