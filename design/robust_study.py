@@ -187,8 +187,11 @@ def compare_designs(case, best, say=lambda msg: None, workers: int = 1,
         for name, sp in todo.items():
             say(f"  {name} design: {best.fins} fins ({sp.objective}) ...")
             try:
-                designs[name] = solve_fins(best.fins, case.beta, case.medium, case.velocity,
-                                           replace(sp, fins=(best.fins,)))
+                designs[name] = d = solve_fins(best.fins, case.beta, case.medium,
+                                               case.velocity, replace(sp, fins=(best.fins,)))
+                say(f"  {name} design: x_f = {d.body.fin_vertex:.4f} m, gamma = "
+                    f"{math.degrees(d.body.fin_gamma):.3f} deg, objective "
+                    f"{d.objective_value:+.4f} ({d.status})")
             except FAILURES as e:
                 failures[f"{name} design"] = one_line(e)
                 say(f"  {name} design: not computed: {e}")
