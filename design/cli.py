@@ -35,11 +35,9 @@ import math
 import sys
 
 from limstab.models.errors import InputError, NumericalError, one_line
-from limstab.models.serialize import json_ready
 
-from .analysis import RESULT_KEYS, analyze
-from .case import load_case
-from .engines import ClusterError
+# Each command imports what it needs when it runs (NumPy alone takes a quarter of a second to
+# import): ``limstab --help`` and a usage error import nothing but argparse.
 
 PROG = "limstab"
 FIGURE_FORMATS = (".png", ".pdf", ".svg")  # = reports.figures.FORMATS (tested)
@@ -68,10 +66,30 @@ def _version() -> str:
         return "unknown (not installed)"
 
 
+class _VersionAction(argparse.Action):
+    """``--version``: the installed version, looked up only when asked for."""
+
+    def __init__(self, option_strings, dest, **kwargs):
+        super().__init__(option_strings, dest, nargs=0, default=argparse.SUPPRESS,
+                         help="print the version and exit")
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        sys.stdout.write(f"{PROG} {_version()}\n")
+        parser.exit()
+
+
+def _print_json(obj, allow_nan: bool = False) -> None:
+    """Print ``obj`` as one indented JSON object (:func:`limstab.models.serialize.json_ready`:
+    NaN and infinity are refused unless ``allow_nan``)."""
+    from limstab.models.serialize import json_ready
+
+    print(json.dumps(json_ready(obj), indent=2, allow_nan=allow_nan))
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = _Parser(prog=PROG, description="Stability of motion of optimum slender bodies in dense "
                                         "media (local interaction model).")
-    p.add_argument("--version", action="version", version=f"{PROG} {_version()}")
+    p.add_argument("--version", action=_VersionAction)
     sub = p.add_subparsers(dest="command", metavar="COMMAND", required=True)
 
     a = sub.add_parser("analyze", help="analyze a case: geometry, mass, drag, depth, loads",
@@ -208,7 +226,7 @@ def _cmd_montecarlo(args) -> int:
         print(f"{PROG}: error: {one_line(failure)}", file=sys.stderr)
         code = EXIT_INPUT
     if args.json:
-        print(json.dumps(json_ready(out), indent=2))
+        _print_json(out, allow_nan=True)
         return code
     print(f"{out['samples']} samples ({out['computed']} computed now, {out['failed']} failed) "
           f"in {out['wall_time']:.1f} s; rows in {args.out}")
@@ -322,6 +340,8 @@ _LABELS = {
 def format_table(result: dict) -> str:
     """The analysis as an aligned ``label  value  unit`` table (vectors one component a row);
     notes below it."""
+    from .analysis import RESULT_KEYS
+
     rows = []
     for k, unit in RESULT_KEYS.items():
         if k in ("notes", "beta"):
@@ -345,9 +365,14 @@ def format_table(result: dict) -> str:
 # -- commands -------------------------------------------------------------------------------------
 
 def _cmd_analyze(args) -> int:
-    result = analyze(load_case(args.case))
+    from .case import load_case
+
+    case = load_case(args.case)  # a bad case is named before the analysis is imported
+    from .analysis import analyze
+
+    result = analyze(case)
     if args.json:
-        print(json.dumps(json_ready(result), indent=2, allow_nan=False))
+        _print_json(result)
     else:
         sys.stdout.write(format_table(result))
     return 0
@@ -367,11 +392,13 @@ def _check_out(path, formats, what) -> None:
 def _cmd_simulate(args) -> int:
     from limstab.reports.history import FORMATS as HIST_FORMATS
 
-    from .analysis import simulate_case
+    from .case import load_case
 
     _check_out(args.out, HIST_FORMATS, "out")
     _check_out(args.plot, FIGURE_FORMATS, "plot")  # matplotlib is imported only to plot
     case = load_case(args.case)
+    from .analysis import simulate_case
+
     progress = not args.quiet and sys.stderr.isatty()
     result, traj, lin, H = simulate_case(case, dof=args.dof, progress=progress)
     failure = None  # a file that cannot be written: the results are printed all the same
@@ -400,7 +427,7 @@ def _cmd_simulate(args) -> int:
 
 def _print_simulation(args, result) -> None:
     if args.json:
-        print(json.dumps(json_ready(result), indent=2, allow_nan=False))
+        _print_json(result)
     else:
         w = max(len(k) for k in result)
         for k, v in result.items():
@@ -429,7 +456,7 @@ def _cmd_design(args) -> int:
                              "are on stdout")
     out = result_json(res, None if failure else args.report)
     if args.json:
-        print(json.dumps(json_ready(out), indent=2, allow_nan=False))
+        _print_json(out)
     else:
         _print_design(out)
     if failure is not None:
@@ -511,7 +538,7 @@ def _cmd_penetrate(args) -> int:
             failure = failure or InputError(f"cannot write {args.plot!r}: "
                                             f"{e.strerror or e}; the results are on stdout")
     if args.json:
-        print(json.dumps(json_ready(result), indent=2, allow_nan=False))
+        _print_json(result)
     else:
         for k, v in result.items():
             if k == "layers":
@@ -526,6 +553,8 @@ def _cmd_penetrate(args) -> int:
 
 
 def _cmd_mesh(args) -> int:
+    from .case import load_case
+
     case = load_case(args.case)
     mesh = case.body.mesh(args.resolution)
     try:
@@ -555,7 +584,11 @@ def main(argv=None) -> int:
     except NumericalError as e:
         print(f"{PROG}: numerical failure: {one_line(e)}", file=sys.stderr)
         return EXIT_NUMERICAL
-    except ClusterError as e:
+    except Exception as e:  # the engines module is imported only by the commands using it
+        from .engines import ClusterError
+
+        if not isinstance(e, ClusterError):
+            raise
         print(f"{PROG}: cluster failure: {one_line(e)}", file=sys.stderr)
         return EXIT_CLUSTER
 

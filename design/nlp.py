@@ -56,7 +56,7 @@ from limstab.models.bodies.finned import (
 from limstab.models.errors import InputError, NumericalError, one_line
 from limstab.models.loads import Resolution
 from limstab.models.medium import Medium, check_finite
-from limstab.models.motion import linear_system
+from limstab.models.motion import linear_system, plane_matrix
 from limstab.models.stability import high_speed_medium, stability_margin, worst_plane
 
 __all__ = ["DesignSpec", "FinDesign", "DesignError", "OBJECTIVES", "solve_fins",
@@ -250,8 +250,7 @@ def margin_expression(body, friction: str, p, mp, mass, V, chi=0.0,
     _, _, xc, Iyy, Izz, Iyz = body.homogeneous_mass_expressions(p, mass)
     J = plane_inertia(Iyy, Izz, Iyz, chi)
     A, coef = linear_system(body, friction, res)(V, chi, p, xc, mp, mass, J)
-    det = A[0, 0] * A[1, 1] - A[0, 1] * A[1, 0]
-    return stability_margin(J, det, p[1], coef[1])
+    return stability_margin(J, _det(A), p[1], coef[1])
 
 
 def _template(N: int, beta: float) -> FinnedBody:
@@ -286,27 +285,52 @@ def recall(cache: dict, key):
     return value
 
 
-_MARGIN_FUNCTIONS: dict = {}
+def margin_terms(body, friction: str, p, mp, V, chi=0.0, res: Resolution = NLP_RESOLUTION):
+    """``(h, c)`` with ``Delta(m) = h + c/m`` exactly, for the homogeneous body with parameters
+    ``p`` at speed ``V`` [m/s] in the plane at roll ``chi`` [rad] (``J = m J_1``, x_c the
+    centroid: ``J det A`` is affine in ``1/m``, theory section 7): one evaluation of the
+    linear coefficients for every mass, where :func:`margin_expression` at two masses would
+    evaluate them twice: ``h = 2 Delta(2) - Delta(1)`` and ``c = 2 (Delta(1) - Delta(2))``,
+    each Delta from the plane matrix of the same coefficients
+    (:func:`limstab.models.motion.plane_matrix`)."""
+    _, _, xc, Iyy, Izz, Iyz = body.homogeneous_mass_expressions(p, 1.0)
+    J1 = plane_inertia(Iyy, Izz, Iyz, chi)
+    L = p[1]
+    _, coef = linear_system(body, friction, res)(V, chi, p, xc, mp, 1.0, J1)
+    d1, d2 = (stability_margin(m * J1, _det(plane_matrix(coef, L, m, m * J1)), L, coef[1])
+              for m in (1.0, 2.0))
+    return 2 * d2 - d1, 2 * (d1 - d2)
 
 
-def margin_function(N: int, beta: float, medium: Medium, V: float) -> ca.Function:
-    """``(z = [x_f m, gamma rad], m kg, L m) -> Delta`` of the homogeneous N-fin body at speed
-    V [m/s], one row per analysed plane (the fin plane and its normal for N = 2, else one),
-    expanded to SX once per (N, beta, medium, V) and cached (1.8 s to build for N = 4), for
-    numerical sweeps: the (m, S) map (:mod:`design.studies`) maps it over the curve points.
-    It is the same expression as the NLP's (:func:`margin_expression`)."""
-    key = (N, beta, medium, V)
-    fn = recall(_MARGIN_FUNCTIONS, key)
+def _det(A):
+    """det of a 2x2 CasADi matrix."""
+    return A[0, 0] * A[1, 1] - A[0, 1] * A[1, 0]
+
+
+_MARGIN_TERMS: dict = {}
+
+
+def margin_terms_function(N: int, friction: str) -> ca.Function:
+    """``(z = [x_f m, gamma rad], L m, beta rad, V m/s, mp) -> (h, c)`` of
+    :func:`margin_terms` for the homogeneous N-fin optimum body (one row per analysed plane:
+    the fin plane and its normal for N = 2, else one), expanded to SX once per (N, friction)
+    and process (every number is an input): ``Delta(m) = h + c/m``. The (m, S) map
+    (:mod:`design.studies`) maps it over the curve points. It stays in CasADi's virtual
+    machine: its C code is 15-20 MB, which gcc compiles in minutes with 6 GB of memory
+    (measured, N = 3 and 4), for a map that runs beside the NLPs in a second process."""
+    key = (N, friction)
+    fn = recall(_MARGIN_TERMS, key)
     if fn is None:
-        tmpl = _template(N, beta)
-        z, m, L = ca.MX.sym("z", 2), ca.MX.sym("m"), ca.MX.sym("L")
+        tmpl = _template(N, 0.03)  # the structure: its numbers enter through p
+        z, L, beta = ca.MX.sym("z", 2), ca.MX.sym("L"), ca.MX.sym("beta")
+        V, mp = ca.MX.sym("V"), ca.MX.sym("mp", 5)
         p = ca.vertcat(beta, L, z[0], z[1], 0.0)
         chis = (0.0, math.pi / 2) if N == 2 else (0.0,)
-        ds = [margin_expression(tmpl, medium.friction, p, medium.params(), m, V, chi)
-              for chi in chis]
-        fn = ca.Function(f"margin_{N}", [z, m, L], [ca.vertcat(*ds)], ["z", "m", "L"],
-                         ["Delta"])
-        fn = remember(_MARGIN_FUNCTIONS, key, fn.expand())
+        terms = [margin_terms(tmpl, friction, p, mp, V, chi) for chi in chis]
+        fn = ca.Function(f"margin_terms_{N}", [z, L, beta, V, mp],
+                         [ca.vertcat(*[t[0] for t in terms]), ca.vertcat(*[t[1] for t in terms])],
+                         ["z", "L", "beta", "V", "mp"], ["h", "c"])
+        fn = remember(_MARGIN_TERMS, key, fn.expand())
     return fn
 
 
@@ -315,7 +339,7 @@ _MEDIUM_MARGIN_FUNCTIONS: dict = {}
 
 def medium_margin_function(N: int, beta: float, friction: str) -> ca.Function:
     """``(z = [x_f m, gamma rad], m kg, L m, V m/s, mp) -> Delta`` (one row per analysed
-    plane, as :func:`margin_function`) with the speed and the medium's parameter vector ``mp``
+    plane, as :func:`margin_terms_function`) with the speed and the medium's parameter vector ``mp``
     as inputs, expanded to SX once per (N, beta, friction): the robust NLP calls it at every
     corner and speed, so its graph (and that of its derivatives) exists once, not once per
     call."""
@@ -427,7 +451,7 @@ def build_problem(N: int, beta: float, medium: Medium, V: float, spec: DesignSpe
 
     def margins(med, speeds):
         # inline MX expressions, expanded with the whole NLP by nlpsol: measured faster to
-        # build (N = 4: 4.9 s) than calls of the expanded margin_function (6.9 s)
+        # build (N = 4: 4.9 s) than calls of an expanded margin Function (6.9 s)
         return [margin_expression(tmpl, med.friction, p, med.params(), m, v, chi)
                 for v in speeds for chi in chis]
 

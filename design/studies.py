@@ -15,9 +15,10 @@ The sweeps are one mapped call (``Function.map``) of the CasADi linear system ea
 ``base_area(x_f, gamma) = S`` leaves one free parameter: the feasible set is a curve, which is
 parameterized by gamma (x_f solved from the closed-form area by vectorized bisection; the
 area falls as x_f grows). For a homogeneous body of fixed shape Delta is affine in 1/m,
-``Delta = h + c/m`` (theory section 7; tested): Delta at m = 1 and 2 kg by the NLP's own
-SX Function (:func:`design.nlp.margin_function`, mapped over the ``K`` points of every curve)
-gives ``h`` and ``c``, hence Delta at every mass at once; the maximum over the curve is
+``Delta = h + c/m`` (theory section 7; tested): ``h`` and ``c`` by the NLP's own expression
+(:func:`design.nlp.margin_terms_function`, one evaluation of the linear coefficients per
+point, mapped over the ``K`` points of every curve on the machine's cores) give Delta at every mass at
+once; the maximum over the curve is
 taken on the grid and, where it is interior, polished by one parabola step whose vertex is
 evaluated (a second mapped call), so every map value is the Delta of an actual feasible body
 (a lower bound of the NLP optimum, equal to it to the polish error; the tests compare it with
@@ -35,6 +36,7 @@ from limstab.models.bodies import Cone
 from limstab.models.bodies.cone import cone_base_area
 from limstab.models.bodies.finned import finned_base_area, overlap_fin_vertex
 from limstab.models.errors import InputError, NumericalError, one_line
+from limstab.models.jit import cores
 from limstab.models.medium import Medium
 from limstab.models.simulation import simulate
 from limstab.models.stability import (
@@ -44,7 +46,7 @@ from limstab.models.stability import (
     worst_plane,
 )
 
-from .nlp import FIN_VERTEX_MIN, fin_vertex_on_curve, margin_function
+from .nlp import FIN_VERTEX_MIN, fin_vertex_on_curve, margin_terms_function
 
 __all__ = ["MassSweep", "CentreSweep", "MarginMap", "margin_vs_mass", "margin_vs_centre",
            "margin_map", "perturbed_motion"]
@@ -166,7 +168,7 @@ class MarginMap:
 
 def _map_one(N, beta, medium, V, L, areas, masses, gamma_max, K):
     """Delta* [nS, nM] of N fins (NaN where infeasible) and the number of evaluations."""
-    fn = margin_function(N, beta, medium, V)  # the NLP's expression, expanded once
+    fn = margin_terms_function(N, medium.friction)  # the NLP's expression, expanded once
     nS = len(areas)
     # the gamma range of each S: from the curve's low end (the least gamma that reaches S,
     # at the least x_f allowed there: the ribbed end x_f = FIN_VERTEX_MIN L or the overlap
@@ -197,10 +199,10 @@ def _map_one(N, beta, medium, V, L, areas, masses, gamma_max, K):
         """Delta at curve points (x, g) [n] of the worse plane: [n, nM] for the masses mm
         [nM], or [n] with one mass per point (``pointwise``)."""
         n = x.size
-        f = fn.map(n)
-        zz = np.vstack([x, g])
-        d1, d2 = (np.array(f(zz, mk, L)) for mk in (1.0, 2.0))  # [planes, n]
-        h, c = 2 * d2 - d1, 2 * (d1 - d2)  # exact for Delta = h + c/m
+        threads = min(n, cores())  # the columns are independent: on the machine's cores
+        f = fn.map(n, *(("thread", threads) if threads > 1 else ()))
+        hc = f(np.vstack([x, g]), L, beta, V, medium.params())
+        h, c = (np.array(v) for v in hc)  # [planes, n]: Delta = h + c/m
         return np.min(h + c / mm[None, :], axis=0) if pointwise else \
             np.min(h[:, :, None] + c[:, :, None] / mm[None, None, :], axis=0)
 

@@ -34,7 +34,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from .errors import InputError
-from .jit import compiled_by_key
+from .jit import bound_call, compiled_by_key
 from .layered_loads import target_arrays
 from .loads import DEFAULT_RESOLUTION, Resolution
 from .medium import check_finite
@@ -278,6 +278,7 @@ def penetrate(body, target, mass_props, impact: Impact, dof: int = 3,
     else:
         f = build(body, res)
         fjac = rhs_jacobian(f)
+    f_of, jac_of = bound_call(f, *args), bound_call(fjac, *args)  # ~1 us a call, not ~50 us
     T = L / V0
     count = [0]
 
@@ -313,10 +314,10 @@ def penetrate(body, target, mass_props, impact: Impact, dof: int = 3,
 
     def rhs(tau, Y):
         count[0] += 1
-        return np.array(f(state(Y), *args)).ravel() * (T / scale)
+        return f_of(state(Y)).ravel() * (T / scale)
 
     def jac(tau, Y):
-        return np.array(fjac(state(Y), *args)) * (T / scale)[:, None] * scale[None, :]
+        return jac_of(state(Y)) * (T / scale)[:, None] * scale[None, :]
 
     # interfaces below the surface (the surface itself: the start, the full-immersion and
     # ricochet events; an event that is zero at the start cannot be located)

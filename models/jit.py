@@ -39,6 +39,58 @@ def jit_options() -> dict:
     return opts
 
 
+def cores() -> int:
+    """The cores this process may run on (its CPU affinity, else the machine's count): the
+    thread count of the mapped evaluations (``Function.map(n, "thread", cores())``)."""
+    if hasattr(os, "sched_getaffinity"):
+        return len(os.sched_getaffinity(0))
+    return os.cpu_count() or 1  # pragma: no cover - no affinity on this platform
+
+
+def bound_call(fn, *fixed):
+    """``g(x) -> fn(x, *fixed)[0]`` as a dense NumPy array of the output's shape, evaluated
+    through CasADi's copy-free buffer interface (``Function.buffer``): the fixed inputs are
+    bound once, and a call costs about a microsecond where ``fn(x, *fixed)`` converts every
+    input to a DM (50-100 us). Used by the integrators, which call their right-hand side
+    thousands of times with the same parameters. Falls back to the plain call if an input
+    is not dense or ``fn`` has no buffer interface. ``g`` returns a new array each call."""
+    import numpy as np
+
+    shape = fn.size_out(0)
+    if not all(fn.sparsity_in(i).is_dense() for i in range(fn.n_in())) or \
+            not hasattr(fn, "buffer"):  # pragma: no cover - CasADi < 3.6
+        return lambda x: np.array(fn(x, *fixed)).reshape(shape)
+    buf, trigger = fn.buffer()
+    x_in = np.zeros(fn.nnz_in(0))
+    bound = [np.array(np.asarray(v, float).ravel(order="F")) for v in fixed]
+    if [b.size for b in bound] != [fn.nnz_in(i) for i in range(1, fn.n_in())]:
+        raise ValueError(f"bound_call: the inputs of {fn.name()} have sizes "
+                         f"{[fn.nnz_in(i) for i in range(1, fn.n_in())]}, got "
+                         f"{[b.size for b in bound]}")
+    out = np.zeros(fn.nnz_out(0))
+    buf.set_arg(0, memoryview(x_in))
+    for i, b in enumerate(bound, 1):
+        buf.set_arg(i, memoryview(b))
+    buf.set_res(0, memoryview(out))
+    for i in range(1, fn.n_out()):
+        buf.set_res(i, memoryview(np.zeros(fn.nnz_out(i))))
+    sp = fn.sparsity_out(0)
+    rows, cols = (np.asarray(v, int) for v in sp.get_triplet())
+    keep = (buf, bound, x_in, out)  # the buffer points into these arrays
+
+    def call(x):
+        x_in[:] = np.asarray(x, float).ravel(order="F")
+        trigger()
+        if sp.is_dense():
+            return out.reshape(shape, order="F").copy()
+        dense = np.zeros(shape)
+        dense[rows, cols] = out
+        return dense
+
+    call.keep = keep
+    return call
+
+
 # -- compiled Functions cached on disk between runs ----------------------------------------------
 
 COMPILE_FLAGS = ("-O3", "-fPIC", "-shared")
@@ -233,7 +285,8 @@ MAX_CODE_BYTES = 20_000_000
 5 GB for the 49 MB Jacobian of a finned body's layered loads."""
 
 
-def compiled_by_key(key: tuple, build, compiler: str = "gcc", opt: str = "-O3"):
+def compiled_by_key(key: tuple, build, compiler: str = "gcc", opt: str = "-O3",
+                    background: bool = False):
     """The compiled library of the Function that ``build()`` returns, looked up by ``key``
     without building the graph when the library is cached.
 
@@ -244,38 +297,46 @@ def compiled_by_key(key: tuple, build, compiler: str = "gcc", opt: str = "-O3"):
     so an edit of ``models/`` that leaves the generated code unchanged costs a graph build,
     not a compile; new code is compiled. With no working compiler the Function itself
     (virtual machine) is returned.
+
+    ``background``: on a miss, return the Function itself (this run evaluates it in the
+    virtual machine) and compile its library in a detached process for the next runs
+    (:func:`background_compiles`; used where one run needs a handful of evaluations and
+    waiting for gcc would cost more than it saves, e.g. the linear analysis).
     """
-    import hashlib
-
-
     name = str(key[0])
-    digest = hashlib.sha256((repr(key) + source_digest() + opt).encode()).hexdigest()[:24]
+    digest, lib, too_big = _key_paths(key, opt)
     if ("key", digest) in _LOADED:
         return _LOADED[("key", digest)]
-    lib = os.path.join(cache_dir(), f"{name}_k{digest}.so")
-    too_big = lib[:-3] + ".vm"  # a marker: this Function's code exceeds MAX_CODE_BYTES
     if os.path.exists(too_big):
         _LOADED[("key", digest)] = fn = build()
         return fn
-    if os.path.exists(lib):
-        f = _load(name, lib)
-        if f is not None:
-            _LOADED[("key", digest)] = f
-            return f
+    f = cached_by_key(key, opt)
+    if f is not None:
+        return f
+    if digest in _PENDING:  # compiling in the background: the virtual machine meanwhile
+        return _PENDING[digest]
     # a miss (new key, the models source changed, or a corrupt entry): build the graph and
     # reuse the library of identical generated code if there is one; compile only new code
     fn = build()
     if fn.name() != name:
         raise ValueError(f"compiled_by_key: the Function is named {fn.name()!r}, "
                          f"the key says {name!r}")
+    if background:
+        if background_compiles():
+            _compile_later(fn, lib, opt, compiler, too_big)
+        if os.path.exists(lib):  # the same code was compiled under another key: linked
+            f = _load(name, lib)
+            if f is not None:
+                _LOADED[("key", digest)] = f
+                return f
+        _PENDING[digest] = fn  # a later call loads the library once it is there
+        return fn
     code_lib = _code_library(fn, opt, compiler)
     if code_lib is None:  # no compiler, or too much code: the virtual machine
         _LOADED[("key", digest)] = fn
         if _code_too_big(fn):
             _TOO_BIG.discard(id(fn))
-            with contextlib.suppress(OSError):
-                os.makedirs(cache_dir(), exist_ok=True)
-                open(too_big, "w").close()
+            _mark_too_big(too_big)
         return fn
     try:
         part = f"{lib}.{os.getpid()}.part"
@@ -286,6 +347,178 @@ def compiled_by_key(key: tuple, build, compiler: str = "gcc", opt: str = "-O3"):
     f = _load(name, lib)
     _LOADED[("key", digest)] = fn if f is None else f
     return _LOADED[("key", digest)]
+
+
+_PENDING: dict = {}
+"""Key digest -> the Function evaluated in the virtual machine while its library compiles in
+the background (or could not be compiled)."""
+
+
+def _key_paths(key: tuple, opt: str) -> tuple:
+    """``(digest, library, too-big marker)`` of a key in the cache (:func:`compiled_by_key`)."""
+    import hashlib
+
+    digest = hashlib.sha256((repr(key) + source_digest() + opt).encode()).hexdigest()[:24]
+    lib = os.path.join(cache_dir(), f"{key[0]}_k{digest}.so")
+    return digest, lib, lib[:-3] + ".vm"
+
+
+def cached_by_key(key: tuple, opt: str = "-O3"):
+    """The compiled library of ``key`` at ``opt`` if the cache has one that loads, else None
+    (nothing is built or compiled)."""
+    digest, lib, _ = _key_paths(key, opt)
+    if ("key", digest) in _LOADED:
+        return _LOADED[("key", digest)]
+    if os.path.exists(lib):
+        f = _load(str(key[0]), lib)
+        if f is not None:
+            _LOADED[("key", digest)] = f
+            return f
+    return None
+
+
+def compiled_upgraded(key: tuple, build, now: str = "-O0", later: str = "-O1"):
+    """The compiled library of ``key`` at optimization ``later`` if the cache has it; else the
+    one at ``now`` (compiled at once if missing: cheaper to compile, slower to run), and the
+    ``later`` one is compiled in the background for the next runs (:func:`compiled_by_key`
+    with ``background``; :func:`background_compiles`). For the large Jacobians the
+    integrators call a few dozen times a run (the Cauchy problem's: gcc -O0 4x faster than
+    -O1, the code 1.6-5x slower)."""
+    f = cached_by_key(key, later)
+    if f is not None:
+        return f
+    graph = []
+
+    def once():
+        if not graph:
+            graph.append(build())
+        return graph[0]
+
+    f = compiled_by_key(key, once, opt=now)
+    if background_compiles():
+        compiled_by_key(key, once, opt=later, background=True)
+    return f
+
+
+def _mark_too_big(marker: str) -> None:
+    """Write the marker file that keeps a Function with too much code in the virtual
+    machine (no generate-and-measure on later runs)."""
+    with contextlib.suppress(OSError):
+        os.makedirs(cache_dir(), exist_ok=True)
+        open(marker, "w").close()
+
+
+BACKGROUND_ENV = "LIMSTAB_BACKGROUND_COMPILE"
+"""Environment variable: ``0`` switches background compiles off (those Functions then stay
+in the virtual machine). The test suite sets it, so that a test run does not start a compile
+for every random body it analyses; the tests of the background route set it back."""
+
+
+def background_compiles() -> bool:
+    """True unless ``$LIMSTAB_BACKGROUND_COMPILE`` is ``0``."""
+    return os.environ.get(BACKGROUND_ENV, "1") != "0"
+
+
+def _compile_later(fn, lib: str, opt: str, compiler: str, too_big: str) -> bool:
+    """Start the compile of ``fn`` into the key library ``lib`` in a detached process, unless
+    another process is compiling the same code (its lock is held) or the code is too big
+    (then the marker ``too_big`` is written). The process compiles the generated code into
+    the content-addressed library (temporary name, rename), copies it to ``lib`` the same
+    way and notes it in the cache's log; it inherits the code library's lock, which is
+    released when it exits. Returns True if a compile was started."""
+    import hashlib
+    import subprocess
+    import sys
+
+    import casadi as ca
+
+    d = cache_dir()
+    if shutil.which(compiler) is None:
+        return False
+    try:
+        os.makedirs(d, exist_ok=True)
+        with tempfile.TemporaryDirectory(prefix="limstab_gen_") as tmp:
+            gen = _generate(fn, tmp)
+            if os.path.getsize(gen) > MAX_CODE_BYTES:
+                _mark_too_big(too_big)
+                return False
+            with open(gen) as fh:
+                code = fh.read()
+            digest = hashlib.sha256((code + ca.__version__ + opt + " ".join(COMPILE_FLAGS[1:])
+                                     ).encode()).hexdigest()[:24]
+            code_lib = os.path.join(d, f"{fn.name()}_{digest}.so")
+            if _usable(fn.name(), code_lib):  # the same code is compiled: just link the key
+                part = f"{lib}.{os.getpid()}.part"
+                shutil.copyfile(code_lib, part)
+                os.replace(part, lib)
+                return False
+            lock = _try_lock(code_lib)
+            if lock is None:  # another process compiles it now
+                return False
+            src = f"{code_lib}.{os.getpid()}.c.part"
+            shutil.copyfile(gen, src)
+    except OSError:
+        return False
+    cmd = [sys.executable, "-c", _BACKGROUND_SCRIPT, compiler, opt, " ".join(COMPILE_FLAGS[1:]),
+           src, code_lib, lib, d]
+    with lock:
+        try:
+            subprocess.Popen(cmd, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
+                             stderr=subprocess.DEVNULL, pass_fds=(lock.fileno(),),
+                             start_new_session=True)
+        except OSError:  # pragma: no cover - cannot start a process
+            with contextlib.suppress(OSError):
+                os.remove(src)
+            return False
+    return True  # the child holds the lock (the same open file) until it exits
+
+
+BACKGROUND_LOCK = "background.lock"
+"""The lock that lets one background compile run at a time per cache (the others wait)."""
+
+_BACKGROUND_SCRIPT = """
+import contextlib, fcntl, os, subprocess, sys, time
+compiler, opt, flags, src, code_lib, lib, d = sys.argv[1:8]
+os.nice(10)
+with open(os.path.join(d, "background.lock"), "a") as one_at_a_time:
+    fcntl.flock(one_at_a_time, fcntl.LOCK_EX)
+    t0 = time.perf_counter()
+    part, key_part = f"{code_lib}.{os.getpid()}.part", f"{lib}.{os.getpid()}.part"
+    try:
+        ok = subprocess.run([compiler, "-x", "c", opt, *flags.split(), src, "-o", part, "-lm"],
+                            capture_output=True).returncode == 0
+        if ok:
+            os.replace(part, code_lib)
+            with open(code_lib, "rb") as a, open(key_part, "wb") as b:
+                b.write(a.read())
+            os.replace(key_part, lib)
+            with open(os.path.join(d, "compile.log"), "a") as log:
+                log.write(f"{os.path.basename(code_lib)} {opt} "
+                          f"{time.perf_counter() - t0:.1f} s background pid {os.getpid()}\\n")
+    finally:
+        for f in (src, part, key_part):
+            with contextlib.suppress(OSError):
+                os.remove(f)
+"""
+"""The detached compile of :func:`_compile_later`, at low priority (``nice 10``) and one at a
+time (:data:`BACKGROUND_LOCK`): gcc, then the content-addressed library and its key copy,
+each written to a temporary name and renamed, and a line in the log."""
+
+
+def _try_lock(path: str):
+    """The open lock file of ``path`` (``path + ".lock"``) with an exclusive ``flock``
+    taken without waiting, or None if another process holds it (or there is no ``fcntl``)."""
+    try:
+        import fcntl
+    except ImportError:  # pragma: no cover - not POSIX
+        return None
+    fh = open(path + ".lock", "a")
+    try:
+        fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except OSError:
+        fh.close()
+        return None
+    return fh
 
 
 def cache_info() -> dict:
@@ -303,7 +536,7 @@ def cache_info() -> dict:
             "compiles": compiles}
 
 
-CACHE_SUFFIXES = (".so", ".vm", ".lock", ".part", COMPILE_LOG)
+CACHE_SUFFIXES = (".so", ".vm", ".lock", ".part", COMPILE_LOG)  # with BACKGROUND_LOCK
 
 
 def cache_clear() -> int:

@@ -52,7 +52,7 @@ import casadi as ca
 import numpy as np
 
 from .bodies.base import PlanePatch, RevolutionPatch
-from .jit import jit_options
+from .jit import compiled_by_key, jit_options
 from .medium import FRICTION_MODELS, GENERAL, InputError, Medium
 from .quadrature import composite01, gauss01, graded_piece
 from .safe_math import safe_acos
@@ -577,8 +577,22 @@ def loads_function(body, friction: str, res: Resolution = DEFAULT_RESOLUTION,
 
 
 def patch_loads(body, medium: Medium, x_c: float, U_c, Omega,
-                res: Resolution = DEFAULT_RESOLUTION, include_base: bool = True):
-    """Numeric force [N] and moment about C [N m] (body axes) by the symbolic patches."""
-    fn = loads_function(body, medium.friction, res, include_base)
+                res: Resolution = DEFAULT_RESOLUTION, include_base: bool = True,
+                compiled: bool = True):
+    """Numeric force [N] and moment about C [N m] (body axes) by the symbolic patches.
+    ``compiled``: the compiled loads if the on-disk cache has them, else CasADi's virtual
+    machine for this run while they compile in the background for the next ones
+    (:func:`limstab.models.jit.compiled_by_key`; the numbers agree to round-off, tested);
+    False: the virtual machine."""
+    friction = medium.friction
+    if compiled and friction in FRICTION_MODELS:
+        from .motion import compile_key  # motion imports this module
+
+        name = f"{body.kind}_loads_{friction}"
+        fn = compiled_by_key(compile_key(name, body, friction, res) + (include_base,),
+                             lambda: loads_function(body, friction, res, include_base),
+                             opt="-O1", background=True)
+    else:
+        fn = loads_function(body, friction, res, include_base)
     F, M = fn(np.asarray(U_c, float), np.asarray(Omega, float), body.params(), x_c, medium.params())
     return np.array(F).ravel(), np.array(M).ravel()

@@ -48,7 +48,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from .errors import InputError, NumericalError
-from .jit import compiled_by_key
+from .jit import bound_call, compiled_by_key, compiled_upgraded
 from .loads import DEFAULT_RESOLUTION, Resolution
 from .medium import check_finite
 from .motion import compile_key, planar_rhs, quat_matrix, rhs_jacobian, spatial_rhs
@@ -289,9 +289,11 @@ def _rhs_functions(body, medium, dof: int, res: Resolution, jit: bool, mesh):
     f = compiled_by_key(compile_key(name, body, medium.friction, res),
                         lambda: build(body, medium.friction, res))
     # the Jacobian is needed a few dozen times a run: -O0 compiles it 4x faster than -O1
-    # (spatial, 4 fins: 42 s instead of 186 s) for a cost the run does not notice
-    fjac = compiled_by_key(compile_key(f"{name}_jac", body, medium.friction, res),
-                           lambda: rhs_jacobian(build(body, medium.friction, res)), opt="-O0")
+    # (spatial, 4 fins: 42 s instead of 186 s), but runs 1.6-5x slower (planar: 4 fins 114
+    # against 69 ms a call, the cone 22 against 4 ms), most of a run's compiled time: -O0 at
+    # once, -O1 in the background for the next runs
+    fjac = compiled_upgraded(compile_key(f"{name}_jac", body, medium.friction, res),
+                             lambda: rhs_jacobian(build(body, medium.friction, res)))
     return f, fjac
 
 
@@ -307,6 +309,7 @@ def integrate(body, medium, mass_props, X0, scale, v_stop: float, max_path: floa
     f, fjac = _rhs_functions(body, medium, dof, res, jit, mesh)
     inertia = mass_props.J if dof == 3 else np.asarray(mass_props.inertia, float)
     args = (body.params(), mass_props.x_c, medium.params(), mass_props.mass, inertia)
+    f_of, jac_of = bound_call(f, *args), bound_call(fjac, *args)  # ~1 us a call, not ~50 us
     count = [0, 0]
     last = [time.perf_counter()]
     vel = slice(3, 5) if dof == 3 else slice(7, 10)
@@ -325,11 +328,11 @@ def integrate(body, medium, mass_props, X0, scale, v_stop: float, max_path: floa
         count[0] += 1
         if progress and count[0] % 64 == 0:
             show(tau, Y)
-        return np.array(f(Y * scale, *args)).ravel() * (T / scale)
+        return f_of(Y * scale).ravel() * (T / scale)
 
     def jac(tau, Y):
         count[1] += 1
-        return np.array(fjac(Y * scale, *args)) * (T / scale)[:, None] * scale[None, :]
+        return jac_of(Y * scale) * (T / scale)[:, None] * scale[None, :]
 
     def ev_stop(tau, Y):
         return speed_of(Y) - v_stop

@@ -36,12 +36,11 @@ speed-range criterion :func:`speed_range` starts at ``V_min`` (:func:`default_v_
 from __future__ import annotations
 
 import math
-import os
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from .jit import compiled_by_key
+from .jit import compiled_by_key, cores
 from .loads import DEFAULT_RESOLUTION, Resolution
 from .medium import InputError, Medium, check_finite
 from .motion import compile_key, linear_system
@@ -178,19 +177,31 @@ def stability_margin(J, det_A, length, Y_a):
     return J * det_A / (length**3 * abs(Y_a))
 
 
+COMPILED = "background"
+"""How the analyses evaluate the linear system by default (their ``compile_`` argument):
+``"background"``, the compiled library if the on-disk cache has it, else CasADi's virtual
+machine for this run while the library compiles in a detached process for the next ones
+(:func:`limstab.models.jit.compiled_by_key`; 20-60 s once per body family, structure,
+friction model and resolution; then a call of a finned body's linear system takes ~5 ms
+instead of ~90 ms; ``LIMSTAB_BACKGROUND_COMPILE=0`` keeps the virtual machine); ``True``,
+compiled now (waits for gcc); ``False``, the virtual machine."""
+
+
 def linear_system_function(body, friction: str, res: Resolution = DEFAULT_RESOLUTION,
-                           compiled: bool = False):
+                           compiled: bool | str = COMPILED):
     """The Function ``(V, chi, p, x_c, mp, m, J) -> (A, [d0, Y_a, Y_q, M_a, M_q])`` of
-    :func:`limstab.models.motion.linear_system`: in CasADi's virtual machine, or compiled
-    (``compiled``; cached on disk by :func:`limstab.models.motion.compile_key`)."""
+    :func:`limstab.models.motion.linear_system`: in CasADi's virtual machine (``compiled =
+    False``) or compiled (``True``, or ``"background"``: :data:`COMPILED`; cached on disk by
+    :func:`limstab.models.motion.compile_key`)."""
     if not compiled:
         return linear_system(body, friction, res)
     return compiled_by_key(compile_key("linear_system", body, friction, res),
-                           lambda: linear_system(body, friction, res), opt="-O1")
+                           lambda: linear_system(body, friction, res), opt="-O1",
+                           background=compiled == "background")
 
 
 def mapped_margins(body, medium: Medium, V, chi: float, x_c, mass, J,
-                   res: Resolution = DEFAULT_RESOLUTION, compiled: bool = False):
+                   res: Resolution = DEFAULT_RESOLUTION, compiled: bool | str = COMPILED):
     """Frozen ``(Delta, h, tr A)`` as arrays over columns of speed ``V`` [m/s], centre of mass
     ``x_c`` [m], mass [kg] and inertia ``J`` [kg m^2] (each a number or an array; numbers are
     shared by every column) in the plane at roll ``chi`` [rad]: one mapped call of the linear
@@ -199,8 +210,7 @@ def mapped_margins(body, medium: Medium, V, chi: float, x_c, mass, J,
     n = max(c.size for c in cols)
     Vs, xs, ms, Js = (np.broadcast_to(c, (n,)) for c in cols)
     # the columns are independent: on the machine's cores (the same numbers as in series)
-    threads = min(n, len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity")
-                  else os.cpu_count() or 1)
+    threads = min(n, cores())
     f = linear_system_function(body, medium.friction, res, compiled).map(
         n, *(("thread", threads) if threads > 1 else ()))
     A, coef = f(Vs[None, :], chi, body.params(), xs[None, :], medium.params(), ms[None, :],
@@ -215,14 +225,13 @@ def mapped_margins(body, medium: Medium, V, chi: float, x_c, mass, J,
 
 def linear_stability(body, medium: Medium, mass_props, V: float, chi: float = 0.0,
                      res: Resolution = DEFAULT_RESOLUTION,
-                     compile_: bool = False) -> LinearStability:
+                     compile_: bool | str = COMPILED) -> LinearStability:
     """Linear stability at speed ``V`` [m/s] in the plane of motion at roll ``chi`` [rad].
 
     ``mass_props`` is a :class:`models.bodies.base.MassProperties` (mass, ``x_c``, inertia).
-    The transverse inertia is the one about the plane's normal ``e_z'``. ``compile_`` uses
-    the compiled linear system (:func:`models.jit.compiled_by_key`: ~20 s to compile once per
-    family, structure and friction model, cached on disk; then ~4 ms a call against ~25 ms
-    in CasADi's virtual machine, finned N = 4, mixed friction, 2-core Xeon).
+    The transverse inertia is the one about the plane's normal ``e_z'``. ``compile_``: the
+    compiled linear system or the virtual machine (:data:`COMPILED`); the numbers agree to
+    round-off (tested).
     """
     V = check_finite("motion.velocity", V, 0.0, None, lo_open=True)
     J = mass_props.plane_inertia(chi)
@@ -248,7 +257,7 @@ def analysis_planes(body) -> tuple:
 
 
 def worst_plane(body, medium, mass_props, V, res=DEFAULT_RESOLUTION,
-                compile_: bool = False) -> LinearStability:
+                compile_: bool | str = COMPILED) -> LinearStability:
     """:func:`linear_stability` in each of :func:`analysis_planes`; the one with least Delta."""
     results = [linear_stability(body, medium, mass_props, V, chi, res, compile_)
                for chi in analysis_planes(body)]
@@ -265,7 +274,7 @@ def high_speed_medium(medium: Medium) -> Medium:
 
 def margin_vs_speed(body, medium, mass_props, speeds, chi: float = 0.0,
                     res: Resolution = DEFAULT_RESOLUTION,
-                    compile_: bool = False) -> tuple[np.ndarray, np.ndarray]:
+                    compile_: bool | str = COMPILED) -> tuple[np.ndarray, np.ndarray]:
     """Frozen-coefficient ``(Delta(V), tr A(V))`` at the given speeds [m/s], one mapped call of
     the linear system (``Function.map``; ``compile_`` as in :func:`linear_stability`)."""
     speeds = np.asarray(speeds, dtype=float).ravel()
@@ -284,7 +293,7 @@ V_MIN_FLOOR = 1e-3
 
 
 def default_v_min(body, medium, mass_props, V: float, high: LinearStability | None = None,
-                  compile_: bool = False) -> float:
+                  compile_: bool | str = COMPILED) -> float:
     """The default lower speed bound ``V_min`` [m/s] of the speed-range criterion and of the
     judged path of a simulation (one definition, used by both): where the strength part of
     the drag per ``V^2``, ``C1 S / V^2``, reaches :data:`V_MIN_STRENGTH_SHARE` of the lateral
@@ -330,7 +339,7 @@ class SpeedRange:
 
 def speed_range(body, medium, mass_props, v_max: float, v_min: float | None = None,
                 n: int = 128, res: Resolution = DEFAULT_RESOLUTION,
-                compile_: bool = False) -> SpeedRange:
+                compile_: bool | str = COMPILED) -> SpeedRange:
     """Frozen-coefficient Delta(V) on ``n`` speeds, geometric in ``[v_min, v_max]`` (the theory
     asks for ~100 or more, to see regime switches and the ``C1/V^2`` term), in the worst plane
     of the high-velocity limit. ``v_min`` defaults to :func:`default_v_min`, at most

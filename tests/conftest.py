@@ -17,3 +17,8 @@ settings.register_profile("ci", derandomize=True, database=None, **_COMMON)
 settings.register_profile("thorough", **_COMMON)
 settings.register_profile("dev", **_COMMON)
 settings.load_profile(os.environ.get("LIMSTAB_HYPOTHESIS", "ci"))
+
+# The analyses compile their linear system in the background by default (models.stability.
+# COMPILED); a test run analyses hundreds of random bodies, so it keeps them in the virtual
+# machine. tests/integration/test_cache.py switches it back on for the background route's tests.
+os.environ.setdefault("LIMSTAB_BACKGROUND_COMPILE", "0")

@@ -1,8 +1,10 @@
 """Benchmarks of the load routes (issue 2) and of the stability analysis and the Cauchy problem
 (issue 3, :mod:`stability`) and of the design job (issue 4, :mod:`design_job`). Run all:
 ``python tests/benchmarks/run.py``; one part: ``python tests/benchmarks/run.py loads``,
-``... stability``, ``... design``, ``... impact`` (:mod:`impact`) or ``... montecarlo``
-(:mod:`montecarlo`; ``... montecarlo 16`` for 16 samples per engine).
+``... stability``, ``... design``, ``... impact`` (:mod:`impact`), ``... montecarlo``
+(:mod:`montecarlo`; ``... montecarlo 16`` for 16 samples per engine) or ``... process``
+(:mod:`process`: each command as a whole process, warm and cold cache; ``... process 5`` for
+5 warm runs each; not part of the default set, as its cold runs compile for minutes).
 
 Prints, in one run: build and JIT-compile times and the time of one load evaluation by
 (a) the symbolic patch route (compiled CasADi Function), at its default resolution, with its
@@ -142,3 +144,11 @@ if __name__ == "__main__":
 
         n = [int(a) for a in sys.argv[1:] if a.isdigit()]
         montecarlo.main(*n[:1])
+    if "process" in which:
+        import os
+
+        sys.path.insert(0, os.path.dirname(__file__))
+        import process
+
+        n = [int(a) for a in sys.argv[1:] if a.isdigit()]
+        process.main(*n[:1])

@@ -132,6 +132,46 @@ def whole_process(text):
         return time.perf_counter() - t0
 
 
+def loop_overhead(body, medium, mp, alpha0):
+    """(e') the integration loop against its compiled evaluations: the planar penetration's
+    wall time next to (rhs calls x one rhs evaluation + Jacobian calls x one Jacobian
+    evaluation), each evaluation timed inside compiled code (a 200-fold map of the compiled
+    Function, one Python call for 200 evaluations) at the initial state; the Functions the
+    simulation uses (the Jacobian at -O1 once its background compile is cached)."""
+    from limstab.models.jit import compiled_by_key, compiled_upgraded
+    from limstab.models.loads import DEFAULT_RESOLUTION
+    from limstab.models.motion import compile_key, planar_rhs, rhs_jacobian
+    from limstab.models.simulation import initial_state
+
+    res = DEFAULT_RESOLUTION
+    f = compiled_by_key(compile_key("planar_rhs", body, medium.friction, res),
+                        lambda: planar_rhs(body, medium.friction, res))
+    fjac = compiled_upgraded(compile_key("planar_rhs_jac", body, medium.friction, res),
+                             lambda: rhs_jacobian(planar_rhs(body, medium.friction, res)))
+    X, _ = initial_state(3, float(body.length), 600.0, alpha0, 0.0)
+    args = (body.params(), mp.x_c, medium.params(), mp.mass, mp.J)
+
+    def in_c(fn, n=200):
+        m = fn.map(n)
+        XX = np.tile(X[:, None], (1, n))
+        m(XX, *args)
+        t0 = time.perf_counter()
+        m(XX, *args)
+        return (time.perf_counter() - t0) / n
+
+    t_f, t_j = in_c(f), in_c(fjac, 20)
+    walls = []
+    for _ in range(5):
+        tr = simulate(body, medium, mp, 600.0, alpha0)
+        walls.append(tr.wall_time)
+    wall = sorted(walls)[2]
+    t_c = tr.n_rhs * t_f + tr.n_jac * t_j
+    print(f"\n(e') the integration loop, unstable steel cone, 3 DOF: {tr.n_rhs} rhs calls x "
+          f"{t_f * 1e6:.0f} us + {tr.n_jac} Jacobian calls x {t_j * 1e3:.2f} ms = {t_c:.3f} s in "
+          f"compiled code; the run takes {wall:.3f} s (median of 5): {wall / t_c:.2f}x "
+          "(target 1.5x)")
+
+
 def main():
     clay = preset("clay")
     case = load_case(None)
@@ -141,11 +181,11 @@ def main():
     linear_system(body, "mixed")
     t_graph = time.perf_counter() - t0
     t0 = time.perf_counter()
-    linear_stability(body, clay, mp, 600.0)
+    linear_stability(body, clay, mp, 600.0, compile_=False)
     t_first = time.perf_counter() - t0
     n, t0 = 20, time.perf_counter()
     for _ in range(n):
-        linear_stability(body, clay, mp, 600.0)
+        linear_stability(body, clay, mp, 600.0, compile_=False)
     t_vm = (time.perf_counter() - t0) / n
     t0 = time.perf_counter()
     linear_stability(body, clay, mp, 600.0, compile_=True)  # compile (or load) once
@@ -185,6 +225,7 @@ def main():
             print(f"  {'':34s} {f'numpy mesh {mesh.n_faces}':22s} {nn:7d} {ge}{wn:7.2f} {ds}"
                   f"   ratio {ge}{wn / tr.wall_time:5.1f}x", flush=True)
         print(f"  {'':34s} {'reference (rtol 1e-11)':22s} {'':7s} {'':8s} {ref:10.4f}")
+    loop_overhead(cone, clay, cmp, alpha0)
     t_def = whole_process(open(os.path.join(os.path.dirname(__file__), "..", "..", "design",
                                             "cases", "default.toml")).read())
     t_cone = whole_process(CONE_CASE)

@@ -5,6 +5,11 @@
 * A truncated library (an interrupted copy, a full disk) is detected when it does not load,
   removed and rebuilt: not a crash.
 * ``limstab cache info`` shows the location and size; ``limstab cache clear`` empties it.
+* The background route (``compiled_by_key(..., background=True)``, the linear analysis and
+  the loads of the analyses): a miss returns the virtual machine's Function at once and one
+  detached process compiles the library, however many processes missed together; the next
+  process loads it; the compiled numbers are the virtual machine's; switched off by
+  ``LIMSTAB_BACKGROUND_COMPILE=0`` (the test suite's default, tests/conftest.py).
 """
 
 from __future__ import annotations
@@ -15,6 +20,7 @@ import subprocess
 import sys
 import time
 
+import numpy as np
 import pytest
 
 pytestmark = pytest.mark.slow
@@ -99,3 +105,134 @@ def test_cache_info_and_clear(tmp_path):
     out = json.loads(cli("clear", "--json"))
     assert out["removed"] == 3 and out["libraries"] == 0
     assert sorted(os.listdir(cache)) == ["keep.txt"]
+
+
+BUILD = """
+import os, sys, time
+import casadi as ca
+from limstab.models import jit
+x = ca.SX.sym("x", 40)
+
+def build():
+    e = x
+    for k in range(60):
+        e = ca.sin(e) * ca.cos(e + k) + x
+    return ca.Function(NAME, [x], [ca.sum1(e)])
+"""
+"""A script's head: ``build()`` makes the Function named NAME (a second of gcc)."""
+
+BACKGROUND = BUILD.replace("NAME", '"background_t"') + """
+go = sys.argv[1]
+while not os.path.exists(go):
+    time.sleep(0.01)
+g = jit.compiled_by_key(("background_t", 1), build, opt="-O1", background=True)
+print(g.class_name(), float(g(ca.DM.ones(40))) == float(build()(ca.DM.ones(40))))
+"""
+
+
+def _background(cache, go, on="1"):
+    return subprocess.Popen([sys.executable, "-c", BACKGROUND, str(go)],
+                            env={**_env(cache), "LIMSTAB_BACKGROUND_COMPILE": on},
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+
+
+def _wait_for(predicate, timeout=300.0):
+    t0 = time.monotonic()
+    while not predicate():
+        if time.monotonic() - t0 > timeout:
+            return False
+        time.sleep(0.2)
+    return True
+
+
+def test_a_background_compile_serves_the_next_process(tmp_path):
+    cache, go = tmp_path / "cache", tmp_path / "go"
+    procs = [_background(cache, go) for _ in range(2)]
+    time.sleep(1.0)
+    go.write_text("")
+    outs = [p.communicate(timeout=300) for p in procs]
+    assert all(p.returncode == 0 for p in procs), [o[1][-500:] for o in outs]
+    # both missed: the virtual machine's Function, with the right value, at once
+    assert [o[0].split() for o in outs] == [["SXFunction", "True"]] * 2
+    assert _wait_for(lambda: _compiles(cache)), "the background compile did not finish"
+    assert _wait_for(lambda: not [n for n in os.listdir(cache) if ".part" in n])
+    lines = _compiles(cache)
+    assert len(lines) == 1 and "background" in lines[0], lines  # one compile for the two
+    nxt = _background(cache, go)
+    out, err = nxt.communicate(timeout=300)
+    assert out.split() == ["External", "True"], err[-500:]
+    assert len(_compiles(cache)) == 1
+
+
+def test_no_background_compile_when_switched_off(tmp_path):
+    cache, go = tmp_path / "cache", tmp_path / "go"
+    go.write_text("")
+    p = _background(cache, go, on="0")
+    out, err = p.communicate(timeout=300)
+    assert out.split() == ["SXFunction", "True"], err[-500:]
+    time.sleep(2.0)
+    assert not cache.exists() or not [n for n in os.listdir(cache) if n.endswith(".so")]
+
+
+def test_the_compiled_analysis_gives_the_virtual_machines_numbers(tmp_path, monkeypatch):
+    """Loads and linear system of a cone (small code: a quick compile), compiled against the
+    virtual machine: the same expression graph evaluated in the same order, so they agree to
+    a few ulps; 1e-12 of the largest component leaves room for the cancellation in the
+    Jacobian's sums."""
+    from limstab.models import Cone, jit, preset
+    from limstab.models.loads import DEFAULT_RESOLUTION, patch_loads, planar_state
+    from limstab.models.motion import compile_key
+    from limstab.models.stability import linear_stability
+
+    cache = tmp_path / "cache"
+    monkeypatch.setenv("LIMSTAB_CACHE", str(cache))
+    monkeypatch.setenv("LIMSTAB_BACKGROUND_COMPILE", "1")
+    clay = preset("clay")
+    cone = Cone(1.0, 0.03)
+    mp = cone.mass_properties(density=7850.0)
+    U, O = planar_state(600.0, 0.03, 2.0)
+    vm = np.concatenate(patch_loads(cone, clay, mp.x_c, U, O, compiled=False))
+    first = np.concatenate(patch_loads(cone, clay, mp.x_c, U, O))  # starts the compile
+    np.testing.assert_array_equal(first, vm)  # this run: the virtual machine itself
+    lin_vm = linear_stability(cone, clay, mp, 600.0, compile_=False)
+    lin_c = linear_stability(cone, clay, mp, 600.0, compile_=True)  # compiled now
+    assert _wait_for(lambda: any(n.startswith("cone_loads_mixed") for n in _compiles(cache)))
+    assert _wait_for(lambda: not [n for n in os.listdir(cache) if ".part" in n])
+    second = np.concatenate(patch_loads(cone, clay, mp.x_c, U, O))  # the library now
+    key = compile_key("cone_loads_mixed", cone, "mixed", DEFAULT_RESOLUTION) + (True,)
+    assert jit.compiled_by_key(key, None, opt="-O1", background=True).class_name() == "External"
+    np.testing.assert_allclose(second, vm, rtol=0, atol=1e-12 * np.abs(vm).max())
+    for a, b in ((lin_c.A, lin_vm.A), (np.array([lin_c.d0, lin_c.Y_a, lin_c.Y_q, lin_c.M_a,
+                                                 lin_c.M_q]),
+                                       np.array([lin_vm.d0, lin_vm.Y_a, lin_vm.Y_q,
+                                                 lin_vm.M_a, lin_vm.M_q]))):
+        np.testing.assert_allclose(a, b, rtol=0, atol=1e-12 * np.abs(b).max())
+    names = " ".join(_compiles(cache))
+    assert "linear_system" in names and "cone_loads_mixed" in names
+
+
+UPGRADE = BUILD.replace("NAME", '"upgrade_t"') + """
+f = jit.compiled_upgraded(("upgrade_t", 1), build)
+print(f.class_name(), f is jit.cached_by_key(("upgrade_t", 1), "-O1"),
+      float(f(ca.DM.ones(40))) == float(build()(ca.DM.ones(40))))
+"""
+
+
+def test_a_library_compiled_now_is_upgraded_in_the_background(tmp_path):
+    """compiled_upgraded: -O0 at once, -O1 in the background; the next process runs -O1."""
+    cache = tmp_path / "cache"
+    env = {**_env(cache), "LIMSTAB_BACKGROUND_COMPILE": "1"}
+
+    def run():
+        r = subprocess.run([sys.executable, "-c", UPGRADE], env=env, capture_output=True,
+                           text=True, timeout=300)
+        assert r.returncode == 0, r.stderr[-500:]
+        return r.stdout.split()
+
+    assert run() == ["External", "False", "True"]  # the -O0 library
+    assert _wait_for(lambda: len(_compiles(cache)) == 2)
+    assert _wait_for(lambda: not [n for n in os.listdir(cache) if ".part" in n])
+    first, second = _compiles(cache)
+    assert " -O0 " in first and " -O1 " in second and "background" in second
+    assert run() == ["External", "True", "True"]  # the -O1 library
+    assert len(_compiles(cache)) == 2

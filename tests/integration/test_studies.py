@@ -128,3 +128,25 @@ def test_map_tends_to_the_cone_at_the_least_area():
     d = mm.margin - cone[None, :]
     assert np.all(d > 0)
     assert np.all(np.abs(d[0] / d[1] - 0.1) < 0.02)
+
+
+@pytest.mark.parametrize("N, friction", [(2, "mixed"), (4, "coulomb")])
+def test_margin_terms_are_delta_at_every_mass(N, friction):
+    """The map's (h, c) (one evaluation of the coefficients) against the NLP's own Delta
+    expression at three masses, each a separate evaluation: Delta = h + c/m is an identity
+    (theory section 7), so they agree to round-off (1e-10 of |Delta|: the two graphs order
+    their sums differently)."""
+    import casadi as ca
+    from limstab.design.nlp import margin_expression, margin_terms_function
+
+    med = MED.with_(friction=friction)
+    fn = margin_terms_function(N, friction)
+    tmpl = FinnedBody(SP.length, BETA, N, 0.5, math.radians(80.0))  # the structure
+    z, L = [0.62, math.radians(80.0)], SP.length
+    h, c = (np.array(v).ravel() for v in fn(z, L, BETA, V, med.params()))
+    p = ca.vertcat(BETA, L, z[0], z[1], 0.0)
+    chis = (0.0, math.pi / 2) if N == 2 else (0.0,)
+    for m in (0.7, 3.0, 11.0):
+        direct = np.array([float(ca.evalf(margin_expression(tmpl, friction, p, med.params(), m,
+                                                            V, chi))) for chi in chis])
+        np.testing.assert_allclose(h + c / m, direct, rtol=1e-10)

@@ -1,0 +1,84 @@
+"""Whole-process times of the commands users run (issue 13): ``python tests/benchmarks/run.py
+process [RUNS]``.
+
+Each command runs as its own process (``python -m limstab.design.cli ...``, the code that
+``limstab`` runs; ``PYTHONPATH`` decides which tree is timed, so the same script times an
+older checkout: ``PYTHONPATH=/path/to/pkg-parent``), RUNS times (default 3) with the
+compiled-code cache warm, and once on an empty cache (a fresh ``LIMSTAB_CACHE``) for the
+commands that compile. It prints the median and the spread (least .. largest) of the wall
+times, next to ``python -c "import casadi"`` on the same machine (the floor of any command, so
+that a figure from another machine can be scaled), and the machine's CPU and core count.
+"""
+
+from __future__ import annotations
+
+import os
+import platform
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+
+COMMANDS = (
+    ("import casadi", ["-c", "import casadi"], False),
+    ("limstab --help", ["-m", "limstab.design.cli", "--help"], False),
+    ("bad input (exit 2)", ["-m", "limstab.design.cli", "analyze", "{bad}"], False),
+    ("limstab simulate", ["-m", "limstab.design.cli", "simulate"], True),
+    ("limstab analyze", ["-m", "limstab.design.cli", "analyze"], True),
+    ("limstab design", ["-m", "limstab.design.cli", "design", "--quiet", "--report",
+                        "{tmp}/report.pdf"], True),
+)
+"""(label, arguments of the Python interpreter, whether it compiles on an empty cache)."""
+
+
+def cpu_name() -> str:
+    """The CPU's model name (``/proc/cpuinfo``), else the platform's processor string."""
+    try:
+        with open("/proc/cpuinfo") as fh:
+            for line in fh:
+                if line.startswith("model name"):
+                    return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or "unknown CPU"
+
+
+def run_once(args: list, cache: str, tmp: str) -> tuple[float, int]:
+    """Wall time [s] and exit code of one process ``python args`` with ``LIMSTAB_CACHE =
+    cache``, run in ``tmp``."""
+    env = dict(os.environ, LIMSTAB_CACHE=cache)
+    t0 = time.perf_counter()
+    p = subprocess.run([sys.executable, *[a.format(tmp=tmp, bad=os.path.join(tmp, "bad.toml"))
+                                          for a in args]],
+                       cwd=tmp, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    return time.perf_counter() - t0, p.returncode
+
+
+def main(runs: int = 3, cold: bool = True) -> None:
+    import limstab
+
+    print(f"machine: {cpu_name()}, {os.cpu_count()} cores; Python {platform.python_version()}; "
+          f"limstab from {os.path.dirname(limstab.__file__)}")
+    print(f"{'command':22s} {'warm median s':>14s} {'spread s':>15s} {'cold s':>8s} {'exit':>5s}")
+    with tempfile.TemporaryDirectory(prefix="limstab_bench_") as tmp:
+        with open(os.path.join(tmp, "bad.toml"), "w") as fh:
+            fh.write('[body]\nkind = "cone"\nlength = -1.0\n')
+        warm_cache = os.environ.get("LIMSTAB_CACHE") or os.path.join(tmp, "warm")
+        for label, args, compiles in COMMANDS:
+            cold_s = ""
+            if cold and compiles:
+                cold_s = f"{run_once(args, os.path.join(tmp, f'cold_{len(label)}'), tmp)[0]:8.1f}"
+            run_once(args, warm_cache, tmp)  # fills the cache (a no-op if it is warm)
+            times, codes = [], set()
+            for _ in range(runs):
+                t, rc = run_once(args, warm_cache, tmp)
+                times.append(t)
+                codes.add(rc)
+            print(f"{label:22s} {statistics.median(times):14.2f} "
+                  f"{min(times):7.2f} .. {max(times):5.2f} {cold_s:>8s} "
+                  f"{','.join(map(str, sorted(codes))):>5s}")
+
+
+if __name__ == "__main__":  # pragma: no cover
+    main(*[int(a) for a in sys.argv[1:2]])
