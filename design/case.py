@@ -659,8 +659,8 @@ def parse_design_case(data: dict, source: str = "<dict>", text: str = "") -> Des
 
         it = tables["impact"]
         impact = _impact({k: v for k, v in it.items() if k not in _STUDY_KEYS})
-        grid = (_angle_list("impact", it, "obliquities_deg", 0.0, 90.0),
-                _angle_list("impact", it, "alphas_deg", -90.0, 90.0))
+        grid = (_angle_list("impact", it, "obliquities_deg"),
+                _angle_list("impact", it, "alphas_deg"))
         target = (Target(tuple(_layers(tables["target"].get("layer")))) if "target" in tables
                   else half_space(medium))
     else:
@@ -796,19 +796,17 @@ def _impact(it: dict):
         roll=math.radians(_number("impact", it, "roll_deg", default=0.0, unit=" [deg]")))
 
 
-def _angle_list(table: str, t: dict, key: str, lo: float, hi: float):
-    """A list of angles [deg] in ``[lo, hi)`` (``(lo, hi)`` for ``alphas_deg``), or None."""
+def _angle_list(table: str, t: dict, key: str):
+    """The grid's list of angles [deg] ``t[key]``, sorted, without repeats
+    (:func:`design.impact_study.grid_angles` checks them), or None."""
     v = t.get(key)
     if v is None:
         return None
-    if not (isinstance(v, list) and v and all(isinstance(x, (int, float))
-                                             and not isinstance(x, bool) for x in v)):
+    if not isinstance(v, list):
         raise InputError(f"{table}.{key} = {v!r} must be a non-empty list of angles [deg]")
-    for x in v:
-        if not (math.isfinite(x) and lo <= x < hi and (key != "alphas_deg" or x > lo)):
-            raise InputError(f"{table}.{key}: {x!r} is out of range; allowed [{lo:g}, {hi:g}) "
-                             "deg")
-    return tuple(sorted({float(x) for x in v}))
+    from .impact_study import grid_angles
+
+    return tuple(sorted(set(grid_angles(key, v))))
 
 
 def parse_penetration_case(data: dict, source: str = "<dict>", text: str = "") -> PenetrationCase:

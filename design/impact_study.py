@@ -95,6 +95,27 @@ def _run(task) -> dict:
         return _row(name, ob, a, error=str(e))
 
 
+GRID_RANGES = {"obliquities_deg": (0.0, 90.0, "[0, 90)"), "alphas_deg": (-90.0, 90.0, "(-90, 90)")}
+"""The grid's angle ranges [deg]: obliquity from the surface normal (90 is grazing, no
+entry), angle of attack either way short of broadside."""
+
+
+def grid_angles(name: str, values) -> tuple:
+    """The angles ``values`` [deg] of ``impact.<name>`` (a key of :data:`GRID_RANGES`) as a
+    tuple of floats in their order; :class:`InputError` naming the first one out of its range
+    (or an empty list, or a value that is not a number). The one check of the grid, for the
+    case files (:mod:`design.case`) and the API."""
+    lo, hi, shown = GRID_RANGES[name]
+    values = tuple(values)
+    if not values:
+        raise InputError(f"impact.{name} = []: give at least one angle [deg]")
+    for v in values:
+        number = isinstance(v, (int, float)) and not isinstance(v, bool)
+        if not (number and math.isfinite(v) and v < hi and (v >= lo if lo == 0.0 else v > lo)):
+            raise InputError(f"impact.{name}: {v!r} is out of range; allowed {shown} deg")
+    return tuple(float(v) for v in values)
+
+
 def impact_study(bodies: dict, mass_properties: dict, target, impact: Impact,
                  obliquities_deg=None, alphas_deg=None, v_stop=None,
                  say=lambda msg: None, workers: int = 1) -> ImpactStudy:
@@ -106,15 +127,8 @@ def impact_study(bodies: dict, mass_properties: dict, target, impact: Impact,
         ob0, a0 = default_grid(impact)
         obliquities_deg = ob0 if obliquities_deg is None else obliquities_deg
         alphas_deg = a0 if alphas_deg is None else alphas_deg
-    obliquities_deg = tuple(float(o) for o in obliquities_deg)
-    alphas_deg = tuple(float(a) for a in alphas_deg)
-    for name, values, lo, hi in (("obliquities_deg", obliquities_deg, 0.0, 90.0),
-                                 ("alphas_deg", alphas_deg, -90.0, 90.0)):
-        if not values:
-            raise InputError(f"impact.{name} = []: give at least one angle")
-        for v in values:
-            if not (lo <= v < hi and (name != "alphas_deg" or v > lo)):
-                raise InputError(f"impact.{name}: {v:g} is outside [{lo:g}, {hi:g})")
+    obliquities_deg = grid_angles("obliquities_deg", obliquities_deg)
+    alphas_deg = grid_angles("alphas_deg", alphas_deg)
     dof = 3 if impact.planar else 6
     tasks = [(name, ob, a, body, target, mass_properties[name], impact, dof, v_stop)
              for name, body in bodies.items() for ob in obliquities_deg for a in alphas_deg]

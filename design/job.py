@@ -34,7 +34,8 @@ from .comparison import MarginUnreachable, pyramid_area, ribbed_body, solve_skir
 from .nlp import DesignError, FinDesign, SolverError, area_range, solve_fins
 from .studies import margin_map, margin_vs_centre, margin_vs_mass, perturbed_motion
 
-__all__ = ["DesignResult", "run_design", "body_summary", "failed_row", "ROW_KEYS"]
+__all__ = ["DesignResult", "run_design", "body_summary", "failed_row", "ROW_KEYS", "design_map",
+           "start_map"]
 
 FAILURES = (InputError, NumericalError)
 """What a comparison row, a study or a simulation may fail with without stopping the job: the
@@ -127,7 +128,7 @@ def run_design(case, progress=None, parallel: bool = False) -> DesignResult:
             f"optimum body of length {spec.length:g} m at beta = {math.degrees(case.beta):.4g} "
             f"deg, the optimum cone's pi (L tan beta)^2 = {S_oc:.6g} m^2: allowed "
             f"({S_oc:.6g}, ...) m^2 (the largest depends on the fin count)")
-    map_result, stop_map = _start_map(case, parallel, say)
+    map_result, stop_map = start_map(case, parallel, say)
     try:
         return _run(case, say, map_result, parallel)
     finally:
@@ -278,7 +279,7 @@ def design_map(case, progress=None):
                       design_point=(sp.mass, sp.base_area), progress=progress)
 
 
-def _start_map(case, parallel: bool, say):
+def start_map(case, parallel: bool, say):
     """``(get, stop)``: ``get(say) -> MarginMap`` and ``stop()``. With ``parallel`` and two
     cores or more the map is computed now in a spawned process (a failure to start falls
     back to serial; an error in the map is raised by ``get``; ``stop`` ends the process if
@@ -314,7 +315,7 @@ def run_studies(case, bodies, say=lambda msg: None, map_result=None,
     """The studies of the report (:mod:`design.studies`) around the design: Delta against
     mass (m/10 .. 10 m) and centre of mass (0.3 L .. 0.95 L) for the designed body and the
     cone, and the (m, S) map (:func:`design_map`; ``map_result``: a callable from
-    :func:`_start_map` if it is already on its way). A study that fails with an input or a
+    :func:`start_map` if it is already on its way). A study that fails with an input or a
     numerical error is None, and its reason goes to ``failures`` (``"study: <name>"``)."""
     sp, med, V = case.spec, case.medium, case.velocity
     failures = {} if failures is None else failures

@@ -310,26 +310,28 @@ def _det(A):
 _MARGIN_TERMS: dict = {}
 
 
-def margin_terms_function(N: int, friction: str) -> ca.Function:
-    """``(z = [x_f m, gamma rad], L m, beta rad, V m/s, mp) -> (h, c)`` of
-    :func:`margin_terms` for the homogeneous N-fin optimum body (one row per analysed plane:
-    the fin plane and its normal for N = 2, else one), expanded to SX once per (N, friction)
-    and process (every number is an input): ``Delta(m) = h + c/m``. The (m, S) map
-    (:mod:`design.studies`) maps it over the curve points. It stays in CasADi's virtual
-    machine: its C code is 15-20 MB, which gcc compiles in minutes with 6 GB of memory
-    (measured, N = 3 and 4), for a map that runs beside the NLPs in a second process."""
-    key = (N, friction)
+def margin_terms_function(N: int, beta: float, medium: Medium, V: float) -> ca.Function:
+    """``(z = [x_f m, gamma rad], L m) -> (h, c)`` of :func:`margin_terms` for the
+    homogeneous N-fin optimum body of half-angle beta [rad] at speed V [m/s] in ``medium``
+    (one row per analysed plane: the fin plane and its normal for N = 2, else one), expanded
+    to SX once per (N, beta, medium, V) and process: ``Delta(m) = h + c/m``. The (m, S) map
+    (:mod:`design.studies`) maps it over the curve points. beta, V and the medium are numbers
+    in the graph, not inputs (folded into it). It stays in CasADi's virtual machine: with them
+    as inputs, one library would serve every case, but its C code is 15-20 MB, which gcc
+    compiles in minutes with 6 GB of memory (measured, N = 3 and 4), for a map that runs
+    beside the NLPs in a second process (2 s of its ~5 s is the expansion of the graph)."""
+    key = (N, beta, medium, V)
     fn = recall(_MARGIN_TERMS, key)
     if fn is None:
-        tmpl = _template(N, 0.03)  # the structure: its numbers enter through p
-        z, L, beta = ca.MX.sym("z", 2), ca.MX.sym("L"), ca.MX.sym("beta")
-        V, mp = ca.MX.sym("V"), ca.MX.sym("mp", 5)
+        tmpl = _template(N, beta)
+        z, L = ca.MX.sym("z", 2), ca.MX.sym("L")
         p = ca.vertcat(beta, L, z[0], z[1], 0.0)
         chis = (0.0, math.pi / 2) if N == 2 else (0.0,)
-        terms = [margin_terms(tmpl, friction, p, mp, V, chi) for chi in chis]
-        fn = ca.Function(f"margin_terms_{N}", [z, L, beta, V, mp],
+        terms = [margin_terms(tmpl, medium.friction, p, medium.params(), V, chi)
+                 for chi in chis]
+        fn = ca.Function(f"margin_terms_{N}", [z, L],
                          [ca.vertcat(*[t[0] for t in terms]), ca.vertcat(*[t[1] for t in terms])],
-                         ["z", "L", "beta", "V", "mp"], ["h", "c"])
+                         ["z", "L"], ["h", "c"])
         fn = remember(_MARGIN_TERMS, key, fn.expand())
     return fn
 

@@ -168,7 +168,7 @@ class MarginMap:
 
 def _map_one(N, beta, medium, V, L, areas, masses, gamma_max, K):
     """Delta* [nS, nM] of N fins (NaN where infeasible) and the number of evaluations."""
-    fn = margin_terms_function(N, medium.friction)  # the NLP's expression, expanded once
+    fn = margin_terms_function(N, beta, medium, V)  # the NLP's expression, expanded once
     nS = len(areas)
     # the gamma range of each S: from the curve's low end (the least gamma that reaches S,
     # at the least x_f allowed there: the ribbed end x_f = FIN_VERTEX_MIN L or the overlap
@@ -201,7 +201,7 @@ def _map_one(N, beta, medium, V, L, areas, masses, gamma_max, K):
         n = x.size
         threads = min(n, cores())  # the columns are independent: on the machine's cores
         f = fn.map(n, *(("thread", threads) if threads > 1 else ()))
-        hc = f(np.vstack([x, g]), L, beta, V, medium.params())
+        hc = f(np.vstack([x, g]), L)
         h, c = (np.array(v) for v in hc)  # [planes, n]: Delta = h + c/m
         return np.min(h + c / mm[None, :], axis=0) if pointwise else \
             np.min(h[:, :, None] + c[:, :, None] / mm[None, None, :], axis=0)

@@ -110,7 +110,8 @@ def _project(view: str, yz: np.ndarray):
 def draw_view(ax, body, view: str = "side", dimensions: bool = True, x_c: float | None = None,
               lw: float = THICK, outline: Outline | None = None, font: float = 7.5):
     """The side or top view of ``body`` on ``ax`` (true proportions, no axes frame); with
-    ``dimensions`` the length L, x_f, x* and the base width are dimensioned; ``x_c`` [m]
+    ``dimensions`` the length L, x_f and x* (finned) or x_s (skirt) and the base width are
+    dimensioned; ``x_c`` [m]
     marks the centre of mass. Returns ``(xmin, xmax, umin, umax)`` of what was drawn."""
     o = outline or Outline(body)
     xs = o.stations_for_outline()
@@ -152,6 +153,11 @@ def draw_view(ax, body, view: str = "side", dimensions: bool = True, x_c: float 
         dim_h(ax, 0.0, x_star, y - step, float(np.interp(x_star, xs, lo)),
               f"$x^*$ = {x_star:.4f} m", font, ext0=0.0, over=0.12 * R)
         y -= step
+    elif getattr(b, "skirt_start", None) is not None:  # a cone with a skirt: where it starts
+        x_s = float(b.skirt_start)
+        ax.plot([x_s], [float(np.interp(x_s, xs, lo))], "o", ms=2.5, color=DIM, zorder=5)
+        dim_h(ax, 0.0, x_s, y, float(np.interp(x_s, xs, lo)), f"$x_s$ = {x_s:.4f} m", font,
+              ext0=0.0, over=0.12 * R)
     dim_h(ax, 0.0, L, y - step, lo[-1], f"$L$ = {L:.4f} m", font, ext0=0.0,
           over=0.12 * R)
     umin = y - step - 0.35 * R

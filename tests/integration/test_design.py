@@ -213,10 +213,10 @@ def test_map_in_a_second_process_equals_the_serial_map():
     numbers, bit for bit, as computing it in this process."""
     import numpy as np
     from limstab.design.case import load_design_case
-    from limstab.design.job import _start_map, design_map
+    from limstab.design.job import design_map, start_map
     case = load_design_case(None)
     msgs = []
-    get, stop = _start_map(case, True, msgs.append)
+    get, stop = start_map(case, True, msgs.append)
     try:
         par = get(msgs.append)
     finally:

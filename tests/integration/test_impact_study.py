@@ -152,3 +152,31 @@ def test_the_job_studies_the_design_the_cone_and_one_skirt():
                                                        "ricochet") for r in st.rows)
     assert st.to_dict()["layers"] == [{"medium": "soft_clay", "thickness": 2.0},
                                       {"medium": "concrete", "thickness": None}]
+
+
+@pytest.mark.parametrize("key, bad", [("obliquities_deg", 90.0), ("obliquities_deg", -1.0),
+                                      ("obliquities_deg", float("nan")), ("alphas_deg", -90.0),
+                                      ("alphas_deg", 90.0), ("alphas_deg", True),
+                                      ("alphas_deg", "2")])
+def test_the_grid_is_checked_once_for_case_files_and_the_api(key, bad):
+    """A bad grid angle gets the same one-line message from a case file and from the API."""
+    from importlib.resources import files
+
+    try:
+        import tomllib
+    except ImportError:  # Python 3.10
+        import tomli as tomllib
+
+    from limstab.design.case import parse_design_case
+    from limstab.design.impact_study import grid_angles
+
+    with pytest.raises(InputError) as api:
+        grid_angles(key, [0.0, bad] if key == "obliquities_deg" else [1.0, bad])
+    data = tomllib.loads((files("limstab.design.cases") / "design_scatter.toml").read_text())
+    for table in ("dispersion", "montecarlo"):
+        data.pop(table)
+    data["impact"][key] = [0.0, bad] if key == "obliquities_deg" else [1.0, bad]
+    with pytest.raises(InputError) as case:
+        parse_design_case(data)
+    assert str(case.value) == str(api.value)
+    assert f"impact.{key}" in str(api.value) and "allowed" in str(api.value)

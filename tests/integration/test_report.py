@@ -160,3 +160,30 @@ def test_report_modules_leave_pyplot_and_the_backend_alone():
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env,
                        check=False, timeout=300)
     assert r.returncode == 0, r.stderr
+
+
+def test_each_drawing_dimensions_its_own_geometry():
+    """The side view's dimension labels: L for every body, x_f and x* for a finned body,
+    x_s for a cone with a skirt, each with the body's own number."""
+    import math
+
+    from limstab.models.bodies import Cone, FinnedBody, SkirtCone
+    from limstab.reports.drawings import draw_view
+    from matplotlib.figure import Figure
+
+    beta = 0.0295
+    bodies = {"cone": (Cone(1.0, beta), {"$L$"}),
+              "finned": (FinnedBody(1.0, beta, 4, 0.6, math.radians(80.0)),
+                         {"$L$", "$x_f$", "$x^*$"}),
+              "skirt": (SkirtCone(1.0, beta, 0.6, 0.005), {"$L$", "$x_s$"})}
+    for name, (body, want) in bodies.items():
+        ax = Figure().add_subplot()
+        draw_view(ax, body, "side")
+        labels = {t.get_text().split(" = ")[0]: t.get_text() for t in ax.texts
+                  if " = " in t.get_text()}
+        assert set(labels) == want, (name, labels)
+        assert labels["$L$"] == "$L$ = 1.0000 m"
+        if name == "skirt":
+            assert labels["$x_s$"] == f"$x_s$ = {body.skirt_start:.4f} m"
+        if name == "finned":
+            assert labels["$x_f$"] == f"$x_f$ = {body.fin_vertex:.4f} m"

@@ -264,7 +264,7 @@ def test_design_keeps_failed_rows_and_studies(capsys, tmp_path, monkeypatch, des
     failure ended the job (exit 2, no report).
 
     The map runs in this process here (``os.cpu_count() -> 1``, the serial path of
-    design.job._start_map): in the CLI's parallel path it runs in a spawned process, which
+    design.job.start_map): in the CLI's parallel path it runs in a spawned process, which
     imports design.job afresh and does not see a monkeypatch."""
     monkeypatch.setattr(design.job, "solve_skirt", _failing_skirt)
     monkeypatch.setattr(design.job, "design_map", _failing_map)

@@ -140,10 +140,10 @@ def test_margin_terms_are_delta_at_every_mass(N, friction):
     from limstab.design.nlp import margin_expression, margin_terms_function
 
     med = MED.with_(friction=friction)
-    fn = margin_terms_function(N, friction)
+    fn = margin_terms_function(N, BETA, med, V)
     tmpl = FinnedBody(SP.length, BETA, N, 0.5, math.radians(80.0))  # the structure
     z, L = [0.62, math.radians(80.0)], SP.length
-    h, c = (np.array(v).ravel() for v in fn(z, L, BETA, V, med.params()))
+    h, c = (np.array(v).ravel() for v in fn(z, L))
     p = ca.vertcat(BETA, L, z[0], z[1], 0.0)
     chis = (0.0, math.pi / 2) if N == 2 else (0.0,)
     for m in (0.7, 3.0, 11.0):
