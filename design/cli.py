@@ -199,6 +199,10 @@ def _cmd_montecarlo(args) -> int:
     _check_out(args.out, (".csv",), "out")
     _check_out(args.report, (".pdf",), "report")
     case = load_penetration_case(args.case or _montecarlo_default())
+    if args.case is None:  # named as the embedded case, not by its path in site-packages
+        from dataclasses import replace
+
+        case = replace(case, source="<embedded montecarlo_default.toml>")
     workers = args.workers if args.workers is not None else (os.cpu_count() or 1)
 
     progress = None if args.quiet else sample_progress(sys.stderr)

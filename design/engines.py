@@ -17,6 +17,7 @@ results as they finish (in any order); the caller writes them as they arrive.
 from __future__ import annotations
 
 import multiprocessing
+import os
 import pickle
 import socket
 from concurrent.futures import ProcessPoolExecutor, as_completed
@@ -38,6 +39,14 @@ class ClusterError(RuntimeError):
     yielded stand. Exit code 4."""
 
 
+def one_thread_per_worker() -> None:
+    """A local worker process's initializer: its mapped evaluations run on one thread
+    (:data:`limstab.models.jit.THREADS_ENV`), as the worker processes fill the cores."""
+    from limstab.models.jit import THREADS_ENV
+
+    os.environ[THREADS_ENV] = "1"
+
+
 def run_tasks(fn, shared, tasks: list, workers: int = 1, client=None):
     """Yield ``fn(shared, task)`` for each of ``tasks`` as they finish (module docstring): on
     the Dask cluster of ``client`` (:func:`connect`), else on ``workers`` local processes."""
@@ -45,7 +54,8 @@ def run_tasks(fn, shared, tasks: list, workers: int = 1, client=None):
         yield from _dask(fn, shared, tasks, client)
     elif workers > 1 and len(tasks) > 1:
         ctx = multiprocessing.get_context("spawn")
-        pool = ProcessPoolExecutor(min(workers, len(tasks)), mp_context=ctx)
+        pool = ProcessPoolExecutor(min(workers, len(tasks)), mp_context=ctx,
+                                   initializer=one_thread_per_worker)
         try:
             futures = [pool.submit(fn, shared, t) for t in tasks]
             for f in as_completed(futures):

@@ -20,6 +20,8 @@ from dataclasses import dataclass, replace
 from limstab.models.errors import InputError, NumericalError
 from limstab.models.impact import Impact, penetrate
 
+from .engines import one_thread_per_worker
+
 __all__ = ["ImpactStudy", "impact_study", "default_grid", "OUTCOMES", "ROW_KEYS"]
 
 OUTCOMES = ("stopped", "ricochet", "perforated", "capsized")
@@ -148,7 +150,8 @@ def impact_study(bodies: dict, mass_properties: dict, target, impact: Impact,
     rest = [k for k in range(len(tasks)) if k not in rows]
     if workers > 1 and len(rest) > 1:
         ctx = multiprocessing.get_context("spawn")  # no fork of a process with threads
-        with ProcessPoolExecutor(min(workers, len(rest)), mp_context=ctx) as pool:
+        with ProcessPoolExecutor(min(workers, len(rest)), mp_context=ctx,
+                                 initializer=one_thread_per_worker) as pool:
             for k, row in zip(rest, pool.map(_run, [tasks[k] for k in rest])):
                 done(k, row)
     else:

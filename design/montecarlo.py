@@ -285,7 +285,8 @@ def summarize(rows: list, wall_time: float = 0.0, computed: int = 0) -> dict:
     counts),
     ``residual_speed`` quantiles of the samples that left the target
     (perforated or ricochet), ``cep`` [m] (the median distance of the rest points of the
-    ``stopped`` samples from their mean point along the surface), their 95 % ``ellipse``
+    ``stopped`` samples from their mean point along the surface; None below two), their 95 %
+    ``ellipse``
     (:func:`rest_ellipse`), ``failed`` and the timing."""
     ok = [r for r in rows if r["outcome"]]
     n = len(ok)
@@ -296,7 +297,7 @@ def summarize(rows: list, wall_time: float = 0.0, computed: int = 0) -> dict:
         probs[o] = {"p": k / n if n else None, "low": lo, "high": hi, "count": k}
     rest = np.array([(r["X"], r["Y"]) for r in ok if r["outcome"] == "stopped"], float)
     cep = (float(np.median(np.linalg.norm(rest - rest.mean(axis=0), axis=1)))
-           if len(rest) else None)
+           if len(rest) >= 2 else None)  # one rest point has no spread (not a CEP of 0)
     margins = [r["margin"] for r in ok if r["margin"] is not None]
     k_st = sum(m > 0 for m in margins)
     lo_st, hi_st = wilson(k_st, len(margins))

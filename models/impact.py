@@ -26,7 +26,6 @@ takes its extremes there), within ``R (1 - cos(pi/n))`` of the true ones for rou
 from __future__ import annotations
 
 import math
-import os
 import time
 from dataclasses import dataclass, field, replace
 
@@ -34,7 +33,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from .errors import InputError
-from .jit import bound_call, compiled_by_key
+from .jit import bound_call, compiled_by_key, cores
 from .layered_loads import target_arrays
 from .loads import DEFAULT_RESOLUTION, Resolution
 from .medium import check_finite
@@ -360,7 +359,7 @@ def penetrate(body, target, mass_props, impact: Impact, dof: int = 3,
     # accelerations at the integrator's own steps (one mapped call of the right-hand side;
     # the steps are dense where the loads change), interpolated to the output grid
     Xs = sol.y.T * scale
-    dXs = np.array(f.map(len(sol.t), "thread", os.cpu_count() or 1)(Xs.T, *args)).T
+    dXs = np.array(f.map(len(sol.t), "thread", cores())(Xs.T, *args)).T
     if dof == 3:
         acc_s = np.c_[dXs[:, 3] - Xs[:, 5] * Xs[:, 4], dXs[:, 4] + Xs[:, 5] * Xs[:, 3]]
     else:

@@ -39,9 +39,19 @@ def jit_options() -> dict:
     return opts
 
 
+THREADS_ENV = "LIMSTAB_THREADS"
+"""Environment variable: the thread count of the mapped evaluations (:func:`cores`). The
+local worker processes of the Monte Carlo and the impact study set it to 1: the processes
+already fill the cores, and a map on every core in each would oversubscribe them."""
+
+
 def cores() -> int:
-    """The cores this process may run on (its CPU affinity, else the machine's count): the
-    thread count of the mapped evaluations (``Function.map(n, "thread", cores())``)."""
+    """The thread count of the mapped evaluations (``Function.map(n, "thread", cores())``):
+    ``$LIMSTAB_THREADS`` if set, else the cores this process may run on (its CPU affinity,
+    else the machine's count)."""
+    v = os.environ.get(THREADS_ENV, "")
+    if v.isdigit() and int(v) > 0:
+        return int(v)
     if hasattr(os, "sched_getaffinity"):
         return len(os.sched_getaffinity(0))
     return os.cpu_count() or 1  # pragma: no cover - no affinity on this platform

@@ -117,8 +117,9 @@ class _Doc:
         self.keys = [k for k, _ in SECTIONS if optional.get(k, True) is not None]
         self.total = len(self.keys)
         c = res.case
-        self.footer = (f"limstab {version} \u00b7 design report \u00b7 case {c.source} "
-                       f"\u00b7 {datetime.date.today()}").replace("limstab  ", "limstab ")
+        self.footer = (f"limstab {version} \u00b7 design report \u00b7 case "
+                       f"{lay.source_label(c.source)} \u00b7 {datetime.date.today()}"
+                       ).replace("limstab  ", "limstab ")
 
     def number(self, key):
         return self.keys.index(key) + 1

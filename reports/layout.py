@@ -41,6 +41,14 @@ def chars_per_line(width: float, size: float) -> int:
     return max(10, int(width * A4[0] * 72.0 / (0.54 * size)))
 
 
+def source_label(source: str, width: int = 48) -> str:
+    """A case's source for a footer: as it is if short (or ``<embedded ...>``), else the
+    file's name (the full path is on the report's first page)."""
+    import os
+
+    return source if len(source) <= width or source.startswith("<") else os.path.basename(source)
+
+
 def new_page(title: str, number: int, total: int, footer: str) -> Figure:
     """An A4 page with its title (left, bold), a rule, and the footer: ``footer`` at the left
     and "page n of N" at the right."""

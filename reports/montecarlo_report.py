@@ -66,8 +66,9 @@ def write_montecarlo_report(mc, case, sens: dict, path: str, version: str = "") 
     """Write the report of ``mc`` (:class:`limstab.design.montecarlo.MonteCarlo`) of ``case``
     with its sensitivity ``sens`` to ``path`` (PDF); returns the path."""
     rows = [r for r in mc.rows.values() if r["outcome"]]
-    footer = (f"limstab {version} \u00b7 Monte Carlo report \u00b7 case {case.source} \u00b7 "
-              f"{datetime.date.today()}").replace("limstab  ", "limstab ")
+    footer = (f"limstab {version} \u00b7 Monte Carlo report \u00b7 case "
+              f"{lay.source_label(case.source)} \u00b7 {datetime.date.today()}"
+              ).replace("limstab  ", "limstab ")
     pages = (_summary_page, _spread_page, _decides_page)
     with atomic_output(path, ".pdf") as tmp, PdfPages(tmp) as pdf:
         for k, build in enumerate(pages):
@@ -134,8 +135,10 @@ def _summary_page(fig, mc, case, rows, sens):
             f"{e['semi_axes'][1]:.3g} m, the major one at {e['angle_deg']:.3g}\u00b0 from the "
             "plane of obliquity")
     rate = s["samples_per_second"]
+    cep = ("none: fewer than 2 samples came to rest" if s["cep"] is None
+           else f"{s['cep']:.3g} m")
     lay.paragraph(fig, y, f"Circular error probable (the median distance of the rest points "
-                  f"from their mean): {_g(s['cep'], '.3g')} m; {rest}. This run computed "
+                  f"from their mean): {cep}; {rest}. This run computed "
                   f"{s['computed']} samples in {s['wall_time']:.1f} s "
                   f"({_g(rate, '.3g')} samples/s).")
 
@@ -225,6 +228,7 @@ def _decides_page(fig, mc, case, rows, sens):
             if sel:
                 ax.scatter([r[a] for r in sel], [r[b] for r in sel], color=c, marker=m, s=14,
                            lw=0, alpha=0.8, label=f"{o} ({len(sel)})")
+        ax.ticklabel_format(style="sci", scilimits=(-3, 4))
         ax.set_xlabel(f"{a} [{_unit(a)}]" if _unit(a) else a)
         ax.set_ylabel(f"{b} [{_unit(b)}]" if _unit(b) else b)
         ax.legend(fontsize=6.5, frameon=False, loc="best")
@@ -244,13 +248,17 @@ def _decides_page(fig, mc, case, rows, sens):
                            "(five bins of two).") + 0.01
     shown = ranked[:6]
     ncol = 2
-    w, h = 0.38, 0.13
+    nrow = max(1, math.ceil(len(shown) / ncol))
+    gap, legend, caption = 0.055, 0.03, 0.075  # below each panel; above the first; Figure 3
+    w = 0.38
+    h = min(0.13, (y - legend - lay.BOTTOM - caption) / nrow - gap)  # the rows fit the page
+    y -= legend
     for i, name in enumerate(shown):
         r, c = divmod(i, ncol)
-        ax = fig.add_axes([lay.LEFT + 0.05 + c * (w + 0.08), y - (r + 1) * (h + 0.055), w, h])
+        ax = fig.add_axes([lay.LEFT + 0.05 + c * (w + 0.08), y - (r + 1) * (h + gap) + gap, w,
+                           h])
         _rates(ax, sens[name], name, first=i == 0)
-    nrow = math.ceil(len(shown) / ncol)
-    lay.caption(fig, y - nrow * (h + 0.055) - 0.035, "Figure 3.",
+    lay.caption(fig, y - nrow * (h + gap) + gap - 0.035, "Figure 3.",
                 "The sensitivity: the rate of each outcome and of \u0394 > 0 in five bins of "
                 "equal sample count of each input (plotted at the bin's median), with the 95 % "
                 "Wilson interval of each rate. The influence of an input is the largest spread "
@@ -273,6 +281,7 @@ def _rates(ax, s, name, first):
         ax.errorbar(xi, p, yerr=np.maximum([p - lo, hi - p], 0.0), color=COLOURS[key], ls=ls, lw=1.0, ms=3,
                     marker="o", capsize=2, label=LABELS[key])
     ax.set_ylim(-0.03, 1.03)
+    ax.ticklabel_format(axis="x", style="sci", scilimits=(-3, 4))  # e.g. a strength in Pa
     ax.set_xlabel(f"{name} [{_unit(name)}]" if _unit(name) else name)
     ax.set_ylabel("rate")
     if first:

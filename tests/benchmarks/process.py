@@ -5,8 +5,9 @@ Each command runs as its own process (``python -m limstab.design.cli ...``, the 
 ``limstab`` runs; ``PYTHONPATH`` decides which tree is timed, so the same script times an
 older checkout: ``PYTHONPATH=/path/to/pkg-parent``), RUNS times (default 3) with the
 compiled-code cache warm, and once on an empty cache (a fresh ``LIMSTAB_CACHE``) for the
-commands that compile. It prints the median and the spread (least .. largest) of the wall
-times, next to ``python -c "import casadi"`` on the same machine (the floor of any command, so
+commands that compile (the background compiles a run starts are awaited before the next
+run is timed, and their wait is printed). It prints the median and the spread (least ..
+largest) of the wall times, next to ``python -c "import casadi"`` on the same machine (the floor of any command, so
 that a figure from another machine can be scaled), and the machine's CPU and core count.
 """
 
@@ -55,6 +56,19 @@ def run_once(args: list, cache: str, tmp: str) -> tuple[float, int]:
     return time.perf_counter() - t0, p.returncode
 
 
+def wait_for_background(cache: str, timeout: float = 1800.0) -> float:
+    """Wait until the cache has no background compile pending (each leaves its generated
+    source, ``*.c.part``, until it ends); returns the seconds waited. A warm run is timed only
+    after the compiles its first run started have finished."""
+    t0 = time.perf_counter()
+    while time.perf_counter() - t0 < timeout:
+        names = os.listdir(cache) if os.path.isdir(cache) else []
+        if not any(n.endswith(".c.part") for n in names):
+            break
+        time.sleep(1.0)
+    return time.perf_counter() - t0
+
+
 def main(runs: int = 3, cold: bool = True) -> None:
     import limstab
 
@@ -68,8 +82,11 @@ def main(runs: int = 3, cold: bool = True) -> None:
         for label, args, compiles in COMMANDS:
             cold_s = ""
             if cold and compiles:
-                cold_s = f"{run_once(args, os.path.join(tmp, f'cold_{len(label)}'), tmp)[0]:8.1f}"
+                empty = os.path.join(tmp, f"cold_{len(label)}")
+                cold_s = f"{run_once(args, empty, tmp)[0]:8.1f}"
+                wait_for_background(empty)
             run_once(args, warm_cache, tmp)  # fills the cache (a no-op if it is warm)
+            waited = wait_for_background(warm_cache)
             times, codes = [], set()
             for _ in range(runs):
                 t, rc = run_once(args, warm_cache, tmp)
@@ -77,7 +94,9 @@ def main(runs: int = 3, cold: bool = True) -> None:
                 codes.add(rc)
             print(f"{label:22s} {statistics.median(times):14.2f} "
                   f"{min(times):7.2f} .. {max(times):5.2f} {cold_s:>8s} "
-                  f"{','.join(map(str, sorted(codes))):>5s}")
+                  f"{','.join(map(str, sorted(codes))):>5s}"
+                  + (f"   (background compiles after the first run: {waited:.0f} s)"
+                     if waited > 1.5 else ""), flush=True)
 
 
 if __name__ == "__main__":  # pragma: no cover

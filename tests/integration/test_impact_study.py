@@ -162,11 +162,6 @@ def test_the_grid_is_checked_once_for_case_files_and_the_api(key, bad):
     """A bad grid angle gets the same one-line message from a case file and from the API."""
     from importlib.resources import files
 
-    try:
-        import tomllib
-    except ImportError:  # Python 3.10
-        import tomli as tomllib
-
     from limstab.design.case import parse_design_case
     from limstab.design.impact_study import grid_angles
 

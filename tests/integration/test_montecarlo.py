@@ -106,6 +106,8 @@ def test_wilson_interval_and_summary():
     assert s["probabilities"]["stopped"]["p"] == pytest.approx(2 / 3)
     assert s["cep"] == pytest.approx(1.0)  # the rest points (0, 0), (2, 0): 1 m from the mean
     assert s["p_margin_positive"] == pytest.approx(2 / 3) and s["samples_per_second"] == 2.0
+    one = summarize([rows[0], rows[2]])  # one rest point: no spread, so no CEP (not 0 m)
+    assert one["cep"] is None and one["ellipse"] is None
 
 
 def test_command_line(tmp_path):
