@@ -70,10 +70,11 @@ def wait_for_background(cache: str, timeout: float = 1800.0) -> float:
 
 
 def main(runs: int = 3, cold: bool = True) -> None:
-    import limstab
+    import limstab.design
 
+    tree = os.path.dirname(os.path.dirname(os.path.abspath(limstab.design.__file__)))
     print(f"machine: {cpu_name()}, {os.cpu_count()} cores; Python {platform.python_version()}; "
-          f"limstab from {os.path.dirname(limstab.__file__)}")
+          f"limstab from {tree}")
     print(f"{'command':22s} {'warm median s':>14s} {'spread s':>15s} {'cold s':>8s} {'exit':>5s}")
     with tempfile.TemporaryDirectory(prefix="limstab_bench_") as tmp:
         with open(os.path.join(tmp, "bad.toml"), "w") as fh:
