@@ -323,8 +323,8 @@ def compiled_by_key(key: tuple, build, compiler: str = "gcc", opt: str = "-O3",
     f = cached_by_key(key, opt)
     if f is not None:
         return f
-    if digest in _PENDING:  # compiling in the background: the virtual machine meanwhile
-        return _PENDING[digest]
+    if lib in _PENDING:  # compiling in the background: the virtual machine meanwhile
+        return _PENDING[lib]
     # a miss (new key, the models source changed, or a corrupt entry): build the graph and
     # reuse the library of identical generated code if there is one; compile only new code
     fn = build()
@@ -332,14 +332,15 @@ def compiled_by_key(key: tuple, build, compiler: str = "gcc", opt: str = "-O3",
         raise ValueError(f"compiled_by_key: the Function is named {fn.name()!r}, "
                          f"the key says {name!r}")
     if background:
-        if background_compiles():
-            _compile_later(fn, lib, opt, compiler, too_big)
+        if not background_compiles():  # not remembered: a later call may compile it
+            return fn
+        _compile_later(fn, lib, opt, compiler, too_big)
         if os.path.exists(lib):  # the same code was compiled under another key: linked
             f = _load(name, lib)
             if f is not None:
                 _LOADED[("key", digest)] = f
                 return f
-        _PENDING[digest] = fn  # a later call loads the library once it is there
+        _PENDING[lib] = fn  # a later call loads the library once it is there
         return fn
     code_lib = _code_library(fn, opt, compiler)
     if code_lib is None:  # no compiler, or too much code: the virtual machine
@@ -360,8 +361,8 @@ def compiled_by_key(key: tuple, build, compiler: str = "gcc", opt: str = "-O3",
 
 
 _PENDING: dict = {}
-"""Key digest -> the Function evaluated in the virtual machine while its library compiles in
-the background (or could not be compiled)."""
+"""Key library path (in its cache directory) -> the Function evaluated in the virtual
+machine while that library compiles in the background (or could not be compiled)."""
 
 
 def _key_paths(key: tuple, opt: str) -> tuple:

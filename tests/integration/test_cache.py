@@ -192,6 +192,9 @@ def test_the_compiled_analysis_gives_the_virtual_machines_numbers(tmp_path, monk
     mp = cone.mass_properties(density=7850.0)
     U, O = planar_state(600.0, 0.03, 2.0)
     vm = np.concatenate(patch_loads(cone, clay, mp.x_c, U, O, compiled=False))
+    monkeypatch.setenv("LIMSTAB_BACKGROUND_COMPILE", "0")  # as an earlier test in this process
+    np.testing.assert_array_equal(np.concatenate(patch_loads(cone, clay, mp.x_c, U, O)), vm)
+    monkeypatch.setenv("LIMSTAB_BACKGROUND_COMPILE", "1")
     first = np.concatenate(patch_loads(cone, clay, mp.x_c, U, O))  # starts the compile
     np.testing.assert_array_equal(first, vm)  # this run: the virtual machine itself
     lin_vm = linear_stability(cone, clay, mp, 600.0, compile_=False)
