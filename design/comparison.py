@@ -72,6 +72,11 @@ class SkirtDesign:
 
 
 _SOLVERS: dict = {}
+SKIRT_HESSIAN = {"expand": True, "ipopt.hessian_approximation": "exact"}
+"""The skirt NLP keeps IPOPT's exact Hessian on the expanded graph (the fin NLP does not,
+:data:`design.nlp.IPOPT_OPTIONS`): one variable and a cheap graph (about 1 s to build), and
+with L-BFGS the best-margin skirt of a pyramid-sized base area ran out of iterations
+(tests/integration/test_design_space.py)."""
 
 
 def _skirt_solver(objective: str, beta: float, medium: Medium, V: float):
@@ -94,7 +99,7 @@ def _skirt_solver(objective: str, beta: float, medium: Medium, V: float):
         nlp = {"x": xs, "p": par, "f": drag / drag0, "g": delta - target}
     else:
         nlp = {"x": xs, "p": par, "f": -delta, "g": ca.MX.zeros(0, 1)}
-    solver = ca.nlpsol(f"skirt_{objective}", "ipopt", nlp, IPOPT_OPTIONS)
+    solver = ca.nlpsol(f"skirt_{objective}", "ipopt", nlp, {**IPOPT_OPTIONS, **SKIRT_HESSIAN})
     evals = ca.Function("skirt_eval", [xs, par], [delta, drag])
     return remember(_SOLVERS, key, (solver, evals))
 

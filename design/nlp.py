@@ -54,6 +54,7 @@ from limstab.models.bodies.finned import (
     ridge_start,
 )
 from limstab.models.errors import InputError, NumericalError, one_line
+from limstab.models.jit import Bundle, background_compiles, cached_by_key, compiled_by_key
 from limstab.models.loads import Resolution
 from limstab.models.medium import Medium, check_finite
 from limstab.models.motion import linear_system, plane_matrix
@@ -78,11 +79,14 @@ more meridian panels gain nothing. The reported numbers are recomputed at the de
 WORST_SPEEDS = 6
 IPOPT_OPTIONS = {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes",
                  "ipopt.tol": 1e-10, "ipopt.acceptable_tol": 1e-8, "ipopt.max_iter": 200,
-                 "expand": True}
-"""IPOPT through CasADi, quiet. ``expand``: the MX graph becomes one SX graph. Measured (fin
-NLP, N = 4, default case): the Hessian of the Lagrangian costs 27 ms per call instead of
-600 ms, a solve 0.3 s instead of 5.8 s; the price is a longer build (4-7 s, once per process
-and problem structure)."""
+                 "expand": False, "ipopt.hessian_approximation": "limited-memory"}
+"""IPOPT through CasADi, quiet; the NLP's graph stays an MX graph of the mapped load kernels
+(not expanded to SX) and IPOPT builds its Hessian from gradients (L-BFGS). Measured (fin NLP,
+N = 4, default case, 3 starts): build 0.35 s and solve 2.5 s, against 4.5 s and 0.3 s expanded
+(with L-BFGS) and 5-10 s and 0.3 s expanded with the exact Hessian (the expansion and the
+Hessian's AD were most of a design run); the optimum agrees with the exact-Hessian one to
+1e-11 in Delta and x (tests/integration/test_nlp.py checks it against a brute scan). The
+exact Hessian is not worth its graph: 2 or 3 variables, 8-13 iterations a start."""
 FIN_VERTEX_MIN = 1e-5
 """The least fin vertex x_f in units of L. At the ribbed end x_f = 0 the derivatives of the
 fin geometry (arccos and sqrt of ``1 - ((x - x_f)/x)^2``) are infinite, and Delta can peak
@@ -491,20 +495,70 @@ def build_problem(N: int, beta: float, medium: Medium, V: float, spec: DesignSpe
                  for k, mk in enumerate(margins(medium, [V]))]
     g = ca.vertcat(*[r.expr for r in rows])
     nlp = {"x": x, "p": par, "f": f, "g": g}
-    calls = {} if obj not in ("margin_worst", "margin_robust") else {
-        # measured, N = 4, 4 corners x 6 speeds: exact Hessians through the calls 14 s to build
-        # and 76 s to solve from 3 starts; quasi-Newton 5 s and 23 s, the same optimum to 2e-12
-        "expand": False, "ipopt.hessian_approximation": "limited-memory"}
-    opts = {**IPOPT_OPTIONS, **calls, "ipopt.bound_relax_factor": 1e-12,
+    opts = {**IPOPT_OPTIONS, "ipopt.bound_relax_factor": 1e-12,
             # a small initial barrier keeps a start near a bound there: Delta along the
             # feasible curve can have its maximum at the ribbed end (see _starts)
             "ipopt.mu_init": 1e-6, "ipopt.bound_push": 1e-9, "ipopt.bound_frac": 1e-9}
-    solver = ca.nlpsol(f"fins_{N}_{obj}", "ipopt", nlp, opts)
+    solver = _compiled_solver(f"fins_{N}_{obj}", (N, beta, medium, V, spec.structure()), nlp,
+                              opts)
     gfun = ca.Function("g", [x, par], [g])
     # envelope theorem: d f*/d par = d/d par [f + lam_g' g] at the solution (CasADi AD)
     lam = ca.MX.sym("lam_g", g.numel())
     dfun = ca.Function("df_dpar", [x, par, lam], [ca.gradient(f + ca.dot(lam, g), par)])
     return remember(_SOLVERS, key, FinProblem(solver, tuple(rows), x.numel(), gfun, dfun))
+
+
+NLP_EXPORTS = ("nlp_f", "nlp_g", "nlp_grad_f", "nlp_jac_g", "jac_nlp_f", "jac_nlp_g")
+"""The Functions of a compiled NLP library: what IPOPT evaluates with a quasi-Newton Hessian
+(objective, constraints, their first derivatives) and the Jacobians CasADi needs to accept
+the compiled objective and constraints as an NLP."""
+NLP_OPT = "-O1"
+"""gcc optimization of the NLP libraries. Measured (4 fins, default case, 5.5 MB of C):
+-O1 compiles in 59 s and solves from 3 starts in 0.21 s; -O0 10.5 s and 0.64 s; the virtual
+machine 2.3-2.5 s."""
+
+
+def _nlp_source() -> str:
+    """A hash of this module's source: a compiled NLP is a function of it, of the models
+    source (:func:`limstab.models.jit.source_digest`, in every key) and of its key."""
+    import hashlib
+
+    with open(__file__, "rb") as fh:
+        return hashlib.sha256(fh.read()).hexdigest()[:16]
+
+
+def _compiled_solver(name: str, key: tuple, nlp: dict, opts: dict):
+    """IPOPT on the NLP ``nlp`` (MX expressions): with its objective, constraints and first
+    derivatives (:data:`NLP_EXPORTS`) from a compiled library of the on-disk cache where it
+    has one for this ``key`` (the NLP's structure and numbers) and this source; otherwise on
+    the MX graph in CasADi's virtual machine, and the library compiles in the background for
+    the next run (:func:`limstab.models.jit.compiled_by_key`, ``LIMSTAB_BACKGROUND_COMPILE``).
+    Both evaluate the same expressions; the tests check their optima agree to round-off."""
+    key = ("fin_nlp", name, repr(key), _nlp_source())
+    fns = cached_by_key(key, NLP_OPT, NLP_EXPORTS)
+    if fns is None:
+        solver = ca.nlpsol(name, "ipopt", nlp, opts)
+        if not background_compiles():
+            return solver
+
+        def bundle():
+            f, g = solver.get_function("nlp_f"), solver.get_function("nlp_g")
+            return Bundle("fin_nlp", [*(solver.get_function(n) for n in NLP_EXPORTS[:4]),
+                                      f.jacobian(), g.jacobian()])
+
+        fns = compiled_by_key(key, bundle, opt=NLP_OPT, background=True, exports=NLP_EXPORTS)
+        if fns[0].class_name() != "External":  # not compiled yet: the virtual machine
+            return solver
+    return compiled_nlp_solver(name, fns, nlp["x"].numel(), nlp["p"].numel(), opts)
+
+
+def compiled_nlp_solver(name: str, fns: tuple, nx: int, npar: int, opts: dict):
+    """IPOPT on compiled Functions ``fns`` (:data:`NLP_EXPORTS`, in that order) of ``x``
+    (``nx``) and ``p`` (``npar``), with the options ``opts`` (IPOPT's L-BFGS Hessian)."""
+    f, g, grad_f, jac_g = fns[:4]
+    x, p = ca.MX.sym("x", nx), ca.MX.sym("p", npar)
+    fg = ca.Function("nlp", [x, p], [f(x, p), g(x, p)], ["x", "p"], ["f", "g"])
+    return ca.nlpsol(name, "ipopt", fg, {**opts, "grad_f": grad_f, "jac_g": jac_g})
 
 
 def fin_vertex_on_curve(N, beta, L, S, gamma):

@@ -120,15 +120,66 @@ def cache_dir() -> str:
     return d
 
 
+class Bundle:
+    """Several Functions compiled into one library (:func:`compiled_by_key`), e.g. an NLP's
+    objective, constraints and their derivatives: ``name`` (the library's, the key's first
+    entry) and ``functions``; the library gives one external per Function, in this order
+    and under their own names (:attr:`names`)."""
+
+    def __init__(self, name: str, functions):
+        self._name, self.functions = name, tuple(functions)
+
+    def name(self) -> str:
+        return self._name
+
+    @property
+    def names(self) -> tuple:
+        return tuple(f.name() for f in self.functions)
+
+
 def _generate(fn, tmp: str) -> str:
-    """Write the C code of ``fn`` into the directory ``tmp``; return the file's path."""
+    """Write the C code of ``fn`` (a Function or a :class:`Bundle`) into the directory
+    ``tmp``; return the file's path."""
+    import casadi as ca
+
     cwd = os.getcwd()
     try:
         os.chdir(tmp)
-        src = fn.generate(f"{fn.name()}.c", {"with_header": False})
+        if isinstance(fn, Bundle):
+            cg = ca.CodeGenerator(f"{fn.name()}.c", {"with_header": False})
+            for f in fn.functions:
+                cg.add(f)
+            src = cg.generate()
+        else:
+            src = fn.generate(f"{fn.name()}.c", {"with_header": False})
     finally:
         os.chdir(cwd)
     return os.path.join(tmp, src)
+
+
+def _exported(fn):
+    """The name(s) to load from ``fn``'s library: its name, or a Bundle's names."""
+    return fn.names if isinstance(fn, Bundle) else fn.name()
+
+
+def _code_library_path(fn, tmp: str, opt: str):
+    """``(source, code library)``: ``fn``'s C code generated into ``tmp`` and the path of its
+    content-addressed library in the cache (a hash of the code, the CasADi version and the
+    flags); ``(None, None)`` if the code is larger than :data:`MAX_CODE_BYTES`. The one
+    place of this rule, for the compile now (:func:`_code_library`) and the one in the
+    background (:func:`_compile_later`)."""
+    import hashlib
+
+    import casadi as ca
+
+    src = _generate(fn, tmp)
+    if os.path.getsize(src) > MAX_CODE_BYTES:
+        return None, None
+    with open(src) as fh:
+        code = fh.read()
+    digest = hashlib.sha256((code + ca.__version__ + opt + " ".join(COMPILE_FLAGS[1:])
+                             ).encode()).hexdigest()[:24]
+    return src, os.path.join(cache_dir(), f"{fn.name()}_{digest}.so")
 
 
 def _compile_to(src: str, lib: str, opt: str, compiler: str) -> bool:
@@ -182,12 +233,15 @@ def _lock(path: str):
             fcntl.flock(fh, fcntl.LOCK_UN)
 
 
-def _load(name: str, lib: str):
-    """``casadi.external(name, lib)``, or None (and the file removed) if the library does not
-    load: a truncated or corrupt cache entry is rebuilt, not a crash."""
+def _load(name, lib: str):
+    """``casadi.external(name, lib)`` (a tuple of them for a tuple of names), or None (and
+    the file removed) if the library does not load: a truncated or corrupt cache entry is
+    rebuilt, not a crash."""
     import casadi as ca
 
     try:
+        if isinstance(name, tuple):
+            return tuple(ca.external(n, lib) for n in name)
         return ca.external(name, lib)
     except RuntimeError:
         with contextlib.suppress(OSError):
@@ -217,25 +271,16 @@ def _usable(name: str, lib: str) -> bool:
 
 def _code_library(fn, opt: str, compiler: str) -> str | None:
     """The cached library of ``fn``'s generated C code (compiled if no library has this
-    code yet), keyed by a hash of the code, the CasADi version and the flags; None if no
-    compiler works."""
-    import hashlib
-
-    import casadi as ca
-
+    code yet, :func:`_code_library_path`); None if no compiler works or the code is too
+    big."""
     with tempfile.TemporaryDirectory(prefix="limstab_gen_") as tmp:
-        src = _generate(fn, tmp)
-        if os.path.getsize(src) > MAX_CODE_BYTES:
+        src, lib = _code_library_path(fn, tmp, opt)
+        if lib is None:
             _TOO_BIG.add(id(fn))
             return None
-        with open(src) as fh:
-            code = fh.read()
-        digest = hashlib.sha256((code + ca.__version__ + opt + " ".join(COMPILE_FLAGS[1:])
-                                 ).encode()).hexdigest()[:24]
-        lib = os.path.join(cache_dir(), f"{fn.name()}_{digest}.so")
-        if not _usable(fn.name(), lib):
+        if not _usable(_exported(fn), lib):
             with _lock(lib):  # compiled once across processes
-                if not _usable(fn.name(), lib) and not _compile_to(src, lib, opt, compiler):
+                if not _usable(_exported(fn), lib) and not _compile_to(src, lib, opt, compiler):
                     return None
     return lib
 
@@ -260,7 +305,7 @@ def compiled(fn, compiler: str = "gcc", opt: str = "-O3"):
     if lib is None:
         return fn
     if lib not in _LOADED:  # loaded by _usable, unless another process just compiled it
-        f = _load(fn.name(), lib)
+        f = _load(_exported(fn), lib)
         _LOADED[lib] = fn if f is None else f
     _BY_FUNCTION[(id(fn), opt)] = (fn, _LOADED[lib])  # keeps fn alive: its id stays unique
     return _LOADED[lib]
@@ -296,7 +341,7 @@ MAX_CODE_BYTES = 20_000_000
 
 
 def compiled_by_key(key: tuple, build, compiler: str = "gcc", opt: str = "-O3",
-                    background: bool = False):
+                    background: bool = False, exports: tuple | None = None):
     """The compiled library of the Function that ``build()`` returns, looked up by ``key``
     without building the graph when the library is cached.
 
@@ -312,15 +357,25 @@ def compiled_by_key(key: tuple, build, compiler: str = "gcc", opt: str = "-O3",
     virtual machine) and compile its library in a detached process for the next runs
     (:func:`background_compiles`; used where one run needs a handful of evaluations and
     waiting for gcc would cost more than it saves, e.g. the linear analysis).
+
+    ``exports``: ``build()`` returns a :class:`Bundle` of Functions with these names; the
+    result is then a tuple of them (compiled externals, or the Bundle's own Functions).
     """
+    out = _compiled_by_key(key, build, compiler, opt, background, exports)
+    return out.functions if isinstance(out, Bundle) else out
+
+
+def _compiled_by_key(key, build, compiler, opt, background, exports):
+    """:func:`compiled_by_key`, returning a Bundle itself where it is not compiled."""
     name = str(key[0])
+    what = tuple(exports) if exports else name
     digest, lib, too_big = _key_paths(key, opt)
     if ("key", digest) in _LOADED:
         return _LOADED[("key", digest)]
     if os.path.exists(too_big):
         _LOADED[("key", digest)] = fn = build()
         return fn
-    f = cached_by_key(key, opt)
+    f = cached_by_key(key, opt, exports)
     if f is not None:
         return f
     if lib in _PENDING:  # compiling in the background: the virtual machine meanwhile
@@ -328,15 +383,15 @@ def compiled_by_key(key: tuple, build, compiler: str = "gcc", opt: str = "-O3",
     # a miss (new key, the models source changed, or a corrupt entry): build the graph and
     # reuse the library of identical generated code if there is one; compile only new code
     fn = build()
-    if fn.name() != name:
-        raise ValueError(f"compiled_by_key: the Function is named {fn.name()!r}, "
-                         f"the key says {name!r}")
+    if fn.name() != name or (exports and _exported(fn) != tuple(exports)):
+        raise ValueError(f"compiled_by_key: the Function is named {_exported(fn)!r}, "
+                         f"the key says {name!r} ({exports})")
     if background:
         if not background_compiles():  # not remembered: a later call may compile it
             return fn
         _compile_later(fn, lib, opt, compiler, too_big)
         if os.path.exists(lib):  # the same code was compiled under another key: linked
-            f = _load(name, lib)
+            f = _load(what, lib)
             if f is not None:
                 _LOADED[("key", digest)] = f
                 return f
@@ -355,7 +410,7 @@ def compiled_by_key(key: tuple, build, compiler: str = "gcc", opt: str = "-O3",
         os.replace(part, lib)
     except OSError:
         lib = code_lib
-    f = _load(name, lib)
+    f = _load(what, lib)
     _LOADED[("key", digest)] = fn if f is None else f
     return _LOADED[("key", digest)]
 
@@ -374,14 +429,14 @@ def _key_paths(key: tuple, opt: str) -> tuple:
     return digest, lib, lib[:-3] + ".vm"
 
 
-def cached_by_key(key: tuple, opt: str = "-O3"):
+def cached_by_key(key: tuple, opt: str = "-O3", exports: tuple | None = None):
     """The compiled library of ``key`` at ``opt`` if the cache has one that loads, else None
-    (nothing is built or compiled)."""
+    (nothing is built or compiled); ``exports``: a Bundle's names (:func:`compiled_by_key`)."""
     digest, lib, _ = _key_paths(key, opt)
     if ("key", digest) in _LOADED:
         return _LOADED[("key", digest)]
     if os.path.exists(lib):
-        f = _load(str(key[0]), lib)
+        f = _load(tuple(exports) if exports else str(key[0]), lib)
         if f is not None:
             _LOADED[("key", digest)] = f
             return f
@@ -437,11 +492,8 @@ def _compile_later(fn, lib: str, opt: str, compiler: str, too_big: str) -> bool:
     the content-addressed library (temporary name, rename), copies it to ``lib`` the same
     way and notes it in the cache's log; it inherits the code library's lock, which is
     released when it exits. Returns True if a compile was started."""
-    import hashlib
     import subprocess
     import sys
-
-    import casadi as ca
 
     d = cache_dir()
     if shutil.which(compiler) is None:
@@ -449,16 +501,11 @@ def _compile_later(fn, lib: str, opt: str, compiler: str, too_big: str) -> bool:
     try:
         os.makedirs(d, exist_ok=True)
         with tempfile.TemporaryDirectory(prefix="limstab_gen_") as tmp:
-            gen = _generate(fn, tmp)
-            if os.path.getsize(gen) > MAX_CODE_BYTES:
+            gen, code_lib = _code_library_path(fn, tmp, opt)
+            if code_lib is None:
                 _mark_too_big(too_big)
                 return False
-            with open(gen) as fh:
-                code = fh.read()
-            digest = hashlib.sha256((code + ca.__version__ + opt + " ".join(COMPILE_FLAGS[1:])
-                                     ).encode()).hexdigest()[:24]
-            code_lib = os.path.join(d, f"{fn.name()}_{digest}.so")
-            if _usable(fn.name(), code_lib):  # the same code is compiled: just link the key
+            if _usable(_exported(fn), code_lib):  # the same code is compiled: link the key
                 part = f"{lib}.{os.getpid()}.part"
                 shutil.copyfile(code_lib, part)
                 os.replace(part, lib)

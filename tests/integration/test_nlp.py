@@ -197,3 +197,39 @@ def test_a_box_corner_that_is_no_medium_is_named():
         spec.corner_media(CLAY)
     with pytest.raises(InputError, match="friction model 'none' has no k"):
         spec.corner_media(preset("concrete"))
+
+
+def test_the_compiled_nlp_gives_the_virtual_machines_optimum(tmp_path, monkeypatch):
+    """The first solve runs IPOPT on the MX graph in the virtual machine and compiles the
+    NLP's library in the background; the next build loads it (External Functions) and
+    solves the same expressions in compiled code. Evaluation order may differ by round-off,
+    which IPOPT's iterations carry at most to its tolerance (1e-10 on the scaled optimality
+    conditions): the optimum to 1e-9 of Delta and 1e-8 L. -O0 keeps the test's compile
+    short (about 10 s; the product compiles at -O1)."""
+    import os
+    import time
+
+    from limstab.design import nlp
+
+    cache = tmp_path / "cache"
+    monkeypatch.setenv("LIMSTAB_CACHE", str(cache))
+    monkeypatch.setenv("LIMSTAB_BACKGROUND_COMPILE", "1")
+    monkeypatch.setattr(nlp, "NLP_OPT", "-O0")
+    monkeypatch.setattr(nlp, "_SOLVERS", {})
+    vm = solve_fins(3, BETA, CLAY, V, SPEC)
+    assert nlp.build_problem(3, BETA, CLAY, V, SPEC).solver.get_function(
+        "nlp_grad_f").class_name() == "MXFunction"
+    t0 = time.monotonic()
+    while not any(n.startswith("fin_nlp_k") and n.endswith(".so") for n in os.listdir(cache)):
+        assert time.monotonic() - t0 < 600, "the background compile of the NLP did not finish"
+        time.sleep(0.5)
+    nlp._SOLVERS.clear()
+    assert nlp.build_problem(3, BETA, CLAY, V, SPEC).solver.get_function(
+        "nlp_grad_f").class_name() == "External"
+    compiled = solve_fins(3, BETA, CLAY, V, SPEC)
+    assert compiled.objective_value == pytest.approx(vm.objective_value, rel=1e-9)
+    assert compiled.body.fin_vertex == pytest.approx(vm.body.fin_vertex, abs=1e-8)
+    assert compiled.body.fin_gamma == pytest.approx(vm.body.fin_gamma, abs=1e-8)
+    assert compiled.active == vm.active and compiled.status == vm.status
+    for k, v in vm.sensitivities.items():
+        assert compiled.sensitivities[k] == pytest.approx(v, rel=1e-6)
