@@ -317,13 +317,13 @@ _MARGIN_TERMS: dict = {}
 def margin_terms_function(N: int, beta: float, medium: Medium, V: float) -> ca.Function:
     """``(z = [x_f m, gamma rad], L m) -> (h, c)`` of :func:`margin_terms` for the
     homogeneous N-fin optimum body of half-angle beta [rad] at speed V [m/s] in ``medium``
-    (one row per analysed plane: the fin plane and its normal for N = 2, else one), expanded
-    to SX once per (N, beta, medium, V) and process: ``Delta(m) = h + c/m``. The (m, S) map
-    (:mod:`design.studies`) maps it over the curve points. beta, V and the medium are numbers
-    in the graph, not inputs (folded into it). It stays in CasADi's virtual machine: with them
-    as inputs, one library would serve every case, but its C code is 15-20 MB, which gcc
-    compiles in minutes with 6 GB of memory (measured, N = 3 and 4), for a map that runs
-    beside the NLPs in a second process (2 s of its ~5 s is the expansion of the graph)."""
+    (one row per analysed plane: the fin plane and its normal for N = 2, else one):
+    ``Delta(m) = h + c/m``. The (m, S) map (:mod:`design.studies`) maps it over the curve
+    points. beta, V and the medium are numbers in the graph, not inputs. Once per (N, beta,
+    medium, V) and process: the compiled library of the MX graph if the on-disk cache has
+    it, else the graph expanded to SX (about 0.8 s, evaluated in the virtual machine) while
+    the library compiles in the background for the next run (:data:`NLP_OPT`; the
+    expanded graph as C would be 15-20 MB, the MX graph of mapped kernels is about 1 MB)."""
     key = (N, beta, medium, V)
     fn = recall(_MARGIN_TERMS, key)
     if fn is None:
@@ -333,10 +333,14 @@ def margin_terms_function(N: int, beta: float, medium: Medium, V: float) -> ca.F
         chis = (0.0, math.pi / 2) if N == 2 else (0.0,)
         terms = [margin_terms(tmpl, medium.friction, p, medium.params(), V, chi)
                  for chi in chis]
-        fn = ca.Function(f"margin_terms_{N}", [z, L],
-                         [ca.vertcat(*[t[0] for t in terms]), ca.vertcat(*[t[1] for t in terms])],
-                         ["z", "L"], ["h", "c"])
-        fn = remember(_MARGIN_TERMS, key, fn.expand())
+        name = f"margin_terms_{N}"
+        graph = ca.Function(name, [z, L], [ca.vertcat(*[t[0] for t in terms]),
+                                           ca.vertcat(*[t[1] for t in terms])],
+                            ["z", "L"], ["h", "c"])
+        fn = compiled_by_key((name, repr(key), _nlp_source()), lambda: graph, opt=NLP_OPT,
+                             background=True)
+        fn = remember(_MARGIN_TERMS, key,
+                      fn if fn.class_name() == "External" else graph.expand())
     return fn
 
 

@@ -108,9 +108,25 @@ def finned_base_area(N: int, beta, length, x_f, gamma):
     if is_symbolic(beta, length, x_f, gamma):
         return S_oc + N * fin_area(length, beta, x_f, gamma)
     xf, g = np.broadcast_arrays(np.asarray(x_f, float), np.asarray(gamma, float))
-    a = np.array(fin_area(float(length), float(beta), ca.DM(xf.ravel()), ca.DM(g.ravel())))
+    if xf.size == 0:
+        return np.zeros(xf.shape) + float(S_oc)
+    area = _fin_area_function().map(xf.size)
+    a = np.array(area(float(length), float(beta), xf.ravel()[None, :], g.ravel()[None, :]))
     S = float(S_oc) + N * a.reshape(xf.shape)
     return float(S) if S.ndim == 0 else S
+
+
+_FIN_AREA: list = []
+
+
+def _fin_area_function() -> ca.Function:
+    """:func:`fin_area` as a Function of scalars ``(x, beta, x_f, gamma)``, built once: the
+    numeric scans (bisections on the feasible curve) map it over their points in one call
+    (the same operations as on DM vectors, 20x fewer Python round trips)."""
+    if not _FIN_AREA:
+        x, b, xf, g = (ca.SX.sym(n) for n in ("x", "beta", "x_f", "gamma"))
+        _FIN_AREA.append(ca.Function("fin_area", [x, b, xf, g], [fin_area(x, b, xf, g)]))
+    return _FIN_AREA[0]
 
 
 def pyramid_base_area(N: int, beta, length):

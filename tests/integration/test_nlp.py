@@ -206,9 +206,6 @@ def test_the_compiled_nlp_gives_the_virtual_machines_optimum(tmp_path, monkeypat
     which IPOPT's iterations carry at most to its tolerance (1e-10 on the scaled optimality
     conditions): the optimum to 1e-9 of Delta and 1e-8 L. -O0 keeps the test's compile
     short (about 10 s; the product compiles at -O1)."""
-    import os
-    import time
-
     from limstab.design import nlp
 
     cache = tmp_path / "cache"
@@ -219,10 +216,7 @@ def test_the_compiled_nlp_gives_the_virtual_machines_optimum(tmp_path, monkeypat
     vm = solve_fins(3, BETA, CLAY, V, SPEC)
     assert nlp.build_problem(3, BETA, CLAY, V, SPEC).solver.get_function(
         "nlp_grad_f").class_name() == "MXFunction"
-    t0 = time.monotonic()
-    while not any(n.startswith("fin_nlp_k") and n.endswith(".so") for n in os.listdir(cache)):
-        assert time.monotonic() - t0 < 600, "the background compile of the NLP did not finish"
-        time.sleep(0.5)
+    _wait_for_library(cache, "fin_nlp_k")
     nlp._SOLVERS.clear()
     assert nlp.build_problem(3, BETA, CLAY, V, SPEC).solver.get_function(
         "nlp_grad_f").class_name() == "External"
@@ -233,3 +227,44 @@ def test_the_compiled_nlp_gives_the_virtual_machines_optimum(tmp_path, monkeypat
     assert compiled.active == vm.active and compiled.status == vm.status
     for k, v in vm.sensitivities.items():
         assert compiled.sensitivities[k] == pytest.approx(v, rel=1e-6)
+
+
+def _wait_for_library(cache, prefix, timeout=600.0):
+    """Wait until the background compile has put a key library ``prefix*.so`` in ``cache``."""
+    import os
+    import time
+
+    t0 = time.monotonic()
+    while not any(n.startswith(prefix) and n.endswith(".so") for n in os.listdir(cache)):
+        assert time.monotonic() - t0 < timeout, f"the background compile of {prefix} did not finish"
+        time.sleep(0.5)
+
+
+def test_the_compiled_margin_terms_are_the_expanded_graphs(tmp_path, monkeypatch):
+    """The (m, S) map's (h, c): the expanded SX graph of the first run against the compiled
+    MX graph of the next (the same operations, in another order: round-off, 1e-12 of the
+    largest value), at random points of the feasible region, for 2 fins (two planes) and 4."""
+    from limstab.design import nlp
+    from limstab.design.nlp import fin_vertex_on_curve
+
+    cache = tmp_path / "cache"
+    monkeypatch.setenv("LIMSTAB_CACHE", str(cache))
+    monkeypatch.setenv("LIMSTAB_BACKGROUND_COMPILE", "1")
+    monkeypatch.setattr(nlp, "NLP_OPT", "-O0")
+    monkeypatch.setattr(nlp, "_MARGIN_TERMS", {})
+    rng = np.random.default_rng(7)
+    for N in (2, 4):
+        g = rng.uniform(math.radians(60.0), math.radians(85.0), 6)
+        x = fin_vertex_on_curve(N, BETA, 1.0, np.full(6, SPEC.base_area), g)
+        z = np.vstack([x, g])[:, np.isfinite(x)]
+        assert z.shape[1] >= 3
+        first = nlp.margin_terms_function(N, BETA, CLAY, V)
+        assert first.class_name() == "SXFunction"
+        vm = [np.array(v) for v in first.map(z.shape[1])(z, 1.0)]
+        _wait_for_library(cache, f"margin_terms_{N}_k")
+        nlp._MARGIN_TERMS.clear()
+        second = nlp.margin_terms_function(N, BETA, CLAY, V)
+        assert second.class_name() == "External"
+        for a, b in zip((np.array(v) for v in second.map(z.shape[1])(z, 1.0)), vm):
+            assert a.shape == b.shape == (2 if N == 2 else 1, z.shape[1])
+            np.testing.assert_allclose(a, b, rtol=0, atol=1e-12 * np.abs(b).max())
