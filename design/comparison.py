@@ -72,15 +72,18 @@ class SkirtDesign:
 
 
 _SOLVERS: dict = {}
-SKIRT_HESSIAN = {"expand": True, "ipopt.hessian_approximation": "exact"}
-"""The skirt NLP keeps IPOPT's exact Hessian on the expanded graph (the fin NLP does not,
-:data:`design.nlp.IPOPT_OPTIONS`): one variable and a cheap graph (about 1 s to build), and
-with L-BFGS the best-margin skirt of a pyramid-sized base area ran out of iterations
-(tests/integration/test_design_space.py)."""
+SKIRT_HESSIANS = ({"ipopt.max_iter": 60},
+                  {"expand": True, "ipopt.hessian_approximation": "exact"})
+"""The skirt NLP's IPOPT options, tried in turn: the fin NLP's (:data:`design.nlp.
+IPOPT_OPTIONS`: the MX graph, L-BFGS; measured on the default case, both skirts in 1.0 s
+against 2.8 s; 8-18 iterations), then the exact Hessian on the expanded graph where L-BFGS
+does not converge in 60 iterations (measured: the best-margin skirt of a base area just above
+the cone's, where Delta is flat in x_s and its maximum on the bound x_s = 0.98 L:
+tests/integration/test_comparison.py)."""
 
 
-def _skirt_solver(objective: str, beta: float, medium: Medium, V: float):
-    key = (objective, beta, medium, V)
+def _skirt_solver(objective: str, beta: float, medium: Medium, V: float, attempt: int = 0):
+    key = (objective, beta, medium, V, attempt)
     hit = recall(_SOLVERS, key)
     if hit is not None:
         return hit
@@ -99,7 +102,8 @@ def _skirt_solver(objective: str, beta: float, medium: Medium, V: float):
         nlp = {"x": xs, "p": par, "f": drag / drag0, "g": delta - target}
     else:
         nlp = {"x": xs, "p": par, "f": -delta, "g": ca.MX.zeros(0, 1)}
-    solver = ca.nlpsol(f"skirt_{objective}", "ipopt", nlp, {**IPOPT_OPTIONS, **SKIRT_HESSIAN})
+    solver = ca.nlpsol(f"skirt_{objective}", "ipopt", nlp,
+                       {**IPOPT_OPTIONS, **SKIRT_HESSIANS[attempt]})
     evals = ca.Function("skirt_eval", [xs, par], [delta, drag])
     return remember(_SOLVERS, key, (solver, evals))
 
@@ -115,7 +119,6 @@ def solve_skirt(objective: str, beta: float, medium: Medium, V: float, mass: flo
     fails."""
     if objective not in SKIRT_OBJECTIVES:
         raise ValueError(f"skirt objective {objective!r}: allowed {SKIRT_OBJECTIVES}")
-    solver, evals = _skirt_solver(objective, beta, medium, V)
     lo, hi = X_S_MIN * length, X_S_MAX * length
     par = [mass, length, base_area, 0.0 if target is None else float(target)]
     if objective == "least_drag":
@@ -131,9 +134,13 @@ def solve_skirt(objective: str, beta: float, medium: Medium, V: float, mass: flo
     else:
         x0 = 0.5 * (lo + hi)
         bounds = {}
-    sol = solver(x0=x0, p=par, lbx=lo, ubx=hi, **bounds)
-    st = solver.stats()
-    if st["return_status"] not in ("Solve_Succeeded", "Solved_To_Acceptable_Level"):
+    for attempt in range(len(SKIRT_HESSIANS)):
+        solver, evals = _skirt_solver(objective, beta, medium, V, attempt)
+        sol = solver(x0=x0, p=par, lbx=lo, ubx=hi, **bounds)
+        st = solver.stats()
+        if st["return_status"] in ("Solve_Succeeded", "Solved_To_Acceptable_Level"):
+            break
+    else:
         raise SolverError(f"design: IPOPT failed for the cone with a skirt ({objective}): "
                           f"{st['return_status']}; the skirt is a comparison row, the design "
                           "stands without it")

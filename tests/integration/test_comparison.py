@@ -80,3 +80,27 @@ def test_ribbed_body_area_and_pyramid(N):
     assert ribbed_body(N, beta, L, 1.01 * s_pyr) is None
     assert ribbed_body(N, beta, L, 0.99 * s_oc) is None
     assert ribbed_body(N, beta, L, s_pyr).fin_gamma == pytest.approx(math.pi / N, rel=1e-9)
+
+
+def test_the_skirt_falls_back_to_the_exact_hessian():
+    """S just above the cone's area (m = 9 kg): Delta is flat in x_s and L-BFGS does not
+    converge; the job's skirt comes from the exact Hessian, and no point of a scan of x_s
+    (the numeric analysis at the default resolution, the second route; the NLP's rule
+    differs by ~1e-6 of Delta) does better."""
+    from limstab.design.comparison import _skirt_solver
+
+    S = 1.002 * math.pi * (SP.length * math.tan(CASE.beta)) ** 2
+    par = [9.0, SP.length, S, 0.0]
+    lbfgs, _ = _skirt_solver("best_margin", CASE.beta, CASE.medium, CASE.velocity, 0)
+    lbfgs(x0=0.5 * (X_S_MIN + X_S_MAX) * SP.length, p=par, lbx=X_S_MIN * SP.length,
+          ubx=X_S_MAX * SP.length)
+    assert lbfgs.stats()["return_status"] == "Maximum_Iterations_Exceeded"
+    best = solve_skirt("best_margin", CASE.beta, CASE.medium, CASE.velocity, 9.0, SP.length, S)
+    assert best.status == "Solve_Succeeded"
+
+    def margin(xs):
+        b = SkirtCone(SP.length, CASE.beta, xs, S)
+        return worst_plane(b, CASE.medium, b.mass_properties(mass=9.0), CASE.velocity).margin
+
+    scan = [margin(x) for x in np.linspace(X_S_MIN, X_S_MAX, 9) * SP.length]
+    assert margin(best.body.skirt_start) >= max(scan) - 1e-5 * abs(max(scan))
