@@ -25,7 +25,8 @@ subject to ``base_area(z) = S``; the ridge starts before the base, ``x_f / (1 - 
 Everything is a CasADi expression of ``z``: the base area and the volume moments
 (:mod:`models.bodies.finned`, closed-form sections, Gauss over the fin length), the homogeneous
 mass properties, and Delta through the Jacobian of the exact loads (:func:`models.motion.
-linear_system`). IPOPT gets exact first and second derivatives by CasADi's AD. For a plane
+linear_system`). IPOPT gets exact first derivatives by CasADi's AD and a quasi-Newton
+Hessian (:data:`IPOPT_OPTIONS`). For a plane
 of motion the analysis uses ``chi = 0``: for N >= 3 the linear response does not depend on it
 (tested); for N = 2 the worse of the fin plane and its normal is taken (two Delta
 constraints in epigraph form).

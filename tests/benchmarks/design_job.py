@@ -2,9 +2,9 @@
 
 Prints, in one run (default design case, 2-core machine):
 
-(a) the fin NLP per fin count: graph build (expanded SX, once per process and structure)
-    and solve time (all starts), against the same NLP solved on the MX graph in CasADi's
-    virtual machine (no expansion); targets: a solve under 1 s after the first build;
+(a) the fin NLP per fin count: build and solve time (all starts) of the compiled library
+    (background-compiled, from the cache), of the MX graph in CasADi's virtual machine (a
+    first run's), and of the earlier route (the expanded graph with the exact Hessian);
 (b) the (m, S) map at 50 x 50 points (first call with its builds, then a warm call),
     against the plain route of the same numbers: one linear analysis per curve point in a
     Python loop (timed on a sample and scaled to the map's evaluation count); target 60 s;
@@ -15,6 +15,7 @@ Prints, in one run (default design case, 2-core machine):
 from __future__ import annotations
 
 import math
+import os
 import subprocess
 import sys
 import tempfile
@@ -25,6 +26,7 @@ from limstab.design import nlp
 from limstab.design.case import load_design_case
 from limstab.design.job import MAP_POINTS
 from limstab.design.studies import margin_map
+from limstab.models import jit
 from limstab.models.bodies import FinnedBody
 from limstab.models.stability import linear_stability
 
@@ -32,34 +34,47 @@ from limstab.models.stability import linear_stability
 def main():
     case = load_design_case(None)
     sp, med, V, beta = case.spec, case.medium, case.velocity, case.beta
-    print("(a) fin NLP, default case (objective margin)")
-    print(f"{'N':>3s} {'build s':>8s} {'solve s':>8s} {'starts':>6s} {'iter':>5s} {'Delta':>9s}")
+    print("(a) fin NLP, default case (objective margin): build and solve (all starts) by three "
+          "routes:\n    the product's: the library compiled in the background (from the cache; "
+          "run twice on a new cache);\n    its first run: the MX graph in the virtual machine, "
+          "L-BFGS;\n    the earlier route: the expanded SX graph with IPOPT's exact Hessian")
+    print(f"{'N':>3s} {'route':>22s} {'build s':>8s} {'solve s':>8s} {'iter':>5s} "
+          f"{'Delta':>10s}")
+    exact = {"expand": True, "ipopt.hessian_approximation": "exact"}
     for N in sp.fins:
-        nlp._SOLVERS.clear()
-        t0 = time.perf_counter()
-        nlp.build_problem(N, beta, med, V, sp)
-        tb = time.perf_counter() - t0
-        r = nlp.solve_fins(N, beta, med, V, sp)
-        print(f"{N:3d} {tb:8.2f} {r.solve_time:8.3f} {r.starts:6d} {r.iterations:5d} "
-              f"{r.objective_value:+9.5f}")
-    # the same NLP on the MX graph (virtual machine): patch the expand option for one build
-    N = sp.fins[1] if len(sp.fins) > 1 else sp.fins[0]
+        rows = {}
+        for route in ("compiled", "virtual machine", "expanded, exact Hessian"):
+            nlp._SOLVERS.clear()
+            saved = dict(nlp.IPOPT_OPTIONS)
+            env = os.environ.get(jit.BACKGROUND_ENV)
+            if route != "compiled":
+                os.environ[jit.BACKGROUND_ENV] = "0"  # no library: the graph's own solver
+            if route.startswith("expanded"):
+                nlp.IPOPT_OPTIONS.update(exact)
+            try:
+                t0 = time.perf_counter()
+                prob = nlp.build_problem(N, beta, med, V, sp)
+                tb = time.perf_counter() - t0
+                r = nlp.solve_fins(N, beta, med, V, sp)
+            finally:
+                nlp.IPOPT_OPTIONS.clear()
+                nlp.IPOPT_OPTIONS.update(saved)
+                if env is None:
+                    os.environ.pop(jit.BACKGROUND_ENV, None)
+                else:
+                    os.environ[jit.BACKGROUND_ENV] = env
+            label = route
+            if route == "compiled" and prob.solver.get_function("nlp_grad_f").class_name() \
+                    != "External":
+                label = "compiled (not yet)"
+            rows[route] = (tb, r.solve_time)
+            print(f"{N:3d} {label:>22s} {tb:8.2f} {r.solve_time:8.3f} {r.iterations:5d} "
+                  f"{r.objective_value:+10.7f}")
+        (bc, sc), (bv, sv), (be, se) = rows.values()
+        print(f"    build + solve: compiled {bc + sc:.2f} s, virtual machine {bv + sv:.2f} s "
+              f"({(bv + sv) / (bc + sc):.1f}x), expanded exact {be + se:.2f} s "
+              f"({(be + se) / (bc + sc):.1f}x)")
     nlp._SOLVERS.clear()
-    orig = nlp.ca.nlpsol
-
-    def no_expand(name, plugin, problem, opts):
-        return orig(name, plugin, problem, {**opts, "expand": False})
-
-    nlp.ca.nlpsol = no_expand
-    try:
-        r_mx = nlp.solve_fins(N, beta, med, V, sp)
-    finally:
-        nlp.ca.nlpsol = orig
-        nlp._SOLVERS.clear()
-    r_sx = nlp.solve_fins(N, beta, med, V, sp)
-    print(f"N = {N}: MX graph (VM) solve {r_mx.solve_time:.2f} s vs expanded "
-          f"{r_sx.solve_time:.3f} s: {r_mx.solve_time / r_sx.solve_time:.0f}x; "
-          f"same optimum to {abs(r_mx.objective_value - r_sx.objective_value):.1e}")
 
     print(f"\n(b) the (m, S) map, {MAP_POINTS} x {MAP_POINTS}, fins {sp.fins}")
     S_cone = math.pi * (sp.length * math.tan(beta)) ** 2

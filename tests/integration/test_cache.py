@@ -239,3 +239,44 @@ def test_a_library_compiled_now_is_upgraded_in_the_background(tmp_path):
     assert " -O0 " in first and " -O1 " in second and "background" in second
     assert run() == ["External", "True", "True"]  # the -O1 library
     assert len(_compiles(cache)) == 2
+
+
+CONCURRENT_CASE = """
+[medium]
+preset = "clay"
+[body]
+criterion = "drag"
+[motion]
+velocity = 600.0
+[design]
+mass = 9.0
+length = 1.0
+base_area = 0.0050
+fins = [4]
+"""
+
+
+def test_two_concurrent_designs_on_a_clean_cache(tmp_path):
+    """Two ``limstab design`` runs started together on an empty cache (one fin count, to keep
+    it short): both exit 0 with their reports and the same design, and the compile log names
+    every library once: where both need a library at the same time, one compiles it and the
+    other waits for it. Background compiles are off here (each would add up to a minute of
+    gcc to wait for); that they start once for several processes is tested above
+    (test_a_background_compile_serves_the_next_process)."""
+    cache = tmp_path / "cache"
+    case = tmp_path / "design.toml"
+    case.write_text(CONCURRENT_CASE)
+    env = {**_env(cache), "LIMSTAB_BACKGROUND_COMPILE": "0"}
+    procs = [subprocess.Popen([sys.executable, "-m", "limstab.design.cli", "design", str(case),
+                               "--json", "--quiet", "--report", str(tmp_path / f"r{i}.pdf")],
+                              env=env, cwd=tmp_path, stdout=subprocess.PIPE,
+                              stderr=subprocess.PIPE, text=True) for i in range(2)]
+    outs = [p.communicate(timeout=1800) for p in procs]
+    assert [p.returncode for p in procs] == [0, 0], [o[1][-800:] for o in outs]
+    designs = [json.loads(o[0])["best"] for o in outs]
+    assert designs[0] == designs[1]
+    assert all((tmp_path / f"r{i}.pdf").stat().st_size > 10_000 for i in range(2))
+    names = [line.split()[0] for line in _compiles(cache)]
+    assert len(names) == len(set(names)), names
+    assert any(n.startswith("planar_rhs") for n in names), names  # the simulations' libraries
+    assert not [n for n in os.listdir(cache) if ".part" in n]
