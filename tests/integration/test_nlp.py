@@ -199,13 +199,15 @@ def test_a_box_corner_that_is_no_medium_is_named():
         spec.corner_media(preset("concrete"))
 
 
-def test_the_compiled_nlp_gives_the_virtual_machines_optimum(tmp_path, monkeypatch):
+@pytest.mark.parametrize("N", [2, 3])
+def test_the_compiled_nlp_gives_the_virtual_machines_optimum(N, tmp_path, monkeypatch):
     """The first solve runs IPOPT on the MX graph in the virtual machine and compiles the
     NLP's library in the background; the next build loads it (External Functions) and
     solves the same expressions in compiled code. Evaluation order may differ by round-off,
     which IPOPT's iterations carry at most to its tolerance (1e-10 on the scaled optimality
     conditions): the optimum to 1e-9 of Delta and 1e-8 L. -O0 keeps the test's compile
-    short (about 10 s; the product compiles at -O1)."""
+    short (about 10 s; the product compiles at -O1). N = 2: three variables (the epigraph
+    over the two planes) and a Delta row per plane."""
     from limstab.design import nlp
 
     cache = tmp_path / "cache"
@@ -213,14 +215,14 @@ def test_the_compiled_nlp_gives_the_virtual_machines_optimum(tmp_path, monkeypat
     monkeypatch.setenv("LIMSTAB_BACKGROUND_COMPILE", "1")
     monkeypatch.setattr(nlp, "NLP_OPT", "-O0")
     monkeypatch.setattr(nlp, "_SOLVERS", {})
-    vm = solve_fins(3, BETA, CLAY, V, SPEC)
-    assert nlp.build_problem(3, BETA, CLAY, V, SPEC).solver.get_function(
+    vm = solve_fins(N, BETA, CLAY, V, SPEC)
+    assert nlp.build_problem(N, BETA, CLAY, V, SPEC).solver.get_function(
         "nlp_grad_f").class_name() == "MXFunction"
     _wait_for_library(cache, "fin_nlp_k")
     nlp._SOLVERS.clear()
-    assert nlp.build_problem(3, BETA, CLAY, V, SPEC).solver.get_function(
+    assert nlp.build_problem(N, BETA, CLAY, V, SPEC).solver.get_function(
         "nlp_grad_f").class_name() == "External"
-    compiled = solve_fins(3, BETA, CLAY, V, SPEC)
+    compiled = solve_fins(N, BETA, CLAY, V, SPEC)
     assert compiled.objective_value == pytest.approx(vm.objective_value, rel=1e-9)
     assert compiled.body.fin_vertex == pytest.approx(vm.body.fin_vertex, abs=1e-8)
     assert compiled.body.fin_gamma == pytest.approx(vm.body.fin_gamma, abs=1e-8)
