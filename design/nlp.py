@@ -267,8 +267,8 @@ def _template(N: int, beta: float) -> FinnedBody:
 SOLVER_CACHE_SIZE = 8
 """Built solvers and expanded Functions kept per process (each cache, least recently used
 out first): one design job needs at most one per fin count plus two skirts; an expanded
-NLP with its Hessian holds hundreds of MB, and unbounded caches grew a test process to
-10 GB."""
+graph (the robust objectives' margin Function, the skirt's fallback with its Hessian) holds
+hundreds of MB, and unbounded caches grew a test process to 10 GB."""
 
 
 def remember(cache: dict, key, value, size: int = SOLVER_CACHE_SIZE):
@@ -461,8 +461,7 @@ def build_problem(N: int, beta: float, medium: Medium, V: float, spec: DesignSpe
     chis = (0.0, math.pi / 2) if N == 2 else (0.0,)
 
     def margins(med, speeds):
-        # inline MX expressions, expanded with the whole NLP by nlpsol: measured faster to
-        # build (N = 4: 4.9 s) than calls of an expanded margin Function (6.9 s)
+        # inline MX expressions of the mapped load kernels (IPOPT_OPTIONS: not expanded)
         return [margin_expression(tmpl, med.friction, p, med.params(), m, v, chi)
                 for v in speeds for chi in chis]
 
