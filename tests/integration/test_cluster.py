@@ -115,7 +115,9 @@ def test_a_task_lost_on_every_worker_is_a_cluster_error(cluster):
         with pytest.raises(ClusterError, match=r"the Dask cluster at tcp://127\.0\.0\.1:\d+ "
                                                "could not run a task"):
             list(run_tasks(_die, None, [0], client=client))
-        cluster.wait_for_workers(2, timeout=60)  # the nannies restart them
+        # the nannies restart them (a few seconds idle; a CI run on a loaded 2-core machine
+        # once took over 60 s: the wait is for the module's later tests, not a measurement)
+        cluster.wait_for_workers(2, timeout=300)
 
 
 def test_no_scheduler_there_is_a_named_input_error(case, tmp_path):
