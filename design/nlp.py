@@ -525,10 +525,15 @@ machine 2.3-2.5 s."""
 def _nlp_source() -> str:
     """A hash of this module's source: a compiled NLP is a function of it, of the models
     source (:func:`limstab.models.jit.source_digest`, in every key) and of its key."""
-    import hashlib
+    if not _NLP_SOURCE:
+        import hashlib
 
-    with open(__file__, "rb") as fh:
-        return hashlib.sha256(fh.read()).hexdigest()[:16]
+        with open(__file__, "rb") as fh:
+            _NLP_SOURCE.append(hashlib.sha256(fh.read()).hexdigest()[:16])
+    return _NLP_SOURCE[0]
+
+
+_NLP_SOURCE: list = []
 
 
 def _compiled_solver(name: str, key: tuple, nlp: dict, opts: dict):

@@ -104,3 +104,21 @@ def test_the_skirt_falls_back_to_the_exact_hessian():
 
     scan = [margin(x) for x in np.linspace(X_S_MIN, X_S_MAX, 9) * SP.length]
     assert margin(best.body.skirt_start) >= max(scan) - 1e-5 * abs(max(scan))
+
+
+def test_the_base_area_of_arrays_is_that_of_each_point():
+    """The numeric route (one mapped Function call) against the symbolic expression
+    evaluated point by point: the same operations, so equal bits; broadcasting, and an empty
+    scan (a map with no feasible point) gives an empty array."""
+    import casadi as ca
+
+    rng = np.random.default_rng(3)
+    xf, g = rng.uniform(0.0, 1.0, (2, 3)), rng.uniform(0.05, 1.5, (2, 3))
+    S = _area(4, CASE.beta, 1.0, xf, g)
+    a, b = ca.SX.sym("a"), ca.SX.sym("b")
+    sym = ca.Function("S", [a, b], [_area(4, CASE.beta, 1.0, a, b)])
+    assert S.shape == (2, 3)
+    np.testing.assert_array_equal(S, [[float(sym(x, y)) for x, y in zip(r, s)]
+                                      for r, s in zip(xf, g)])
+    assert _area(4, CASE.beta, 1.0, xf, 1.2).shape == (2, 3)
+    assert _area(4, CASE.beta, 1.0, np.zeros(0), np.zeros(0)).shape == (0,)
