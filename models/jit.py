@@ -298,7 +298,7 @@ def compiled(fn, compiler: str = "gcc", opt: str = "-O3"):
     no compiler works. :func:`compiled_by_key` also skips building the graph.
     """
 
-    hit = _BY_FUNCTION.get((id(fn), opt))
+    hit = _BY_FUNCTION.get((id(fn), opt, cache_dir()))
     if hit is not None and hit[0] is fn:
         return hit[1]
     lib = _code_library(fn, opt, compiler)
@@ -307,7 +307,7 @@ def compiled(fn, compiler: str = "gcc", opt: str = "-O3"):
     if lib not in _LOADED:  # loaded by _usable, unless another process just compiled it
         f = _load(_exported(fn), lib)
         _LOADED[lib] = fn if f is None else f
-    _BY_FUNCTION[(id(fn), opt)] = (fn, _LOADED[lib])  # keeps fn alive: its id stays unique
+    _BY_FUNCTION[(id(fn), opt, cache_dir())] = (fn, _LOADED[lib])  # keeps fn alive: its id stays unique
     return _LOADED[lib]
 
 
@@ -369,11 +369,12 @@ def _compiled_by_key(key, build, compiler, opt, background, exports):
     """:func:`compiled_by_key`, returning a Bundle itself where it is not compiled."""
     name = str(key[0])
     what = tuple(exports) if exports else name
-    digest, lib, too_big = _key_paths(key, opt)
-    if ("key", digest) in _LOADED:
-        return _LOADED[("key", digest)]
+    lib, too_big = _key_paths(key, opt)
+    memo = ("key", lib)  # per cache directory: a process may switch $LIMSTAB_CACHE
+    if memo in _LOADED:
+        return _LOADED[memo]
     if os.path.exists(too_big):
-        _LOADED[("key", digest)] = fn = build()
+        _LOADED[memo] = fn = build()
         return fn
     f = cached_by_key(key, opt, exports)
     if f is not None:
@@ -393,13 +394,13 @@ def _compiled_by_key(key, build, compiler, opt, background, exports):
         if os.path.exists(lib):  # the same code was compiled under another key: linked
             f = _load(what, lib)
             if f is not None:
-                _LOADED[("key", digest)] = f
+                _LOADED[memo] = f
                 return f
         _PENDING[lib] = fn  # a later call loads the library once it is there
         return fn
     code_lib = _code_library(fn, opt, compiler)
     if code_lib is None:  # no compiler, or too much code: the virtual machine
-        _LOADED[("key", digest)] = fn
+        _LOADED[memo] = fn
         if _code_too_big(fn):
             _TOO_BIG.discard(id(fn))
             _mark_too_big(too_big)
@@ -411,8 +412,8 @@ def _compiled_by_key(key, build, compiler, opt, background, exports):
     except OSError:
         lib = code_lib
     f = _load(what, lib)
-    _LOADED[("key", digest)] = fn if f is None else f
-    return _LOADED[("key", digest)]
+    _LOADED[memo] = fn if f is None else f
+    return _LOADED[memo]
 
 
 _PENDING: dict = {}
@@ -421,24 +422,26 @@ machine while that library compiles in the background (or could not be compiled)
 
 
 def _key_paths(key: tuple, opt: str) -> tuple:
-    """``(digest, library, too-big marker)`` of a key in the cache (:func:`compiled_by_key`)."""
+    """``(library, too-big marker)`` of a key in the cache (:func:`compiled_by_key`); the
+    library's name holds a hash of the key, the models source and ``opt``."""
     import hashlib
 
     digest = hashlib.sha256((repr(key) + source_digest() + opt).encode()).hexdigest()[:24]
     lib = os.path.join(cache_dir(), f"{key[0]}_k{digest}.so")
-    return digest, lib, lib[:-3] + ".vm"
+    return lib, lib[:-3] + ".vm"
 
 
 def cached_by_key(key: tuple, opt: str = "-O3", exports: tuple | None = None):
     """The compiled library of ``key`` at ``opt`` if the cache has one that loads, else None
     (nothing is built or compiled); ``exports``: a Bundle's names (:func:`compiled_by_key`)."""
-    digest, lib, _ = _key_paths(key, opt)
-    if ("key", digest) in _LOADED:
-        return _LOADED[("key", digest)]
+    lib, _ = _key_paths(key, opt)
+    memo = ("key", lib)
+    if memo in _LOADED:
+        return _LOADED[memo]
     if os.path.exists(lib):
         f = _load(tuple(exports) if exports else str(key[0]), lib)
         if f is not None:
-            _LOADED[("key", digest)] = f
+            _LOADED[memo] = f
             return f
     return None
 

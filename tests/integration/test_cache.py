@@ -107,6 +107,33 @@ def test_cache_info_and_clear(tmp_path):
     assert sorted(os.listdir(cache)) == ["keep.txt"]
 
 
+
+def test_the_process_memory_of_libraries_is_per_cache_directory(tmp_path, monkeypatch):
+    """A process that switches ``$LIMSTAB_CACHE`` (a test run, a script with several caches)
+    finds in the new cache only what is there: the memo of loaded keys and Functions is
+    keyed by the cache's library path, not by the key alone (a CI run failed on that: a
+    library loaded under an earlier test's cache hid the compile this test waited for)."""
+    import casadi as ca
+
+    from limstab.models import jit
+
+    x = ca.SX.sym("x", 3)
+    f = ca.Function("memo_t", [x], [ca.sum1(ca.sin(x) * x)])
+    key = ("memo_t", 1)
+    a, b = tmp_path / "a", tmp_path / "b"
+    monkeypatch.setenv("LIMSTAB_CACHE", str(a))
+    assert jit.compiled_by_key(key, lambda: f, opt="-O0").class_name() == "External"
+    assert jit.cached_by_key(key, "-O0") is not None
+    assert jit.compiled(f, opt="-O0").class_name() == "External"
+    monkeypatch.setenv("LIMSTAB_CACHE", str(b))
+    assert jit.cached_by_key(key, "-O0") is None  # cache b is empty
+    g = jit.compiled_by_key(key, lambda: f, opt="-O0")
+    assert g.class_name() == "External" and len(_compiles(b)) == 1  # compiled into b
+    assert jit.compiled(f, opt="-O0").class_name() == "External"
+    assert len(_compiles(b)) == 1  # the same code: b's library, not compiled again
+    assert float(g(ca.DM([1, 2, 3]))) == float(f(ca.DM([1, 2, 3])))
+
+
 BUILD = """
 import os, sys, time
 import casadi as ca
