@@ -114,7 +114,6 @@ def test_the_process_memory_of_libraries_is_per_cache_directory(tmp_path, monkey
     keyed by the cache's library path, not by the key alone (a CI run failed on that: a
     library loaded under an earlier test's cache hid the compile this test waited for)."""
     import casadi as ca
-
     from limstab.models import jit
 
     x = ca.SX.sym("x", 3)
