@@ -19,7 +19,8 @@ in a medium with ``sigma_n = A1 un^2 + C1`` and no or Coulomb friction (``k sigm
    medium (unloaded).
 4. Traction ``t = -sigma_n nu - k sigma_n U_t / |U_t|``, ``U_t = U - un nu``; moment density
    ``R x t``.
-5. Integrate over ``phi`` (trigonometric polynomials after step 3), then over ``x``.
+5. Integrate over ``phi`` (trigonometric polynomials after step 3: each monomial
+   ``cos^m sin^n`` in closed form), then over ``x`` (a polynomial).
 6. Coefficients per ``V^2``: ``d0 = F_x / V^2`` at ``eps = 0``; ``Y_a = dF_y/da``,
    ``Y_q = dF_y/dq``, ``M_a = dM_z/da``, ``M_q = dM_z/dq``, divided by ``V^2``.
 """
@@ -107,16 +108,30 @@ def derive(friction: str = "coulomb", out=None) -> dict:
     say("Step 5. Linearized integrands, integrated over phi in [0, 2 pi], then x in [0, L]")
 
     def integrate(g):
-        g = sp.expand(sp.simplify(g * dS))
-        gp = sp.simplify(sp.integrate(g, (phi, 0, 2 * sp.pi)))
-        return sp.simplify(sp.integrate(gp, (x, 0, L)))
+        # a polynomial in cos(phi), sin(phi) and x (step 3 removed every root and quotient
+        # of the state): each monomial integrates in closed form (_trig_moment), then x^n
+        # over [0, L]; the same integral as sympy's integrate (a test), without its search:
+        # derive("coulomb") 12 s instead of 70 s
+        c, s = sp.symbols("c_phi s_phi")
+        g = sp.expand(sp.expand_trig(g * dS).subs({sp.cos(phi): c, sp.sin(phi): s}))
+        poly = sp.Poly(g, c, s, x)
+        if poly.free_symbols_in_domain & {phi, c, s, x}:  # pragma: no cover - a wrong step
+            raise ValueError("derive: an integrand that is not a trigonometric polynomial")
+        total = sum(coef * _trig_moment(m, n) * L ** (p + 1) / (p + 1)
+                    for (m, n, p), coef in poly.terms())
+        return total
 
     Fx = integrate(t0[0])
     Fy = integrate(t1[1])
     Mz = integrate(m1[2])
-    say("  F_x(eps = 0)        =", Fx)
-    say("  dF_y/deps           =", Fy)
-    say("  dM_z/deps           =", Mz)
+    def grouped(e):  # for reading: one factored coefficient per perturbation
+        parts = sp.collect(sp.expand(e), [a1, q1], evaluate=False)
+        return " + ".join(f"{v} * ({sp.factor(c)})" if v != 1 else f"({sp.factor(c)})"
+                          for v, c in parts.items())
+
+    say("  F_x(eps = 0)        =", grouped(Fx))
+    say("  dF_y/deps           =", grouped(Fy))
+    say("  dM_z/deps           =", grouped(Mz))
 
     say("Step 6. Coefficients per V^2 (alpha, q components of the eps-derivatives), written")
     say("        as A1 * (dynamic part) + (C1 / V^2) * (strength part)")
@@ -130,6 +145,17 @@ def derive(friction: str = "coulomb", out=None) -> dict:
         res[key] = A1 * dyn + C1 / V**2 * stre
         say(f"  {key:4s} = A1 * ({dyn})" + (f"\n         + C1/V^2 * ({stre})" if stre != 0 else ""))
     return res
+
+
+def _trig_moment(m: int, n: int):
+    """``int_0^{2 pi} cos(phi)^m sin(phi)^n dphi``: zero unless ``m`` and ``n`` are even,
+    else ``2 Gamma((m+1)/2) Gamma((n+1)/2) / Gamma((m+n)/2 + 1)`` (the Beta function over
+    the four quadrants); exact (sympy rationals times pi)."""
+    sp = _sympy()
+    if m % 2 or n % 2:
+        return sp.Integer(0)
+    return sp.simplify(2 * sp.gamma(sp.Rational(m + 1, 2)) * sp.gamma(sp.Rational(n + 1, 2))
+                       / sp.gamma(sp.Rational(m + n, 2) + 1))
 
 
 _CACHE: dict = {}

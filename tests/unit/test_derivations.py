@@ -49,3 +49,15 @@ def test_closed_forms_match_casadi_jacobian(friction):
         scale = max(abs(r.Y_a), abs(r.M_a))
         for key in ("d0", "Y_a", "Y_q", "M_a", "M_q"):
             assert abs(c[key] - getattr(r, key)) < 1e-8 * scale, (key, c[key], getattr(r, key))
+
+
+def test_the_trigonometric_moments_are_sympys_integrals():
+    """Step 5's closed-form moments against sympy's own integration, every power to 5."""
+    sp = pytest.importorskip("sympy")
+    from limstab.models.derivations import _trig_moment
+
+    phi = sp.Symbol("phi", real=True)
+    for m in range(6):
+        for n in range(6):
+            ref = sp.integrate(sp.cos(phi) ** m * sp.sin(phi) ** n, (phi, 0, 2 * sp.pi))
+            assert sp.simplify(_trig_moment(m, n) - ref) == 0, (m, n)
