@@ -33,7 +33,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from .errors import InputError
-from .jit import bound_call, compiled_by_key, cores
+from .jit import bound_call, compiled_by_key, compiled_upgraded, cores
 from .layered_loads import target_arrays
 from .loads import DEFAULT_RESOLUTION, Resolution
 from .medium import check_finite
@@ -266,14 +266,16 @@ def penetrate(body, target, mass_props, impact: Impact, dof: int = 3,
     args = (body.params(), xc, MP, Zs, mass_props.mass, inertia)
     name = build.__name__
     if jit:
-        # -O1: a finned body's right-hand side is 1.8 MB of C (15 s of gcc), its Jacobian
-        # 4.9 MB (50 s); the code runs 2-4 times faster than at -O0, and the Jacobian is most
-        # of a slow impact's time (an oblique body coming to rest across an interface: 224
-        # calls, 33 s of 47 s at -O0)
+        # -O1: a finned body's right-hand side is 1.8 MB of C (15-60 s of gcc), its
+        # Jacobian 4.9 MB (50-180 s); -O1 code runs 2-4 times faster than -O0, and the
+        # Jacobian is most of a slow impact's time (an oblique body coming to rest across an
+        # interface: 224 calls, 33 s of 47 s at -O0). So the Jacobian is compiled at -O0 on a
+        # miss (4x quicker to compile) and at -O1 in the background; every impact looks for
+        # the -O1 library first, so a Monte Carlo switches to it once it is there
         f = compiled_by_key(compile_key(name, body, "layered", res),
                             lambda: build(body, res), opt="-O1")
-        fjac = compiled_by_key(compile_key(f"{name}_jac", body, "layered", res),
-                               lambda: rhs_jacobian(build(body, res)), opt="-O1")
+        fjac = compiled_upgraded(compile_key(f"{name}_jac", body, "layered", res),
+                                 lambda: rhs_jacobian(build(body, res)))
     else:
         f = build(body, res)
         fjac = rhs_jacobian(f)
