@@ -22,7 +22,6 @@ from math import comb
 
 import pytest
 from limstab.design.case import default_design_case_text, parse_design_case, parse_penetration_case
-from limstab.design.montecarlo import run_montecarlo
 from limstab.design.nlp import FinDesign
 from limstab.design.robust_box import CENTRAL, derived_box, derived_speeds, robust_spec
 from limstab.design.robust_study import compare_designs, paired
@@ -214,9 +213,15 @@ def _design(body, objective, margin):
 
 @pytest.mark.slow
 def test_each_design_runs_what_limstab_montecarlo_runs_for_its_body():
-    """Two given finned bodies (no NLP): each design's rows equal ``run_montecarlo`` of the
-    impact case file with that body, the same target, impact and dispersion (the CLI's
-    route), bit for bit; the designs' sample i has the same inputs; the pairs add up."""
+    """Two given finned bodies (no NLP): each design's Monte Carlo is ``run_montecarlo`` of
+    the impact case file with that body, the same target, impact and dispersion (the CLI's
+    route): the same case (every field but the source text), samples and seed, so the same
+    rows (a pure function of them: test_montecarlo, workers and resume); the designs'
+    sample i has the same inputs; the pairs add up."""
+    from dataclasses import replace
+
+    from limstab.design import montecarlo
+
     case = _case(TARGET + DISPERSION + "[montecarlo]\nsamples = 2\nseed = 5\n")
     bodies = {}
     for name, xf, gamma in (("nominal", 0.55, 80.0), ("robust", 0.7, 84.0)):
@@ -225,14 +230,28 @@ def test_each_design_runs_what_limstab_montecarlo_runs_for_its_body():
                 + DISPERSION)
         pc = parse_penetration_case(tomllib.loads(text))
         bodies[name] = (pc, _design(pc.body, "margin", 0.01))
-    said = []
-    cmp = compare_designs(case, None, said.append,
-                          designs={n: d for n, (_, d) in bodies.items()})
+    said, calls = [], []
+    real = montecarlo.run_montecarlo
+
+    def spy(pc, samples, seed=0, **kw):
+        calls.append((pc, samples, seed))
+        return real(pc, samples, seed=seed, **kw)
+
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(montecarlo, "run_montecarlo", spy)
+        cmp = compare_designs(case, None, said.append,
+                              designs={n: d for n, (_, d) in bodies.items()})
     assert cmp.failures == {} and set(cmp.runs) == {"nominal", "robust"}
-    for name, (pc, _) in bodies.items():
-        ref = run_montecarlo(pc, 2, seed=5)
-        assert cmp.runs[name].rows == ref.rows
-        assert all(r["error"] == "" for r in ref.rows.values())
+    assert len(calls) == 2
+    for (name, (pc, _)), (got, samples, seed) in zip(bodies.items(), calls):
+        assert (samples, seed) == (2, 5)
+        # the design's case names its [medium] as the medium of the nose angle; the file
+        # gives the angle itself: not inputs of an impact (the layers are)
+        same = {k: getattr(pc, k) for k in ("medium", "beta_source", "source", "text")}
+        assert replace(got, **same) == pc, name
+        assert all(r["error"] == "" for r in cmp.runs[name].rows.values())
+    pc = bodies["nominal"][0]  # and the file's own run: its first sample, bit for bit
+    assert real(pc, 1, seed=5).rows[0] == cmp.runs["nominal"].rows[0]
     inputs = sorted(case.dispersion)
     for i in range(2):
         a, b = cmp.runs["nominal"].rows[i], cmp.runs["robust"].rows[i]
