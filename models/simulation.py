@@ -48,7 +48,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from .errors import InputError, NumericalError
-from .jit import bound_call, compiled_by_key, compiled_upgraded
+from .jit import bound_call, compiled_upgraded
 from .loads import DEFAULT_RESOLUTION, Resolution
 from .medium import check_finite
 from .motion import compile_key, planar_rhs, quat_matrix, rhs_jacobian, spatial_rhs
@@ -286,8 +286,12 @@ def _rhs_functions(body, medium, dof: int, res: Resolution, jit: bool, mesh):
         f = build(body, medium.friction, res, mesh=mesh)
         return f, rhs_jacobian(f)
     name = build.__name__
-    f = compiled_by_key(compile_key(name, body, medium.friction, res),
-                        lambda: build(body, medium.friction, res))
+    # the right-hand side: -O1 at once, -O3 in the background for the next runs (a finned
+    # body's planar one: gcc 17.6 s at -O1 against 27.2 s at -O3, 85 s on a loaded machine;
+    # the -O3 code is about 20 % faster, 2.5-3.5 against 3.0-4.4 ms a call, alternated;
+    # measured 2026-12-17)
+    f = compiled_upgraded(compile_key(name, body, medium.friction, res),
+                          lambda: build(body, medium.friction, res), now="-O1", later="-O3")
     # the Jacobian is needed a few dozen times a run: -O0 compiles it 4x faster than -O1
     # (spatial, 4 fins: 42 s instead of 186 s), but runs 1.6-5x slower (planar: 4 fins 114
     # against 69 ms a call, the cone 22 against 4 ms), most of a run's compiled time: -O0 at
