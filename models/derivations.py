@@ -117,13 +117,13 @@ def derive(friction: str = "coulomb", out=None) -> dict:
         poly = sp.Poly(g, c, s, x)
         if poly.free_symbols_in_domain & {phi, c, s, x}:  # pragma: no cover - a wrong step
             raise ValueError("derive: an integrand that is not a trigonometric polynomial")
-        total = sum(coef * _trig_moment(m, n) * L ** (p + 1) / (p + 1)
-                    for (m, n, p), coef in poly.terms())
-        return total
+        return sum(coef * _trig_moment(m, n) * L ** (p + 1) / (p + 1)
+                   for (m, n, p), coef in poly.terms())
 
     Fx = integrate(t0[0])
     Fy = integrate(t1[1])
     Mz = integrate(m1[2])
+
     def grouped(e):  # for reading: one factored coefficient per perturbation
         parts = sp.collect(sp.expand(e), [a1, q1], evaluate=False)
         return " + ".join(f"{v} * ({sp.factor(c)})" if v != 1 else f"({sp.factor(c)})"

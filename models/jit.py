@@ -450,9 +450,10 @@ def compiled_upgraded(key: tuple, build, now: str = "-O0", later: str = "-O1"):
     """The compiled library of ``key`` at optimization ``later`` if the cache has it; else the
     one at ``now`` (compiled at once if missing: cheaper to compile, slower to run), and the
     ``later`` one is compiled in the background for the next runs (:func:`compiled_by_key`
-    with ``background``; :func:`background_compiles`). For the large Jacobians the
-    integrators call a few dozen times a run (the Cauchy problem's: gcc -O0 4x faster than
-    -O1, the code 1.6-5x slower)."""
+    with ``background``; :func:`background_compiles`). For the integrators' Functions: the
+    large Jacobians called a few dozen times a run (``-O0`` now, ``-O1`` later: gcc 4x
+    faster, the code 1.6-5x slower) and the simulation's right-hand side (``-O1`` now,
+    ``-O3`` later)."""
     f = cached_by_key(key, later)
     if f is not None:
         return f
