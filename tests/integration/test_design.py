@@ -148,6 +148,20 @@ def test_bad_design_input_is_one_line_naming_the_parameter(capsys, tmp_path, cha
     assert sorted(os.listdir(tmp_path)) == ["bad.toml"]
 
 
+def _nlp_part_only(monkeypatch):
+    """Keep the job to what the objective tests check (the case file through the CLI, the
+    NLP of the best fin count, the comparison rows and the JSON): the studies, the (m, S)
+    map's second process and the simulations are replaced by their "not computed" outcome,
+    which the job and the report handle (tests/integration/test_robustness.py), and which
+    the default job above computes in full."""
+    from limstab.design import job
+
+    monkeypatch.setattr(job, "start_map", lambda case, parallel, say: (None, lambda: None))
+    monkeypatch.setattr(job, "run_studies", lambda case, bodies, say, map_result, failures: {
+        "mass": None, "centre": None, "map": None})
+    monkeypatch.setattr(job, "perturbed_motion", lambda *a, **kw: {})
+
+
 def _design_json(tmp_path, design_lines):
     text = open(os.path.join(os.path.dirname(__file__), "..", "..", "design", "cases",
                              "design_default.toml")).read()
@@ -166,11 +180,12 @@ def _design_json(tmp_path, design_lines):
     return json.loads(out.getvalue())
 
 
-def test_cli_min_span(tmp_path):
+def test_cli_min_span(tmp_path, monkeypatch):
     """The least fins reaching Delta >= 0.03 through the CLI: the target holds (the NLP's
     quadrature is 2e-6 relative to the reported rule, so 1e-6 absolute), the target is active,
     and the span is below the margin objective's (fins as thin and short as the target
     allows)."""
+    _nlp_part_only(monkeypatch)
     res = _design_json(tmp_path, ['objective = "min_span"', "margin_target = 0.03"])
     assert res["objective"] == "min_span"
     assert res["best"]["margin"] >= 0.03 - 1e-6
@@ -187,7 +202,7 @@ def test_cli_min_span(tmp_path):
     assert set(res["sensitivities"]) == {"dspan_dmass", "dspan_dlength", "dspan_dbase_area"}
 
 
-def test_cli_margin_worst(tmp_path):
+def test_cli_margin_worst(tmp_path, monkeypatch):
     """The worst Delta over [200, 600] m/s through the CLI against a second route: the
     frozen Delta(V) of the reported body on the NLP's 6 speeds by a mapped linear analysis
     at the default rule (agreement to the NLP quadrature's 2e-6 relative, 1e-6 absolute)."""
@@ -197,6 +212,7 @@ def test_cli_margin_worst(tmp_path):
     from limstab.models.bodies import FinnedBody
     from limstab.models.stability import margin_vs_speed
 
+    _nlp_part_only(monkeypatch)
     res = _design_json(tmp_path, ['objective = "margin_worst"', "speed_min = 200.0",
                                   "speed_max = 600.0"])
     b = res["best"]

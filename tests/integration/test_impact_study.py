@@ -134,10 +134,14 @@ def test_the_job_studies_the_design_the_cone_and_one_skirt():
     from limstab.design.job import run_impact_study
     from limstab.models import FinnedBody
 
+    # the selection is under test, not the impacts: stiff clay under the soft clay, where
+    # IMPACT_TOML's concrete makes a finned body's stop stiff (LSODA's BDF steps: about a
+    # hundred Jacobians, a minute at the -O0 code of a test run) against 9 s here
     case = _case(IMPACT_TOML.replace("obliquities_deg = [0.0, 45.0, 15.0]",
                                      "obliquities_deg = [15.0]")
                  .replace("alphas_deg = [1.5, 3.0]", "alphas_deg = [1.5]")
-                 .replace("velocity = 500.0", "velocity = 150.0"))
+                 .replace("velocity = 500.0", "velocity = 150.0")
+                 .replace('preset = "concrete"', 'preset = "clay"'))
     beta = case.beta
     cone = Cone(1.0, beta)
     bodies = {"finned": FinnedBody(1.0, beta, 4, 0.5, math.radians(80.0)), "cone": cone,
@@ -151,7 +155,7 @@ def test_the_job_studies_the_design_the_cone_and_one_skirt():
     assert all(r["error"] is None and r["outcome"] in ("stopped", "perforated", "capsized",
                                                        "ricochet") for r in st.rows)
     assert st.to_dict()["layers"] == [{"medium": "soft_clay", "thickness": 2.0},
-                                      {"medium": "concrete", "thickness": None}]
+                                      {"medium": "clay", "thickness": None}]
 
 
 @pytest.mark.parametrize("key, bad", [("obliquities_deg", 90.0), ("obliquities_deg", -1.0),

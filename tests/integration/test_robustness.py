@@ -245,6 +245,15 @@ def test_design_with_a_ribbed_body(design_004):
     assert res["best"]["margin"] > 0 and res["status"] == "Solve_Succeeded"
 
 
+def _recorded_nlps(monkeypatch, run):
+    """The fin NLPs of a failure test replaced by the recorded optima of ``run`` (the same
+    case solved without failures: ``design_004``): the failures under test come after the
+    NLPs, which the recorded run and tests/integration/test_nlp.py check."""
+    assert run.result is not None, run.err
+    per = run.result.per_fin_count
+    monkeypatch.setattr(design.job, "solve_fins", lambda N, beta, medium, V, spec: per[N])
+
+
 def _failing_skirt(*args, **kw):
     raise SolverError("design: IPOPT failed for the cone with a skirt: "
                       "Maximum_Iterations_Exceeded (injected by the test)")
@@ -259,13 +268,14 @@ def test_design_keeps_failed_rows_and_studies(capsys, tmp_path, monkeypatch, des
     """The skirt NLP fails (SolverError) and the (m, S) map fails (NumericalError): exit 0,
     the report is written, the skirt row carries the reason with every other key None, the
     least-drag skirt (started from the best one) is absent with it, the study's reason is
-    in ``failures`` and ``notes``, and the NLP result is the one of the run without
-    failures (the same deterministic solve: 1e-12 relative). Before the fix the first
+    in ``failures`` and ``notes``, and the best design is the one of the run without
+    failures (its recorded NLPs: the failures do not change the choice). Before the fix the first
     failure ended the job (exit 2, no report).
 
     The map runs in this process here (``os.cpu_count() -> 1``, the serial path of
     design.job.start_map): in the CLI's parallel path it runs in a spawned process, which
     imports design.job afresh and does not see a monkeypatch."""
+    _recorded_nlps(monkeypatch, design_004)
     monkeypatch.setattr(design.job, "solve_skirt", _failing_skirt)
     monkeypatch.setattr(design.job, "design_map", _failing_map)
     monkeypatch.setattr(os, "cpu_count", lambda: 1)
@@ -315,6 +325,12 @@ def test_design_keeps_a_failed_least_drag_skirt(capsys, tmp_path, monkeypatch, d
         return real(objective, *args, **kw)
 
     monkeypatch.setattr(design.job, "solve_skirt", fail_least_drag)
+    _recorded_nlps(monkeypatch, design_004)
+    # the studies are not under test here (test_design_keeps_failed_rows_and_studies is)
+    monkeypatch.setattr(design.job, "start_map", lambda case, parallel, say: (None, lambda: None))
+    monkeypatch.setattr(design.job, "run_studies", lambda *a, **kw: {"mass": None,
+                                                                     "centre": None,
+                                                                     "map": None})
     case, pdf = tmp_path / "case.toml", tmp_path / "report.pdf"
     case.write_text(design_case_text("0.0040"))
     rc, out, err = run_main(capsys, "design", case, "--report", pdf, "--json", "--quiet")
