@@ -340,7 +340,12 @@ def test_limstab_design_with_a_dispersion(tmp_path):
 
     text = default_design_case_text().replace("fins = [3, 4, 6]", "fins = [4]")
     case = tmp_path / "case.toml"
-    case.write_text(text + TARGET + DISPERSION + "[montecarlo]\nsamples = 2\n")
+    # A1 fixed: a box of C1 alone, two corners, half the robust NLP's graph (it runs in the
+    # virtual machine in a test run); the four corners of an (A1, C1) box are test_nlp's
+    one = DISPERSION.replace('"target.layer[0].A1" = { dist = "uniform", low = 2160.0, high = '
+                             '2640.0 }\n', "")
+    assert one != DISPERSION
+    case.write_text(text + TARGET + one + "[montecarlo]\nsamples = 2\n")
     pdf = tmp_path / "r.pdf"
     out, err = io.StringIO(), io.StringIO()
     with redirect_stdout(out), redirect_stderr(err):
