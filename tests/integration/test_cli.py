@@ -118,12 +118,12 @@ def test_analyze_json_default_case(capsys, default_result):
     assert res["depth"] > 0 and res["notes"] == []
 
 
-def test_analyze_file_equals_embedded_default(capsys):
+def test_analyze_file_equals_embedded_default(capsys, default_result):
+    """The shipped file through the CLI equals the embedded default through the API (which
+    equals the CLI's embedded default: test_analyze_json_default_case)."""
     rc, out, _ = run_main(capsys, "analyze", str(DEFAULT), "--json")
     assert rc == 0
-    res = json.loads(out)
-    rc, out, _ = run_main(capsys, "analyze", "--json")
-    assert json.loads(out) == res
+    assert json.loads(out) == json.loads(json.dumps(default_result))
 
 
 def test_analyze_table(capsys):
@@ -180,13 +180,13 @@ def test_default_depth_against_quadrature_of_the_drag_law(default_result):
     assert res["depth"] == pytest.approx(H, rel=1e-9)
 
 
-def test_motion_state_sign_convention(tmp_path):
+def test_motion_state_sign_convention(tmp_path, default_result):
     """alpha > 0 gives F_y > 0 (theory section 1)."""
     text = DEFAULT.read_text().replace("alpha_deg = 0.0", "alpha_deg = 1.0")
     res = analyze(loads_case(text))
     assert res["force"][1] > 0
     assert res["alpha_deg"] == pytest.approx(1.0, rel=1e-15)
-    assert res["drag"] == analyze(load_case())["drag"]  # drag is at alpha = 0
+    assert res["drag"] == default_result["drag"]  # drag is at alpha = 0
 
 
 def test_skirt_drag_and_depth_against_closed_form_law():
