@@ -226,11 +226,15 @@ def test_cli_margin_worst(tmp_path, monkeypatch):
 
 def test_map_in_a_second_process_equals_the_serial_map():
     """The CLI computes the (m, S) map in a spawned process while the NLPs run: the same
-    numbers, bit for bit, as computing it in this process."""
+    numbers, bit for bit, as computing it in this process (the default case with one fin
+    count: a third of the map's work, the same route)."""
+    from dataclasses import replace
+
     import numpy as np
     from limstab.design.case import load_design_case
     from limstab.design.job import design_map, start_map
     case = load_design_case(None)
+    case = replace(case, spec=replace(case.spec, fins=(4,)))
     msgs = []
     get, stop = start_map(case, True, msgs.append)
     try:
