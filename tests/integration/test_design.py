@@ -152,8 +152,9 @@ def _nlp_part_only(monkeypatch):
     """Keep the job to what the objective tests check (the case file through the CLI, the
     NLP of the best fin count, the comparison rows and the JSON): the studies, the (m, S)
     map's second process and the simulations are replaced by their "not computed" outcome,
-    which the job and the report handle (tests/integration/test_robustness.py), and which
-    the default job above computes in full."""
+    which the job and the report handle (failed studies: test_robustness.py; no
+    trajectories: test_robust_study.py), and which the default job above computes in
+    full."""
     from limstab.design import job
 
     monkeypatch.setattr(job, "start_map", lambda case, parallel, say: (None, lambda: None))
@@ -226,15 +227,16 @@ def test_cli_margin_worst(tmp_path, monkeypatch):
 
 def test_map_in_a_second_process_equals_the_serial_map():
     """The CLI computes the (m, S) map in a spawned process while the NLPs run: the same
-    numbers, bit for bit, as computing it in this process (the default case with one fin
-    count: a third of the map's work, the same route)."""
+    numbers, bit for bit, as computing it in this process (the default case with two of its
+    three fin counts: two thirds of the map's work, and the best count is still chosen per
+    point)."""
     from dataclasses import replace
 
     import numpy as np
     from limstab.design.case import load_design_case
     from limstab.design.job import design_map, start_map
     case = load_design_case(None)
-    case = replace(case, spec=replace(case.spec, fins=(4,)))
+    case = replace(case, spec=replace(case.spec, fins=(3, 4)))
     msgs = []
     get, stop = start_map(case, True, msgs.append)
     try:

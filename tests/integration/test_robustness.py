@@ -38,7 +38,7 @@ from limstab.design.analysis import analyze
 from limstab.design.case import load_case, loads_case
 from limstab.design.cli import main
 from limstab.design.job import ROW_KEYS
-from limstab.design.nlp import SolverError
+from limstab.design.nlp import DesignError, SolverError
 from limstab.models import optimum
 from limstab.models.errors import NumericalError
 from limstab.models.medium import Medium, preset
@@ -251,7 +251,13 @@ def _recorded_nlps(monkeypatch, run):
     NLPs, which the recorded run and tests/integration/test_nlp.py check."""
     assert run.result is not None, run.err
     per = run.result.per_fin_count
-    monkeypatch.setattr(design.job, "solve_fins", lambda N, beta, medium, V, spec: per[N])
+
+    def recorded(N, beta, medium, V, spec):
+        if isinstance(per[N], str):  # a fin count that failed: fail the same way
+            raise DesignError(per[N])
+        return per[N]
+
+    monkeypatch.setattr(design.job, "solve_fins", recorded)
 
 
 def _failing_skirt(*args, **kw):
@@ -269,7 +275,7 @@ def test_design_keeps_failed_rows_and_studies(capsys, tmp_path, monkeypatch, des
     the report is written, the skirt row carries the reason with every other key None, the
     least-drag skirt (started from the best one) is absent with it, the study's reason is
     in ``failures`` and ``notes``, and the best design is the one of the run without
-    failures (its recorded NLPs: the failures do not change the choice). Before the fix the first
+    failures (its recorded NLPs; the rows are computed again). Before the fix the first
     failure ended the job (exit 2, no report).
 
     The map runs in this process here (``os.cpu_count() -> 1``, the serial path of
@@ -301,7 +307,8 @@ def test_design_keeps_failed_rows_and_studies(capsys, tmp_path, monkeypatch, des
     assert res["studies"]["critical_mass"] is not None and res["studies"]["x_cp"] is not None
     assert any(n.startswith("skirt (best Delta): not computed:") for n in res["notes"])
     assert any(n.startswith("study: (m, S) map: not computed:") for n in res["notes"])
-    assert res["status"] == "Solve_Succeeded"
+    # the NLPs are the recorded ones (not re-checked here); the best body's analysis, done
+    # again in this run, equals the recorded run's (the same deterministic computation)
     ref = design_004.json["best"]
     for k, v in res["best"].items():
         assert v == pytest.approx(ref[k], rel=1e-12), k
