@@ -157,9 +157,9 @@ def _nlp_part_only(monkeypatch):
     full."""
     from limstab.design import job
 
-    monkeypatch.setattr(job, "start_map", lambda case, parallel, say: (None, lambda: None))
-    monkeypatch.setattr(job, "run_studies", lambda case, bodies, say, map_result, failures: {
-        "mass": None, "centre": None, "map": None})
+    from .job_stubs import no_studies
+
+    no_studies(monkeypatch)
     monkeypatch.setattr(job, "perturbed_motion", lambda *a, **kw: {})
 
 

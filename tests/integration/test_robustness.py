@@ -44,6 +44,8 @@ from limstab.models.errors import NumericalError
 from limstab.models.medium import Medium, preset
 from limstab.models.stability import linear_stability, worst_plane
 
+from .job_stubs import no_studies
+
 ROOT = Path(__file__).resolve().parents[2]
 DEFAULT = ROOT / "design" / "cases" / "default.toml"
 DESIGN_DEFAULT = ROOT / "design" / "cases" / "design_default.toml"
@@ -334,10 +336,7 @@ def test_design_keeps_a_failed_least_drag_skirt(capsys, tmp_path, monkeypatch, d
     monkeypatch.setattr(design.job, "solve_skirt", fail_least_drag)
     _recorded_nlps(monkeypatch, design_004)
     # the studies are not under test here (test_design_keeps_failed_rows_and_studies is)
-    monkeypatch.setattr(design.job, "start_map", lambda case, parallel, say: (None, lambda: None))
-    monkeypatch.setattr(design.job, "run_studies", lambda *a, **kw: {"mass": None,
-                                                                     "centre": None,
-                                                                     "map": None})
+    no_studies(monkeypatch)
     case, pdf = tmp_path / "case.toml", tmp_path / "report.pdf"
     case.write_text(design_case_text("0.0040"))
     rc, out, err = run_main(capsys, "design", case, "--report", pdf, "--json", "--quiet")
