@@ -14,7 +14,8 @@ keeps the target's ``X-Z`` plane as the body's ``x-y`` plane (``psi = 0``); spat
 DOF) is general.
 
 Integration as in :mod:`limstab.models.simulation` (LSODA on the compiled right-hand side and
-its CasADi Jacobian), with events located on the dense output: the stop (``V < v_stop``),
+a CasADi Jacobian; its Newton matrix is the Jacobian of the loads at a coarser quadrature,
+:func:`newton_resolution`), with events located on the dense output: the stop (``V < v_stop``),
 capsizing (``alpha > 90 deg``), ricochet (the deepest body point back above ``Z = 0``: the body
 has left through the free surface; without gravity it flies on), perforation (the shallowest
 point beyond the back face of the last non-void layer), full immersion, and every crossing of
@@ -42,7 +43,8 @@ from .serialize import record
 from .simulation import IntegrationError
 from .stability import worst_plane
 
-__all__ = ["Impact", "LayerPassage", "Penetration", "penetrate", "OUTCOMES", "G0",
+__all__ = ["Impact", "LayerPassage", "Penetration", "penetrate", "newton_resolution",
+           "NEWTON_RESOLUTION", "OUTCOMES", "G0",
            "impact_frame"]
 
 OUTCOMES = ("stopped", "ricochet", "perforated", "capsized")
@@ -152,6 +154,7 @@ class Penetration:
     axis_angle: float
     reason: str
     n_rhs: int
+    n_jac: int
     wall_time: float
 
     @property
@@ -185,7 +188,7 @@ class Penetration:
                 "peak_lateral_g": float(np.max(self.lateral_g)),
                 "layers": [layer.to_dict() for layer in self.layers],
                 "reason": self.reason, "rhs_evaluations": self.n_rhs,
-                "wall_time": self.wall_time}
+                "jacobian_evaluations": self.n_jac, "wall_time": self.wall_time}
 
     to_dict = summary
 
@@ -213,14 +216,41 @@ def _extreme_points(body) -> np.ndarray:
     return V[keep]
 
 
+NEWTON_RESOLUTION = Resolution(panels=1, n_axial=4, n_azimuth=4, azimuth_split=1)
+"""The coarsest quadrature of the impacts' Newton matrix (:func:`newton_resolution`)."""
+
+
+def newton_resolution(res: Resolution) -> Resolution:
+    """The quadrature of the Newton matrix of an impact's stiff steps: ``res`` capped field by
+    field at :data:`NEWTON_RESOLUTION` (the contact splits as in ``res``; theory section 10).
+
+    LSODA uses the Jacobian only in the Newton iteration of its implicit (BDF) steps; the
+    error of every step is controlled on the right-hand side at ``res``, so the Newton matrix
+    sets how fast the corrector converges, not what it converges to. The CasADi Jacobian of
+    the loads at this quadrature (16 times fewer Gauss points on a ring than the default) is
+    near enough: measured on a 4-fin body coming to rest in concrete (150 m/s, soft clay over
+    concrete, planar), the rest depth moved by 1.8e-8 relative, LSODA asked for 137 Jacobians
+    instead of 138, and the integration took 26 s instead of 74 s (the -O0 Jacobian: 70 ms a
+    call instead of 420 ms)."""
+    cap = NEWTON_RESOLUTION
+    return Resolution(panels=min(res.panels, cap.panels), n_axial=min(res.n_axial, cap.n_axial),
+                      n_azimuth=min(res.n_azimuth, cap.n_azimuth),
+                      azimuth_split=min(res.azimuth_split, cap.azimuth_split),
+                      contact_split=res.contact_split)
+
+
 def penetrate(body, target, mass_props, impact: Impact, dof: int = 3,
               v_stop: float | None = None, max_path: float | None = None,
               rtol: float = 1e-8, atol: float = 1e-9, res: Resolution = DEFAULT_RESOLUTION,
-              n_out: int = 2000, jit: bool = True) -> Penetration:
+              n_out: int = 2000, jit: bool = True,
+              newton_res: Resolution | None = None) -> Penetration:
     """Integrate the impact of ``body`` (mass properties ``mass_props``) on ``target``
     (:class:`limstab.models.target.Target`) from ``impact`` until it stops, ricochets,
     perforates or capsizes (module docstring). ``dof`` 3 (planar; needs ``impact.planar``) or
-    6; ``v_stop`` [m/s] (default ``max(0.2, 1e-3 V0)``); ``max_path`` [m] (default 1e4 L)."""
+    6; ``v_stop`` [m/s] (default ``max(0.2, 1e-3 V0)``); ``max_path`` [m] (default 1e4 L);
+    ``res``: the loads' quadrature; ``newton_res``: the quadrature of the Newton matrix of
+    the stiff steps (default :func:`newton_resolution` of ``res``; ``res`` itself gives the
+    exact Jacobian, the tests' second route)."""
     if dof not in (3, 6):
         raise InputError(f"penetrate.dof = {dof!r} must be 3 or 6")
     if dof == 3 and not impact.planar:
@@ -265,23 +295,24 @@ def penetrate(body, target, mass_props, impact: Impact, dof: int = 3,
         build, inertia = impact_spatial_rhs, np.asarray(mass_props.inertia, float)
     args = (body.params(), xc, MP, Zs, mass_props.mass, inertia)
     name = build.__name__
+    jres = newton_resolution(res) if newton_res is None else newton_res
     if jit:
         # -O1: a finned body's right-hand side is 1.8 MB of C (15-60 s of gcc), its
-        # Jacobian 4.9 MB (50-180 s); -O1 code runs 2-4 times faster than -O0, and the
-        # Jacobian is most of a slow impact's time (an oblique body coming to rest across an
-        # interface: 224 calls, 33 s of 47 s at -O0). So the Jacobian is compiled at -O0 on a
+        # Jacobian at the Newton quadrature 25 s of gcc at -O0 (38 s at the loads' own);
+        # -O1 code runs 2-4 times faster than -O0, and the Jacobian can be most of a stiff
+        # impact's time (a body coming to rest in concrete). So the Jacobian is compiled at -O0 on a
         # miss (4x quicker to compile) and at -O1 in the background; every impact looks for
         # the -O1 library first, so a Monte Carlo switches to it once it is there
         f = compiled_by_key(compile_key(name, body, "layered", res),
                             lambda: build(body, res), opt="-O1")
-        fjac = compiled_upgraded(compile_key(f"{name}_jac", body, "layered", res),
-                                 lambda: rhs_jacobian(build(body, res)))
+        fjac = compiled_upgraded(compile_key(f"{name}_jac", body, "layered", jres),
+                                 lambda: rhs_jacobian(build(body, jres)))
     else:
         f = build(body, res)
-        fjac = rhs_jacobian(f)
+        fjac = rhs_jacobian(build(body, jres))
     f_of, jac_of = bound_call(f, *args), bound_call(fjac, *args)  # ~1 us a call, not ~50 us
     T = L / V0
-    count = [0]
+    count = [0, 0]  # right-hand sides, Jacobians
 
     def state(Y):
         return Y * scale
@@ -318,6 +349,7 @@ def penetrate(body, target, mass_props, impact: Impact, dof: int = 3,
         return f_of(state(Y)).ravel() * (T / scale)
 
     def jac(tau, Y):
+        count[1] += 1
         return jac_of(state(Y)) * (T / scale)[:, None] * scale[None, :]
 
     # interfaces below the surface (the surface itself: the start, the full-immersion and
@@ -419,7 +451,7 @@ def penetrate(body, target, mass_props, impact: Impact, dof: int = 3,
                        t_full=t_full, alpha_full=alpha_full, q_full=q_full,
                        body_state_full=body_state_full,
                        axis_angle=float(math.acos(np.clip(-axis_z[-1], -1.0, 1.0))),
-                       reason=reason, n_rhs=count[0], wall_time=wall)
+                       reason=reason, n_rhs=count[0], n_jac=count[1], wall_time=wall)
 
 
 def _passages(target, crossings, times, sol, scale, T, speed_of, outcome, body, mass_props,

@@ -14,6 +14,7 @@
 * Ricochet at grazing obliquity and penetration at small obliquity for the same body.
 * Perforation of a slab: the residual speed falls as the slab thickens.
 * Bad impact input is rejected with the parameter named.
+* The coarse Newton matrix of the stiff steps against the exact Jacobian.
 """
 
 from __future__ import annotations
@@ -193,3 +194,33 @@ def test_full_immersion_continues_as_the_cauchy_problem():
     assert k > 0 and r.final_speed == pytest.approx(sim.final_speed, rel=1e-3, abs=1e-3)
     assert math.degrees(np.max(np.abs(r.alpha[k:]))) == pytest.approx(
         math.degrees(sim.max_alpha), rel=1e-4)
+
+
+def test_the_coarse_newton_matrix_keeps_the_motion():
+    """The stiff steps' Newton matrix is the Jacobian of the loads at a coarser quadrature
+    (models.impact.newton_resolution); the second route is the exact Jacobian at the loads'
+    own quadrature. A cone at 300 m/s and 2 deg of attack through clay onto concrete, where it
+    stops (LSODA switches to BDF steps, which use the Jacobian: 10 evaluations each way),
+    ends at the same place. Both runs integrate the same right-hand side under the same error
+    control (rtol 1e-8, atol 1e-9); only the Newton iterates between accepted steps differ.
+    So the end state agrees to the integration's accuracy; 1e-6 relative is the impact's
+    promised depth accuracy (measured: 9e-15). The largest angle of attack is a maximum over
+    the output times, which include each run's own step times: 1e-5 (measured: 2e-9)."""
+    from limstab.models.impact import NEWTON_RESOLUTION, newton_resolution
+    from limstab.models.loads import DEFAULT_RESOLUTION, Resolution
+
+    imp = Impact(300.0, obliquity=0.0, alpha=math.radians(2.0))
+    target = Target((Layer(CLAY, 0.5), Layer(CONCRETE)))
+    coarse = penetrate(CONE, target, STEEL, imp)
+    exact = penetrate(CONE, target, STEEL, imp, newton_res=DEFAULT_RESOLUTION)
+    assert coarse.outcome == exact.outcome == "stopped"
+    assert coarse.n_jac >= 5 and exact.n_jac >= 5
+    sc, se = coarse.summary(), exact.summary()
+    assert sc["jacobian_evaluations"] == coarse.n_jac
+    for key in ("depth", "vertex_depth", "lateral", "path"):
+        assert sc[key] == pytest.approx(se[key], rel=1e-6), key
+    assert sc["max_alpha_deg"] == pytest.approx(se["max_alpha_deg"], rel=1e-5)
+    # the cap is field by field, and never finer than the loads' own quadrature
+    assert newton_resolution(DEFAULT_RESOLUTION) == NEWTON_RESOLUTION
+    fine = Resolution(panels=3, n_axial=2, n_azimuth=16, azimuth_split=3, contact_split=False)
+    assert newton_resolution(fine) == Resolution(1, 2, 4, 1, False)
