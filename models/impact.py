@@ -297,12 +297,13 @@ def penetrate(body, target, mass_props, impact: Impact, dof: int = 3,
     name = build.__name__
     jres = newton_resolution(res) if newton_res is None else newton_res
     if jit:
-        # -O1: a finned body's right-hand side is 1.8 MB of C (15-60 s of gcc), its
-        # Jacobian at the Newton quadrature 25 s of gcc at -O0 (38 s at the loads' own);
-        # -O1 code runs 2-4 times faster than -O0, and the Jacobian can be most of a stiff
-        # impact's time (a body coming to rest in concrete). So the Jacobian is compiled at -O0 on a
-        # miss (4x quicker to compile) and at -O1 in the background; every impact looks for
-        # the -O1 library first, so a Monte Carlo switches to it once it is there
+        # -O1: a finned body's right-hand side is 1.8 MB of C (15-60 s of gcc); its Jacobian
+        # at the Newton quadrature takes about as long to compile (36 s at -O0 in a test run,
+        # 41 s at the loads' own quadrature) but runs 6x faster (70 against 420 ms a call at
+        # -O0). -O1 code runs 2-4 times faster than -O0, and the Jacobian can be most of a
+        # stiff impact's time (a body coming to rest in concrete). So the Jacobian is compiled
+        # at -O0 on a miss (4x quicker to compile) and at -O1 in the background; every impact
+        # looks for the -O1 library first, so a Monte Carlo switches to it once it is there
         f = compiled_by_key(compile_key(name, body, "layered", res),
                             lambda: build(body, res), opt="-O1")
         fjac = compiled_upgraded(compile_key(f"{name}_jac", body, "layered", jres),
