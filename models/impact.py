@@ -298,8 +298,8 @@ def penetrate(body, target, mass_props, impact: Impact, dof: int = 3,
     jres = newton_resolution(res) if newton_res is None else newton_res
     if jit:
         # -O1: a finned body's right-hand side is 1.8 MB of C (15-60 s of gcc); its Jacobian
-        # at the Newton quadrature takes about as long to compile (36 s at -O0 in a test run,
-        # 41 s at the loads' own quadrature) but runs 6x faster (70 against 420 ms a call at
+        # at the Newton quadrature compiles in 26 s at -O0 (39 s at the loads' own quadrature;
+        # each alone on an idle machine) and runs 6x faster (70 against 420 ms a call at
         # -O0). -O1 code runs 2-4 times faster than -O0, and the Jacobian can be most of a
         # stiff impact's time (a body coming to rest in concrete). So the Jacobian is compiled
         # at -O0 on a miss (4x quicker to compile) and at -O1 in the background; every impact
