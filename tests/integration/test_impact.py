@@ -220,6 +220,12 @@ def test_the_coarse_newton_matrix_keeps_the_motion():
     for key in ("depth", "vertex_depth", "lateral", "path"):
         assert sc[key] == pytest.approx(se[key], rel=1e-6), key
     assert sc["max_alpha_deg"] == pytest.approx(se["max_alpha_deg"], rel=1e-5)
+    # the virtual machine's route (jit=False) builds the same coarse Newton matrix: the same
+    # operations as the compiled code, so the same run to round-off (measured: bit for bit)
+    vm = penetrate(CONE, target, STEEL, imp, jit=False).summary()
+    assert vm["jacobian_evaluations"] == coarse.n_jac
+    for key in ("depth", "vertex_depth", "lateral", "path", "max_alpha_deg"):
+        assert vm[key] == pytest.approx(sc[key], rel=1e-12), key
     # the cap is field by field, and never finer than the loads' own quadrature
     assert newton_resolution(DEFAULT_RESOLUTION) == NEWTON_RESOLUTION
     fine = Resolution(panels=3, n_axial=2, n_azimuth=16, azimuth_split=3, contact_split=False)
