@@ -105,12 +105,42 @@ def test_analyze_gives_finite_numbers_and_delta_is_h_plus_c_over_m(case_dict):
             assert math.isfinite(v), (where, v)
     json.dumps(r, allow_nan=False)
     h, c, m = r["static_margin"], r["margin_c"], r["mass"]
-    assert r["margin"] == pytest.approx(h + c / m, rel=1e-9, abs=1e-12 * (abs(h) + abs(c / m)))
+    mp = case.mass_properties()
+    lin = linear_stability(case.body, case.medium, mp, case.motion.velocity,
+                           math.radians(r["plane_deg"]))
+    assert r["margin"] == lin.margin  # the reported plane is the one analysed
+    assert abs(r["margin"] - (h + c / m)) <= _identity_bound(lin)
     if _is_optimum_body(case.body):
         f = optimum.resistance(case.body.beta, case.motion.velocity, case.medium)
-        assert r["drag"] == pytest.approx(float(f) * r["base_area"], rel=1e-9)
+        err = abs(r["drag"] - float(f) * r["base_area"])
+        if err > _roundoff(case.body, r["drag"]):  # else within round-off, whatever the rule
+            state = planar_state(case.motion.velocity, 0.0, 0.0)
+            F, M = patch_loads(case.body, case.medium, mp.x_c, *state)
+            bound = _patch_error(case.body, case.medium, mp.x_c, state, np.r_[F, M / case.body.length])
+            assert err <= bound[0] + _roundoff(case.body, r["drag"])
     if r["critical_mass"] is not None:  # Delta (from A) changes sign at the critical mass
         assert h < 0 < c and (m < r["critical_mass"]) == (r["margin"] > 0)
+
+
+def _identity_bound(lin) -> float:
+    """The round-off bound of ``Delta = h + c/m`` between its two routes.
+
+    Both are rational functions of the same eight floats (``d0, Y_a, Y_q, M_a, M_q`` of one
+    call of the linear system, and ``m, J, L``): ``Delta = J det(A) / (L^3 |Y_a|)`` with ``A``
+    of :func:`limstab.models.motion.plane_matrix`, and ``h = M_a/(L Y_a)``, ``c`` of
+    :attr:`LinearStability.c`. No route has more than 16 roundings in a chain, so each is off
+    its exact value by at most ``gamma_16`` (``16 u / (1 - 16 u)``) times the same expression
+    evaluated on absolute values (Higham, Accuracy and Stability of Numerical Algorithms,
+    section 3.1): ``J (|a11| |a22| + |a12| |a21|) / (L^3 |Y_a|)`` with the entries summed in
+    absolute value, and ``|h| + cbar / m``. The bound is the sum of the two."""
+    d0, Ya, Yq, Ma, Mq = (abs(v) for v in (lin.d0, lin.Y_a, lin.Y_q, lin.M_a, lin.M_q))
+    L, m, J = lin.length, lin.mass, lin.J
+    a11, a12 = L / m * (d0 + Ya), 1 + L * Yq / m
+    a21, a22 = L**2 * Ma / J, L**2 * Mq / J + L * d0 / m
+    delta_bar = J * (a11 * a22 + a12 * a21) / (L**3 * Ya)
+    c_bar = ((d0 + Ya) * (Mq + d0 * J / m / L) + Yq * Ma) / Ya
+    g16 = 16 * UNIT_ROUNDOFF / (1 - 16 * UNIT_ROUNDOFF)
+    return g16 * (delta_bar + abs(lin.static_margin) + c_bar / m)
 
 
 # -- loads -------------------------------------------------------------------------------------
