@@ -49,6 +49,7 @@ import casadi as ca
 import numpy as np
 
 from .medium import FRICTION_MODELS, InputError, Medium, check_finite, tangential_stress
+from .stress import NEVER_SWITCHES, switch_velocity
 
 __all__ = [
     "BETA_MAX",
@@ -303,16 +304,18 @@ def switch_speed(beta, medium: Medium) -> float:
 
     ``k (A1 V_sw^2 sin^2 beta + C1) = tau_s``, so ``V_sw^2 = (tau_s - k C1) / (k A1 sin^2 beta)``.
     Coulomb friction below ``V_sw``, the cap ``tau_s`` above. Returns 0 if ``k C1 >= tau_s`` (cap
-    at every speed) and ``inf`` if the cap is never reached (``k = 0`` or not mixed).
+    at every speed) and ``inf`` if the cap is never reached (not mixed, ``k A1`` at most
+    :data:`~limstab.models.stress.KA_FLOOR`, or a switch beyond the load graphs'
+    :data:`~limstab.models.stress.NEVER_SWITCHES`: the rule of :func:`switch_velocity`).
     """
     medium = _check_medium(medium)
     b = float(_check_beta(beta))
-    if medium.friction != "mixed" or medium.k == 0:
+    if medium.friction != "mixed":
         return math.inf
-    num = medium.tau_s - medium.k * medium.C1
-    if num <= 0:
-        return 0.0
-    return math.sqrt(num / (medium.k * medium.A1 * math.sin(b) ** 2))
+    # the normal velocity of the switch, by the load graphs' own rule (a k A1 too small to
+    # switch, 5e-324 say, is no switch: k A1 sin^2 beta underflowed to a division by zero)
+    u_sw = float(switch_velocity(ca.DM(medium.params())))
+    return math.inf if u_sw >= NEVER_SWITCHES else u_sw / math.sin(b)
 
 
 # -- optimum angles -------------------------------------------------------------------------

@@ -82,7 +82,11 @@ class LinearStability:
 
     @property
     def det(self) -> float:
-        return float(np.linalg.det(self.A))
+        """``det A`` written out, as :func:`mapped_margins` forms it (``numpy.linalg.det``
+        goes through ``log |det|`` and loses about ``|ln det|`` units of round-off: 45 of
+        them at ``det A = 7e14``, a 12 g cone in concrete)."""
+        A = self.A
+        return float(A[0, 0] * A[1, 1] - A[0, 1] * A[1, 0])
 
     @property
     def stable(self) -> bool:

@@ -338,3 +338,18 @@ def test_property_beta_d_is_global_minimum(friction, k, V, beta):
     b = opt.drag_optimum_angle(V, m)
     # exact minimum: no angle does better, up to rounding of f (1e-13 relative)
     assert f_np(b, V, m) <= f_np(beta, V, m) * (1 + 1e-13)
+
+
+def test_switch_speed_written_out_and_a_subnormal_k():
+    """The switch speed solves ``k (A1 V^2 sin^2 beta + C1) = tau_s`` (written out here), and a
+    ``k`` whose ``k A1`` is at or below the load graphs' floor never switches: ``k = 5e-324``
+    (found by the property tests) divided by an underflowed ``k A1 sin^2 beta`` before."""
+    m = clay("mixed", 0.1)
+    beta = 0.1
+    v = opt.switch_speed(beta, m)
+    stress = m.k * (m.A1 * (v * math.sin(beta)) ** 2 + m.C1)
+    assert stress == pytest.approx(m.tau_s, rel=1e-14)
+    tiny = m.with_(k=5e-324)
+    assert opt.switch_speed(beta, tiny) == math.inf
+    H = opt.depth(beta, 300.0, 1.0, 0.01, tiny)
+    assert H == pytest.approx(opt.depth(beta, 300.0, 1.0, 0.01, m.with_(k=0.0)), rel=1e-12)
