@@ -410,11 +410,18 @@ def target_loads_function(body, res: Resolution = DEFAULT_RESOLUTION,
     p = ca.MX.sym("p", len(body.PARAM_NAMES))
     MP, g, h0, Z = ca.MX.sym("MP", 5, K), ca.MX.sym("g", 3), ca.MX.sym("h0"), ca.MX.sym("Z", 2, K)
     H = halfspace_loads_function(body, GENERAL, res, symmetry)
+    zmin, zmax = body_depth_range(body.family_max_radius(p), p[1], g, h0)
     F, M = ca.MX.zeros(3, 1), ca.MX.zeros(3, 1)
     for k in range(K):
         F_top, M_top = H(Uc, Om, p, xc, MP[:, k], g, h0, Z[0, k])
         F_bot, M_bot = H(Uc, Om, p, xc, MP[:, k], g, h0, Z[1, k])
-        F, M = F + F_top - F_bot, M + M_top - M_bot
+        # a layer the whole body has passed (or not reached) holds nothing: both planes give
+        # the unclipped loads (or both nothing), which cancel exactly; skipped at run time, so
+        # a body deep in the k-th layer costs one evaluation of the loads, not 2k - 1
+        away = ca.logic_or(zmin >= Z[1, k], zmax < Z[0, k])
+        layer = ca.if_else(away, ca.MX.zeros(6, 1), ca.vertcat(F_top - F_bot, M_top - M_bot),
+                           True)
+        F, M = F + layer[0:3], M + layer[3:6]
     fn = ca.Function(f"{body.kind}_target_loads", [Uc, Om, p, xc, MP, g, h0, Z], [F, M],
                      ["U_c", "Omega", "p", "x_c", "MP", "g", "h0", "Z"], ["F", "M"])
     _KERNELS[key] = fn

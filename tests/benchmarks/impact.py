@@ -66,7 +66,7 @@ def loads_per_second(case, bodies):
         th = math.radians(70.0)  # the axis 20 deg from the normal, pitched 2 deg more
         mesh = body_mesh(body, 64)
         for label, zc in (("half immersed", 0.5 * float(body.length) * math.sin(th)),
-                          ("immersed", 1.5)):
+                          ("immersed", 1.5), ("across the slab", 3.3), ("past the slab", 5.0)):
             X = np.array([0.0, zc, th, -560.0, 20.0, 15.0])
             t_rhs = per_call(lambda X=X: f(X, *args))
             c, s = math.cos(th), math.sin(th)

@@ -107,6 +107,26 @@ def test_void_gap_and_above_the_surface():
         assert np.all(F == 0) and np.all(M == 0)
 
 
+@pytest.mark.parametrize("name", ["cone", "finned"])
+def test_a_body_past_the_upper_layers_carries_its_own_layer_alone(name):
+    """Layers the body has wholly passed are skipped (models/layered_loads.py): the loads of a
+    body deep in the third layer are those of that medium as a half-space, to the last bit
+    (the skipped layers held ``H - H = 0`` exactly before), and a body below the back face of
+    a finite target carries nothing."""
+    body = BODIES[name]
+    Uc, Om, g = _oblique_state()
+    h0 = 4.0  # the whole body lies below 2.2 m (its bounding cylinder too)
+    three = Target((Layer(SOFT, 0.8), Layer(CLAY, 0.5), Layer(CONCRETE)))
+    F, M = target_loads(body, three, 0.7, Uc, Om, g, h0)
+    F0, M0 = target_loads(body, half_space(CONCRETE), 0.7, Uc, Om, g, h0)
+    assert np.linalg.norm(F0) > 0
+    np.testing.assert_array_equal(F, F0)
+    np.testing.assert_array_equal(M, M0)
+    slab = Target((Layer(SOFT, 0.8), Layer(CLAY, 0.5)))
+    F, M = target_loads(body, slab, 0.7, Uc, Om, g, h0)
+    assert np.all(F == 0) and np.all(M == 0)
+
+
 def test_clipped_evaluation_of_an_immersed_body_is_the_full_loads():
     """The layer's bottom lies inside the bounding cylinder but below the whole cone (the
     cylinder is conservative at the vertex): the clipped integrals run, and give the loads."""
