@@ -149,6 +149,37 @@ def test_ricochet_at_grazing_obliquity_and_penetration_at_small():
     assert steep.outcome == "stopped" and steep.residual_speed == 0.0
 
 
+def _deepest_point(body, C, axis, x_c):
+    """The deepest point of a cone (target frame) from its geometry: the vertex, or the lowest
+    point of the base rim."""
+    vertex = C - x_c * axis
+    down = np.array([0.0, 0.0, 1.0]) - axis[2] * axis  # e_Z across the axis
+    rim = vertex + body.length * axis + body.base_radius * down / np.linalg.norm(down)
+    return max((vertex, rim), key=lambda P: P[2])
+
+
+def test_a_grazing_cone_is_measured_from_its_first_contact_point():
+    """What ``lateral`` means (theory section 10, "Target frame"). At 88 deg the cone's axis is
+    2 deg from the surface, within its 8 deg half-angle, so it first touches the surface with
+    its base rim, about L behind the vertex: the origin of the target frame, and of the
+    lateral offset of C, is that point (the deepest point at impact, found here from the
+    geometry), and a ricochet ends when the deepest point is back on the surface. This settles
+    the 88 deg ricochet of issue 24 (3.48 m against 2.48 m of a route with its origin at the
+    vertex): the two differ by the vertex's initial X, 1.004 m here."""
+    light = CONE.mass_properties(density=2700.0)
+    r = penetrate(CONE, Target((Layer(CONCRETE),)), light, Impact(300.0, math.radians(88.0)))
+    assert r.outcome == "ricochet"
+    first = _deepest_point(CONE, r.position[0], r.axis[0], light.x_c)
+    assert np.abs(first).max() < 1e-12  # the origin, on the surface
+    vertex0 = r.position[0] - light.x_c * r.axis[0]
+    th = math.radians(88.0)  # the vertex is L sin(th) + R cos(th) ahead of the rim's point
+    assert vertex0[0] == pytest.approx(CONE.length * math.sin(th) + CONE.base_radius * math.cos(th),
+                                       rel=1e-12)
+    last = _deepest_point(CONE, r.position[-1], r.axis[-1], light.x_c)
+    assert abs(last[2]) < 1e-9 * CONE.length  # the exit event: the body is out
+    assert r.summary()["lateral"] == math.hypot(*r.position[-1, :2])
+
+
 def test_perforation_residual_speed_falls_with_thickness():
     speeds = []
     for h in (0.1, 0.2, 0.4):
