@@ -34,7 +34,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from .errors import InputError
-from .jit import bound_call, compiled_by_key, compiled_upgraded, cores
+from .jit import bound_call, compiled_by_key, compiled_upgraded
 from .layered_loads import target_arrays
 from .loads import DEFAULT_RESOLUTION, Resolution
 from .medium import check_finite
@@ -404,9 +404,14 @@ def penetrate(body, target, mass_props, impact: Impact, dof: int = 3,
     axial = dof == 3 and impact.obliquity == 0.0 and impact.alpha == 0.0 and impact.omega == 0.0
     mask = np.array([0.0, 1.0, 0.0, 1.0, 0.0, 0.0]) if axial else np.ones(len(X0))
 
+    calls = {}  # scaled time -> (state, its derivative) of the last right-hand side there
+
     def rhs(tau, Y):
         count[0] += 1
-        return f_of(state(Y)).ravel() * (T / scale) * mask
+        X = state(Y)
+        dX = f_of(X).ravel()
+        calls[tau] = (X, dX)
+        return dX * (T / scale) * mask
 
     def jac(tau, Y):
         count[1] += 1
@@ -450,10 +455,7 @@ def penetrate(body, target, mass_props, impact: Impact, dof: int = 3,
     tau = np.unique(np.r_[np.linspace(0.0, sol.t[-1], n_out), sol.t])
     X = sol.sol(tau).T * scale
     t = tau * T
-    # accelerations at the integrator's own steps (one mapped call of the right-hand side;
-    # the steps are dense where the loads change), interpolated to the output grid
-    Xs = sol.y.T * scale
-    dXs = np.array(f.map(len(sol.t), "thread", cores())(Xs.T, *args)).T
+    Xs, dXs = _step_derivatives(sol, calls, scale, f, args)
     if dof == 3:
         acc_s = np.c_[dXs[:, 3] - Xs[:, 5] * Xs[:, 4], dXs[:, 4] + Xs[:, 5] * Xs[:, 3]]
     else:
@@ -513,6 +515,31 @@ def penetrate(body, target, mass_props, impact: Impact, dof: int = 3,
                        axis_angle=float(math.acos(np.clip(-axis_z[-1], -1.0, 1.0))),
                        reason=reason, n_rhs=count[0], n_jac=count[1], wall_time=wall,
                        axial=bool(axial))
+
+
+def _step_derivatives(sol, calls, scale, f, args):
+    """The state and its time derivative (physical units, ``n x len(state)`` each) at the
+    integrator's steps ``sol.t``, for the peak accelerations.
+
+    LSODA evaluates the right-hand side at every step's time, on its last corrector iterate,
+    which lies within a few units of the step's error test (``atol + rtol |X|``) of the
+    accepted state: those calls (``calls``: scaled time -> (state, derivative), recorded by
+    the right-hand side) are taken as they are (tested against the accepted states); only the
+    steps without one (a terminal event's time) are evaluated, in one mapped call. Evaluating
+    every step again after the integration cost about half as many right-hand sides as the
+    integration itself."""
+    n = len(sol.t)
+    have = [k for k in range(n) if sol.t[k] in calls]
+    miss = [k for k in range(n) if sol.t[k] not in calls]
+    Xs = np.empty((n, sol.y.shape[0]))
+    dXs = np.empty_like(Xs)
+    for k in have:
+        Xs[k], dXs[k] = calls[sol.t[k]]
+    if miss:
+        Xm = sol.y[:, miss].T * scale
+        Xs[miss] = Xm
+        dXs[miss] = np.array(f.map(len(miss))(Xm.T, *args)).T
+    return Xs, dXs
 
 
 def _passages(target, crossings, times, sol, scale, T, speed_of, outcome, body, mass_props,

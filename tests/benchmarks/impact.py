@@ -15,7 +15,9 @@ time of the first access to the compiled right-hand side: a compile on a miss, e
     optimum cone and the default finned body: wall time of the integration, right-hand-side
     calls, the time per call, and the numpy route's estimated time for the same calls;
 (i) the whole ``limstab penetrate`` process on its embedded default, next to ``python -c
-    "import casadi"``.
+    "import casadi"``;
+(j) where the default penetrate's right-hand-side calls go: their number and time per call
+    by the depth of C (0.5 m bins), and the integrator's steps.
 """
 
 from __future__ import annotations
@@ -116,11 +118,50 @@ def process():
           f"{min(t_pen):.1f} s / {max(t_pen):.1f} s (best / worst of 2)")
 
 
+def phases(case):
+    print("\n(j) the default penetrate's right-hand sides by the depth of C (compiled, warm)")
+    import limstab.models.impact as impact_module
+
+    calls = []
+    solve = impact_module.solve_ivp
+    zi = 1 if case.dof == 3 else 2  # the depth of C in the scaled state (scale L)
+
+    def timed(fun, *a, **k):
+        def f(t, Y):
+            t0 = time.perf_counter()
+            out = fun(t, Y)
+            calls.append((Y[zi], time.perf_counter() - t0))
+            return out
+        sol = solve(f, *a, **k)
+        calls.append(("steps", len(sol.t)))
+        return sol
+
+    mp = case.mass_properties()
+    penetrate(case.body, case.target, mp, case.impact, dof=case.dof, v_stop=case.v_stop)
+    impact_module.solve_ivp = timed
+    try:
+        penetrate(case.body, case.target, mp, case.impact, dof=case.dof, v_stop=case.v_stop)
+    finally:
+        impact_module.solve_ivp = solve
+    steps = calls.pop()[1]
+    z = np.array([c[0] for c in calls]) * float(case.body.length)
+    dt = np.array([c[1] for c in calls])
+    print(f"{len(z)} calls, {dt.sum():.2f} s, {steps} steps; interfaces at "
+          f"{', '.join(f'{v:g}' for v in case.target.interfaces)} m")
+    print(f"{'depth of C m':>14s} {'calls':>6s} {'ms/call':>8s} {'s':>6s}")
+    for lo in np.arange(math.floor(2 * z.min()) / 2, z.max(), 0.5):
+        m = (z >= lo) & (z < lo + 0.5)
+        if m.any():
+            print(f"{lo:6.2f}..{lo + 0.5:5.2f} {m.sum():6d} {dt[m].mean() * 1e3:8.2f} "
+                  f"{dt[m].sum():6.2f}")
+
+
 def main():
     case, bodies = _bodies()
     loads_per_second(case, bodies)
     impacts(case, bodies)
     process()
+    phases(case)
 
 
 if __name__ == "__main__":

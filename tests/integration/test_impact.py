@@ -180,6 +180,39 @@ def test_a_grazing_cone_is_measured_from_its_first_contact_point():
     assert r.summary()["lateral"] == math.hypot(*r.position[-1, :2])
 
 
+def test_peak_accelerations_from_the_integrators_calls(monkeypatch):
+    """The accelerations at the steps come from the right-hand sides LSODA evaluated there
+    (models/impact.py, ``_step_derivatives``); the second route evaluates the right-hand side
+    again at the accepted states. The call's state is the corrector's last iterate, within a
+    few units of the error test (rtol 1e-8) of the accepted one, so the two differ by rtol
+    times the loads' relative sensitivity to the state (order one: 1.6e-8 measured on the
+    default case): 1e-6 of the largest acceleration allows a sensitivity of 100."""
+    import limstab.models.impact as impact_module
+
+    seen = {}
+    recorded = impact_module._step_derivatives
+
+    def both(sol, calls, scale, f, args):
+        Xs, dXs = recorded(sol, calls, scale, f, args)
+        X = sol.y.T * scale
+        seen["states"] = (Xs, X, scale)
+        seen["derivatives"] = (dXs, np.array(f.map(len(sol.t))(X.T, *args)).T)
+        return Xs, dXs
+
+    monkeypatch.setattr(impact_module, "_step_derivatives", both)
+    imp = Impact(400.0, obliquity=math.radians(25.0), alpha=math.radians(3.0), omega=5.0)
+    r = penetrate(CONE, LAYERED, STEEL, imp)
+    Xs, X, scale = seen["states"]
+    assert np.max(np.abs(Xs - X) / (1e-9 * scale + 1e-8 * np.abs(X))) < 10
+    new, old = seen["derivatives"]
+    acc_new = np.c_[new[:, 3] - Xs[:, 5] * Xs[:, 4], new[:, 4] + Xs[:, 5] * Xs[:, 3]]
+    acc_old = np.c_[old[:, 3] - X[:, 5] * X[:, 4], old[:, 4] + X[:, 5] * X[:, 3]]
+    top = np.abs(acc_old).max()
+    assert np.abs(acc_new - acc_old).max() < 1e-6 * top
+    assert r.summary()["peak_deceleration_g"] == pytest.approx(acc_old[:, 0].max() / 9.80665,
+                                                               rel=1e-6)
+
+
 def test_perforation_residual_speed_falls_with_thickness():
     speeds = []
     for h in (0.1, 0.2, 0.4):
