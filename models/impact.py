@@ -132,8 +132,9 @@ class LayerPassage:
 class Penetration:
     """An impact's motion and outcome. Arrays over the output times: ``t`` [s], ``position``
     (n x 3) of C in the target frame [m] (origin: the body's first point of contact with the
-    surface, which for a grazing body may be its base rim, theory section 10), ``velocity`` (n x 3) [m/s], ``axis`` (n x 3) the body
-    axis ``e_x`` (vertex to base) in the target frame, ``speed``, ``alpha``
+    surface, which for a grazing body may be its base rim, theory section 10), ``velocity``
+    (n x 3) [m/s], ``axis`` (n x 3) the body axis ``e_x`` (vertex to base) in the target
+    frame, ``speed``, ``alpha``
     [rad] (total angle of attack), ``vertex_depth`` [m]; at the integrator's steps ``t_steps``
     [s]: ``axial_g`` and ``lateral_g``, the acceleration of C along the axis (positive
     decelerating) and across it, in g. Scalars:
