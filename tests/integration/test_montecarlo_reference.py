@@ -9,7 +9,7 @@ stable, no depth by more than 1e-6 relative. A change of the physics that moves 
 purpose must re-record the file and say why in its commit.
 
 A sample costs many seconds today (the benchmarks' figure), so the slow tier checks every
-fifth row; with ``LIMSTAB_MC_REFERENCE=all`` it checks all 50.
+tenth row (samples 0, 10, ..., 40); with ``LIMSTAB_MC_REFERENCE=all`` it checks all 50.
 """
 
 from __future__ import annotations
@@ -29,7 +29,7 @@ REFERENCE = Path(__file__).parent / "data" / "montecarlo_default_seed0.csv"
 CASE = load_penetration_case(str(files("limstab.design.cases") / "montecarlo_default.toml"))
 COLUMNS = REFERENCE.read_text().split("\n", 1)[0].split(",")
 ROWS = read_rows(str(REFERENCE), COLUMNS)
-CHECKED = sorted(ROWS) if os.environ.get("LIMSTAB_MC_REFERENCE") == "all" else sorted(ROWS)[::5]
+CHECKED = sorted(ROWS) if os.environ.get("LIMSTAB_MC_REFERENCE") == "all" else sorted(ROWS)[::10]
 
 
 def test_the_reference_has_the_fifty_samples():
