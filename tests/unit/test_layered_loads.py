@@ -180,10 +180,12 @@ def test_bad_targets_are_rejected():
     assert half_space(CLAY).medium_at(3.0) is CLAY and half_space(CLAY).medium_at(-1) is None
 
 
-@pytest.mark.parametrize("body", [FinnedBody(1.0, BETA, 3, 0.4, math.radians(75.0), 0.3),
-                                  FinnedBody(1.0, BETA, 4, 0.0, math.pi / 4, -1.1),
-                                  FinnedBody(1.0, BETA, 2, 0.3, math.radians(80.0), 0.7)],
-                         ids=["finned-3", "pyramid-4", "finned-2"])
+@pytest.mark.parametrize("body", [
+    FinnedBody(1.0, BETA, 3, 0.4, math.radians(75.0), 0.3),
+    # the same sector code on two more families: 15-20 s each (graph building), slow tier
+    pytest.param(FinnedBody(1.0, BETA, 4, 0.0, math.pi / 4, -1.1), marks=pytest.mark.slow),
+    pytest.param(FinnedBody(1.0, BETA, 2, 0.3, math.radians(80.0), 0.7), marks=pytest.mark.slow),
+], ids=["finned-3", "pyramid-4", "finned-2"])
 def test_one_sector_graph_gives_the_loads_of_every_patch(body):
     """The loads of a finned body by one sector's graph mapped over the N turned states
     (models/loads.py sector_sum) against every patch in one graph: the same integrals in
