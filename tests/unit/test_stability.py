@@ -277,3 +277,73 @@ def test_bad_input_is_named():
         linear_stability(body, CLAY, mp, -5.0)
     with pytest.raises(InputError, match="speeds"):
         margin_vs_speed(body, CLAY, mp, [100.0, float("nan")])
+
+
+def _mesh_coefficients(mesh, body, mp, medium, V, chi, h=1e-5):
+    """``(d0, Y_a, M_a, Y_q, M_q)`` of the mesh route (models/mesh_loads.py: its own surface,
+    numpy tractions, facets clipped at the exact contact line): the drag at alpha = 0 and
+    central differences of the lateral loads (step 1e-5: the clipped mesh loads are smooth
+    in alpha and q, truncation ~1e-11, round-off ~1e-16 / h ~ 1e-11)."""
+    from limstab.models.mesh_loads import mesh_loads
+
+    ey, ez = np.array([0.0, math.cos(chi), math.sin(chi)]), np.array([0.0, -math.sin(chi),
+                                                                      math.cos(chi)])
+
+    def loads(a, q):
+        U, O = (np.array(v, float).ravel() for v in plane_state(V, a, q, body.length, chi))
+        return mesh_loads(mesh, medium, mp.x_c, U, O, contact="clip")
+
+    def lat(a, q):
+        F, M = loads(a, q)
+        return np.array([F @ ey, M @ ez]) / V**2
+
+    da = (lat(h, 0.0) - lat(-h, 0.0)) / (2 * h)
+    dq = (lat(0.0, h) - lat(0.0, -h)) / (2 * h)
+    return np.array([loads(0.0, 0.0)[0][0] / V**2, da[0], da[1], dq[0], dq[1]])
+
+
+def _margin_of(r, coefficients):
+    import dataclasses
+
+    d0, Ya, Ma, Yq, Mq = coefficients
+    r2 = dataclasses.replace(r, d0=d0, Y_a=Ya, M_a=Ma, Y_q=Yq, M_q=Mq)
+    return dataclasses.replace(r2, A=explicit_A(r2)).margin
+
+
+@pytest.mark.parametrize("area_ratio, resolutions", [
+    (4.0, (32, 64, 128)),
+    pytest.param(4.0, (128, 256, 512), marks=pytest.mark.slow),
+    pytest.param(1.2, (128, 256, 512), marks=pytest.mark.slow),
+], ids=["S4-coarse", "S4", "S1.2"])
+def test_two_rib_bodies_margin_against_the_mesh_route(area_ratio, resolutions):
+    """Issue 24 reported Delta of N = 2 ribbed bodies (x_f = 0) in a speed scan 4-6e-4 off an
+    independent route while x_cp agreed. The mesh route is independent of the patch
+    quadrature (its own surface and tractions); its error is second order in the element
+    size, so Richardson's extrapolation R(n) = (4 c(2n) - c(n)) / 3 of its coefficients
+    converges faster, and |R(2n) - R(n)| bounds the error of R(n) once it does (measured: the
+    error of R falls 8-16 times per halving). Both planes, clay, just above the speed where
+    the whole surface switches to the friction cap (V sin beta = u_sw: Delta jumps there),
+    at 100 and 700 m/s. The patch route's Delta is inside that bound and, at the finest
+    meshes, within the 1e-6 the issue asked (measured: at most 8e-8 relative, bound 1e-6;
+    the 4e-4 is not there)."""
+    import casadi as ca
+    from limstab.design.comparison import ribbed_body
+    from limstab.models.mesh import body_mesh
+    from limstab.models.stress import switch_velocity
+
+    beta = BETA
+    body = ribbed_body(2, beta, 1.0, area_ratio * math.pi * math.tan(beta) ** 2)
+    mp = body.mass_properties(density=7850.0)
+    v_switch = float(switch_velocity(ca.DM(CLAY.params()))) / math.sin(beta)
+    meshes = [body_mesh(body, n) for n in resolutions]
+    fine = resolutions[0] >= 128
+    for chi in analysis_planes(body):
+        for V in (1.05 * v_switch, 100.0, 700.0):
+            r = linear_stability(body, CLAY, mp, V, chi)
+            c = [_mesh_coefficients(m, body, mp, CLAY, V, chi) for m in meshes]
+            R1, R2 = (4 * c[1] - c[0]) / 3, (4 * c[2] - c[1]) / 3
+            d1, d2 = _margin_of(r, R1), _margin_of(r, R2)
+            bound = abs(d2 - d1) + 1e-9 * abs(r.margin)
+            assert abs(d2 - r.margin) <= bound, (chi, V)
+            if fine:
+                assert abs(d2 - r.margin) < 1e-6 * abs(r.margin), (chi, V)
