@@ -20,8 +20,9 @@ integral of :mod:`limstab.models.loads` over the part with ``Z >= z``:
 * Along the meridian (rings) and along ``u`` (strips) the range is cut at the contact
   stations of :mod:`limstab.models.loads`, where the plane becomes tangent to a ring (closed
   form: ``A(s) +- |(B, D)|(s) = z`` is linear in the meridian coordinate), where it crosses a
-  strip's or a sector's edge (bisection), and where it crosses the contact boundary
-  (bisection on rings; closed form on strips, two lines): the integrals have kinks there.
+  strip's or a sector's edge (bisection), and where it crosses the contact boundary (on rings
+  the real roots of a quartic, isolated exactly, :func:`_plane_crossings`; closed form on
+  strips, two lines): the integrals have kinks there.
 
 ``H`` is nothing where the body's bounding cylinder lies above the plane and the unclipped
 loads of :func:`limstab.models.loads.loads_function` where it lies below; only a plane through
@@ -51,6 +52,7 @@ from .loads import (
     normal_velocity,
     part_patches,
     patch_edges,
+    quadratic_roots,
     ring_coefficients,
     ring_columns,
     ring_contact_roots,
@@ -189,6 +191,112 @@ def strip_kernel_clipped(friction: str, n: int) -> ca.Function:
 
 # -- stations ---------------------------------------------------------------------------------
 
+CROSSING_SAMPLES = 8
+"""Samples of an arc end's ``U.nu`` along an arc patch's meridian (:func:`_crossings`): two
+sign changes closer than 1/8 of the range are missed (their kinks then lie inside a piece)."""
+
+
+def _cut_range(patch, g, h0, z, gyz):
+    """``(s_lo, s_hi)``: the meridian range where the plane ``Z = z`` cuts the rings of a
+    straight patch, ``A - |(B, D)| <= z <= A + |(B, D)|`` with both sides affine in ``s``
+    (closed form; an empty range is ``(s_hi, s_hi)``); ``(0, 1)`` on an arc patch, whose
+    ranges :func:`_crossings` samples whole."""
+    if isinstance(patch, ArcPatch):
+        return 0.0, 1.0
+    (_, x0, x1), (_, r0, r1) = patch.shape_forms()
+    lo, hi = 0.0, 1.0
+    for sign in (1.0, -1.0):  # sign (A + sign |(B, D)| - z) >= 0 on the range
+        f0 = sign * (h0 + g[0] * x0 + sign * gyz * r0 - z)
+        f1 = sign * (g[0] * x1 + sign * gyz * r1)
+        ok = ca.fabs(f1) > 1e-300
+        root = -f0 / ca.if_else(ok, f1, 1.0)
+        lo = ca.if_else(ok, ca.if_else(f1 > 0, ca.fmax(lo, root), lo), ca.if_else(f0 >= 0, lo, 1.0))
+        hi = ca.if_else(ok, ca.if_else(f1 > 0, hi, ca.fmin(hi, root)), hi)
+    hi = ca.fmin(ca.fmax(hi, 0.0), 1.0)
+    return ca.fmin(ca.fmax(lo, 0.0), hi), hi
+
+
+def _crossings(G, s_lo, s_hi, samples: int = CROSSING_SAMPLES) -> list:
+    """The first and the last root of ``G`` on ``[s_lo, s_hi]`` (a meridian coordinate, each
+    ``s_hi`` where there is none): ``G`` sampled at ``samples + 1`` points, then bisection in
+    the first and in the last sample interval where it changes sign. An arc end of the plane
+    can cross the contact boundary twice along one ring patch (a lee-side wedge
+    out of contact, cut by an oblique plane): one bisection over the whole range found a
+    spurious sign change where the plane misses the rings, and a kink was left inside a piece
+    (7e-4 of a cone's loads in concrete)."""
+    ks = [s_lo + (s_hi - s_lo) * k / samples for k in range(samples + 1)]
+    vals = [G(k) for k in ks]
+    change = [vals[k] * vals[k + 1] < 0 for k in range(samples)]
+    first = last = (s_hi, s_hi)
+    for k in reversed(range(samples)):
+        first = tuple(ca.if_else(change[k], e, f) for e, f in zip((ks[k], ks[k + 1]), first))
+    for k in range(samples):
+        last = tuple(ca.if_else(change[k], e, f) for e, f in zip((ks[k], ks[k + 1]), last))
+    out = []
+    for lo, hi in (first, last):
+        out.append(lo + (hi - lo) * bisect_root(G, lo, hi, KINK_BISECTIONS))
+    return out
+
+
+def _polymul(p, q):
+    """Product of two polynomials in ``s`` (coefficient lists, ascending powers)."""
+    out = [0.0] * (len(p) + len(q) - 1)
+    for i, a in enumerate(p):
+        for j, b in enumerate(q):
+            out[i + j] = out[i + j] + a * b
+    return out
+
+
+def _polyval(p, s):
+    out = p[-1]
+    for c in reversed(p[:-1]):
+        out = out * s + c
+    return out
+
+
+def _monotone_roots(p, points) -> list:
+    """The root of the polynomial ``p`` in each interval between consecutive ``points``
+    (sorted; ``p`` monotone on each), by bisection; an interval's upper end where it has
+    none."""
+    out = []
+    for lo, hi in zip(points[:-1], points[1:]):
+        out.append(lo + (hi - lo) * bisect_root(lambda s: _polyval(p, s), lo, hi,
+                                                KINK_BISECTIONS))
+    return out
+
+
+def _plane_crossings(patch, c0, c1, plane, s_lo, s_hi) -> list:
+    """Where the plane's arc ends cross the contact boundary ``U.nu = 0`` on a straight ring
+    patch: four meridian coordinates in ``[s_lo, s_hi]`` (the cut range), exact to the
+    bisection. With ``u = a + b cos + d sin`` and ``Z = A + B cos + D sin`` (``a .. D``
+    affine in ``s``), ``u = 0`` and ``Z = z`` are linear in ``(cos, sin)``: Cramer's rule
+    gives them as ``(N_c, N_s) / det``, and ``cos^2 + sin^2 = 1`` is the quartic
+    ``Q = N_c^2 + N_s^2 - det^2 = 0``. Its real roots are isolated exactly: the roots of
+    ``Q''`` (closed form) split the range where ``Q'`` is monotone, the roots of ``Q'`` where
+    ``Q`` is, and one bisection per piece finds each root of ``Q`` (at most four; a piece
+    without one gives its end, a harmless extra break). One bisection of an arc end's
+    ``U.nu`` over the whole meridian missed crossings: two on one arc end (a lee-side wedge out
+    of contact cut by an oblique plane) and spurious sign changes where the plane misses the
+    rings (7e-4 of a cone's loads in concrete)."""
+    g, h0, z = plane
+    (_, x0, x1), (_, r0, r1) = patch.shape_forms()
+    a = [c0[0], c1[0]]
+    b, d = [c0[1], c1[1]], [c0[2], c1[2]]
+    A = [h0 + g[0] * x0 - z, g[0] * x1]
+    B, D = [g[1] * r0, g[1] * r1], [g[2] * r0, g[2] * r1]
+    sub = lambda p, q: [u - v for u, v in zip(p, q)]  # noqa: E731
+    det = sub(_polymul(b, D), _polymul(d, B))
+    Nc = sub(_polymul(d, A), _polymul(a, D))
+    Ns = sub(_polymul(B, a), _polymul(b, A))
+    Q = [u + v - w for u, v, w in zip(_polymul(Nc, Nc), _polymul(Ns, Ns), _polymul(det, det))]
+    dQ = [k * Q[k] for k in range(1, 5)]
+    ddQ = [k * dQ[k] for k in range(1, 4)]
+    t1, t2 = (ca.fmin(ca.fmax(t, s_lo), s_hi) for t in quadratic_roots(ddQ[2], ddQ[1], ddQ[0]))
+    t1, t2 = ca.fmin(t1, t2), ca.fmax(t1, t2)
+    crit = _monotone_roots(dQ, [s_lo, t1, t2, s_hi])
+    return _monotone_roots(Q, [s_lo, *crit, s_hi])
+
+
 def _ring_breaks(patch, state, plane):
     """Meridian breaks in [0, 1] of a ring patch (:class:`RevolutionPatch` or
     :class:`ArcPatch`): the contact stations (:mod:`limstab.models.loads`), the plane's
@@ -207,15 +315,20 @@ def _ring_breaks(patch, state, plane):
         singular += patch.offset_roots(h0 + g[0] * kx + sign * gyz * kr - z,
                                        g[0] * x0 + sign * gyz * r0, g[0] * x1 + sign * gyz * r1)
     breaks = list(singular)
-    psig = ca.atan2(g[2], g[1])
-    for sign in (1.0, -1.0):
-        def G(s, sign=sign):
-            a, b, d = (patch.combine(c0[i], c1[i], s) for i in range(3))
-            x, r = (k + patch.combine(f0, f1, s) for k, f0, f1 in patch.shape_forms())
-            th = safe_acos((z - h0 - g[0] * x) / (gyz * r + _EPS))
-            phi = psig + sign * th
-            return a + b * ca.cos(phi) + d * ca.sin(phi)
-        breaks.append(bisect_root(G, 0.0, 1.0, KINK_BISECTIONS))
+    # where the plane's arc ends cross the contact boundary (up to four on a ring patch)
+    s_lo, s_hi = _cut_range(patch, g, h0, z, gyz)
+    if isinstance(patch, ArcPatch):
+        psig = ca.atan2(g[2], g[1])
+        for sign in (1.0, -1.0):
+            def G(s, sign=sign):
+                a, b, d = (patch.combine(c0[i], c1[i], s) for i in range(3))
+                x, r = (k + patch.combine(f0, f1, s) for k, f0, f1 in patch.shape_forms())
+                th = safe_acos((z - h0 - g[0] * x) / (gyz * r + _EPS))
+                phi = psig + sign * th
+                return a + b * ca.cos(phi) + d * ca.sin(phi)
+            breaks += _crossings(G, s_lo, s_hi)
+    else:
+        breaks += _plane_crossings(patch, c0, c1, plane, s_lo, s_hi)
     for e in patch_edges(patch):  # where the contact boundary or the plane crosses an edge
         breaks.append(bisect_root(lambda s, e=e: normal_velocity(*e(s), state), 0.0, 1.0,
                                   KINK_BISECTIONS))

@@ -255,3 +255,35 @@ def test_clipped_loads_near_alpha_equal_beta_in_a_strong_medium(tilt_deg):
                           res=Resolution(12, 24, 24, 8))[0]
         assert np.linalg.norm(Ff) > 0
         assert np.linalg.norm(F - Ff) < 1e-9 * np.linalg.norm(Ff), d_alpha
+
+
+@pytest.mark.parametrize("state, z, medium", [
+    # a lee-side wedge out of contact, cut by an oblique plane (frictionless concrete)
+    (([-464.60990865, 105.93584933, -30.10781473], [48.94175513, -48.96579426, -79.203764],
+      [0.9500123, -0.24089529, -0.19861039], 1.782917389678657), 2.35,
+     CONCRETE.with_(friction="none")),
+    # two crossings a few thousandths apart, next to a contact station (clay)
+    (([-525.32423002, 10.8787402, 69.51636176], [-41.95467192, 55.55756699, -8.09047797],
+      [0.92877859, 0.35677061, 0.10042443], 1.776667196603278), 2.25,
+     CLAY.with_(friction="coulomb")),
+], ids=["wedge", "near-station"])
+def test_plane_crossings_of_the_contact_boundary_are_breaks(state, z, medium):
+    """Where the plane's arc ends cross the contact boundary, the ring integral has a kink:
+    up to four such stations on a ring patch (models/layered_loads.py _plane_crossings, the
+    roots of a quartic isolated exactly). One bisection over the whole meridian found at most
+    one per arc end, sometimes a spurious one where the plane misses the rings, and left the
+    kinks inside pieces: the default rule was off by 7.3e-4 (wedge) and 8.5e-8 (near-station)
+    and converged only algebraically (FINE: 1e-4 and 1.2e-8). With every kink a break the
+    rule converges geometrically: FINE and a rule of 10 panels x 24 points agree to 1e-15
+    (measured 6e-16), and the default to 6e-10; 1e-8 separates the two behaviours."""
+    from limstab.models.layered_loads import halfspace_loads_function
+
+    body = BODIES["cone"]
+    Uc, Om, g, h0 = (np.asarray(v, float) for v in state)
+    out = [np.array(halfspace_loads_function(body, medium.friction, r)(
+        Uc, Om, body.params(), 0.6, medium.params(), g, h0, z)[0]).ravel()
+        for r in (Resolution(), FINE, Resolution(10, 24, 24, 8))]
+    ref = np.linalg.norm(out[2])
+    assert ref > 0
+    assert np.linalg.norm(out[1] - out[2]) < 1e-13 * ref
+    assert np.linalg.norm(out[0] - out[2]) < 1e-8 * ref
