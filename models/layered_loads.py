@@ -356,21 +356,50 @@ def _strip_breaks(patch: PlanePatch, state, plane):
               for edge in strip_edge_velocities(patch, state)]
     # full precision: on a strip parallel to the plane (zs = 0) the strip's integral jumps
     # where the plane crosses it, so the error is first order in the location
-    breaks += [bisect_root(line(z00 - z, zu, zs, f), patch.u0, patch.u1)
-               for f in (patch.s_lo, patch.s_hi)]
+    edge_cuts = [bisect_root(line(z00 - z, zu, zs, f), patch.u0, patch.u1)
+                 for f in (patch.s_lo, patch.s_hi)]
+    breaks += edge_cuts
     # where the kernel's (swept) contact boundary crosses the plane's line z00 - z + zu v +
     # zs s = 0, v = u - u0: its effective U.nu (loads.strip_slope) is 0 at the plane's s; a
     # plane along the strips (zs = 0) crosses each strip whole, at the edge stations above
     ok = ca.fabs(zs) > 1e-300
 
-    def at_plane(u):
+    def s_plane(u):
+        return -(z00 - z + zu * (u - patch.u0)) / ca.if_else(ok, zs, 1.0)
+
+    def at_plane(t):
+        u = patch.u0 + t * du
         un0 = c00 + cu * (u - patch.u0)
         s_mid, c_mid, c1e = strip_slope(un0, un0 + cs, patch.s_lo(u), patch.s_hi(u))
-        s_z = -(z00 - z + zu * (u - patch.u0)) / ca.if_else(ok, zs, 1.0)
-        return c_mid + c1e * (s_z - s_mid)
+        return c_mid + c1e * (s_plane(u) - s_mid)
 
-    breaks.append(ca.if_else(ok, bisect_root(at_plane, patch.u0, patch.u1, KINK_BISECTIONS), 2.0))
+    t_lo, t_hi = _line_inside(patch, s_plane, edge_cuts)
+    breaks += [ca.if_else(ok, t, 2.0) for t in _crossings(at_plane, t_lo, t_hi)]
     return breaks
+
+
+def _line_inside(patch: PlanePatch, s_of, cuts):
+    """``(t_lo, t_hi)``, in units of the ``u`` range: where the line ``s = s_of(u)`` lies in
+    the patch, ``s_lo(u) <= s <= s_hi(u)``, given its crossings ``cuts`` of the two edges (a
+    convex patch holds one segment of it; ``(1, 1)`` where it misses). Beyond that segment the
+    plane's effective ``U.nu`` is not the strip's: a root there is no kink, and one bisection
+    over the whole range found such roots, or none where the true crossing had company (a
+    fin face in concrete: 1.4 % of its load)."""
+    du = patch.u1 - patch.u0
+    a, b = ca.fmin(*cuts), ca.fmax(*cuts)
+    pieces = [(0.0, a), (a, b), (b, 1.0)]
+
+    def inside(t):
+        u = patch.u0 + t * du
+        return (s_of(u) - patch.s_lo(u)) * (patch.s_hi(u) - s_of(u)) >= 0
+
+    mids = [inside((lo + hi) / 2) for lo, hi in pieces]
+    t_lo = t_hi = 1.0
+    for (lo, _), m in zip(reversed(pieces), reversed(mids)):
+        t_lo = ca.if_else(m, lo, t_lo)
+    for (_, hi), m in zip(pieces, mids):
+        t_hi = ca.if_else(m, hi, t_hi)
+    return ca.fmin(t_lo, t_hi), t_hi
 
 
 def halfspace_stations_function(body, res: Resolution, base: bool = False,

@@ -287,3 +287,27 @@ def test_plane_crossings_of_the_contact_boundary_are_breaks(state, z, medium):
     assert ref > 0
     assert np.linalg.norm(out[1] - out[2]) < 1e-13 * ref
     assert np.linalg.norm(out[0] - out[2]) < 1e-8 * ref
+
+
+def test_plane_crossings_of_a_fin_face_contact_line_are_breaks():
+    """On a plane strip the plane's line and the contact line cross at one point, a kink of the
+    strip integral; it was bisected over the whole ``u`` range, where the plane's line also
+    runs outside the face and the effective ``U.nu`` there has roots that are no kink (and
+    can hide the true one). Now only over the segment of the line inside the face
+    (models/layered_loads.py _line_inside). A two-fin body in frictionless concrete: the
+    default rule was off by 2.6e-4 of the loads (1.4 % of that fin face's); now both rules
+    converge geometrically (FINE against 10 panels x 24 points: 1e-15; the default: 1e-10)."""
+    from limstab.models.layered_loads import halfspace_loads_function
+
+    body = FinnedBody(1.0, math.radians(8.0), 2, 0.3, math.radians(80.0), 0.7)
+    medium = CONCRETE.with_(friction="none")
+    Uc = np.array([-386.9552985225639, -61.15958383977221, -87.74836543224266])
+    Om = np.array([163.86067935026495, 95.03624520015762, 6.232465505638679])
+    g = np.array([0.8679662037571313, 0.09378694770529536, -0.48768706931346684])
+    out = [np.array(halfspace_loads_function(body, "none", r)(
+        Uc, Om, body.params(), 0.6, medium.params(), g, 0.0, 0.819063412979822)[0]).ravel()
+        for r in (Resolution(), FINE, Resolution(10, 24, 24, 8))]
+    ref = np.linalg.norm(out[2])
+    assert ref > 0
+    assert np.linalg.norm(out[1] - out[2]) < 1e-13 * ref
+    assert np.linalg.norm(out[0] - out[2]) < 1e-8 * ref
