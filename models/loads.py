@@ -157,14 +157,19 @@ def ring_kernel(friction: str, n: int, split: int = 2) -> ca.Function:
     rho = ca.sqrt(b**2 + d**2 + _EPS_RHO**2)
     a = a - contact_level(b, d)
     centre = (plo + phi_hi) / 2
-    psi = ca.atan2(d, b)
+    # a uniform ring (b = d = 0) is never partial, even where a lies within the regularized
+    # amplitude rho of the contact level: atan2's derivative at (0, 0) is NaN (a projectile's
+    # Newton matrix was NaN at 0.41 m/s, where V |nx| on a ring next to its shank met the level)
+    varies = b**2 + d**2 > 0
+    psi = ca.atan2(d, ca.if_else(varies, b, 1.0))
     psi = psi - TWO_PI * ca.floor((psi - centre + math.pi) / TWO_PI)
     th0 = safe_acos(-a / rho)
-    partial = ca.logic_and(a < rho, a > -rho)
+    partial = ca.logic_and(ca.logic_and(a < rho, a > -rho), varies)
     if friction in ("mixed", GENERAL):  # a kink where k sigma_n meets tau_s
         usw = switch_velocity(mp)
         ths = safe_acos((usw - a) / rho)
-        partial = ca.logic_or(partial, ca.logic_and(usw - a < rho, usw - a > -rho))
+        partial = ca.logic_or(partial, ca.logic_and(ca.logic_and(usw - a < rho, usw - a > -rho),
+                                                    varies))
         # every piece gets n points: the outer ones (u_n below the switch velocity) are narrow
         # at speed, but at a low speed or a small beta they are most of the ring (with n/2
         # points: 3.4e-4 error in the loads of a cone at 100 m/s in clay)

@@ -257,3 +257,23 @@ def test_binomial_friction_is_coulomb_and_constant_friction_where_it_is_them(bod
         scale = abs(F0[0])
         assert np.abs(F1 - F0).max() < 1e-12 * scale
         assert np.abs(M1 - M0).max() < 1e-12 * scale * L
+
+
+@pytest.mark.parametrize("V", [0.405, 0.41, 1.0])
+def test_uniform_ring_at_the_contact_level_has_finite_derivatives(V):
+    """A ring whose ``U.nu = a`` is uniform (``b = d = 0``: a projectile's rings next to its
+    shank, ``n_x ~ -4e-9``, in axial motion) is never partially loaded. At 0.41 m/s, ``a =
+    V |n_x|`` fell within the regularized amplitude of the contact level, the kernel took it
+    for partial and differentiated ``atan2(0, 0)``: the Newton matrix of an axial impact was
+    NaN in every column and the penetration's depth NaN (tests/unit/test_calibrate.py). The
+    loads' Jacobian at the impacts' Newton resolution is finite at these speeds."""
+    from limstab.models.bodies import Projectile
+    from limstab.models.impact import NEWTON_RESOLUTION
+
+    medium = Medium(A1=2300.0, C1=3e8, friction="coulomb", k=0.1)
+    body = Projectile(0.0305, 0.3048, "ogive", crh=3.0)
+    f = loads_function(body, "coulomb", NEWTON_RESOLUTION)
+    x = ca.MX.sym("x", 6)
+    F, M = f(x[0:3], x[3:6], body.params(), 0.1, medium.params())
+    J = ca.Function("J", [x], [ca.jacobian(ca.vertcat(F, M), x)])
+    assert np.all(np.isfinite(np.array(J(np.r_[-V, 0.0, 0.0, 0.0, 0.0, 0.0]))))
