@@ -21,8 +21,9 @@ integral of :mod:`limstab.models.loads` over the part with ``Z >= z``:
   stations of :mod:`limstab.models.loads`, where the plane becomes tangent to a ring (closed
   form: ``A(s) +- |(B, D)|(s) = z`` is linear in the meridian coordinate), where it crosses a
   strip's or a sector's edge (bisection), and where it crosses the contact boundary (on rings
-  the real roots of a quartic, isolated exactly, :func:`_plane_crossings`; closed form on
-  strips, two lines): the integrals have kinks there.
+  the real roots of a quartic, isolated exactly, :func:`_plane_crossings`; on strips by
+  bisection on the plane's segment inside the face, :func:`_line_inside`): the integrals have
+  kinks there.
 
 ``H`` is nothing where the body's bounding cylinder lies above the plane and the unclipped
 loads of :func:`limstab.models.loads.loads_function` where it lies below; only a plane through
@@ -192,8 +193,9 @@ def strip_kernel_clipped(friction: str, n: int) -> ca.Function:
 # -- stations ---------------------------------------------------------------------------------
 
 CROSSING_SAMPLES = 8
-"""Samples of an arc end's ``U.nu`` along an arc patch's meridian (:func:`_crossings`): two
-sign changes closer than 1/8 of the range are missed (their kinks then lie inside a piece)."""
+"""Samples of :func:`_crossings` (an arc end's ``U.nu`` along an arc patch's meridian, the
+plane's effective ``U.nu`` along a face's segment of its line): two sign changes closer than
+1/8 of the range are missed (their kinks then lie inside a piece)."""
 
 
 def _cut_range(patch, g, h0, z, gyz):
