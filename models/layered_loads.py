@@ -14,13 +14,18 @@ integral of :mod:`limstab.models.loads` over the part with ``Z >= z``:
   patch's azimuth window. Every arc end (closed forms) and the window's ends are sorted (a
   min/max network, continuous in the state); between two consecutive breaks each condition
   has one sign, taken at the piece's midpoint, and the piece is integrated by Gauss-Legendre
-  or skipped. For mixed friction the switch arc's ends are breaks too.
+  or skipped. For mixed friction the switch arc's ends are breaks too. The contact arc is
+  cut in equal pieces about the windward azimuth (a full ring's window turned to start at
+  the leeward meridian), as the unclipped kernel cuts it: the slip direction turns fastest
+  there (:func:`_full_ring_window`).
 * On a plane strip ``U.nu`` and ``Z`` are affine in the strip coordinate: the loaded part is
   an intersection of intervals (closed form), with the mixed-model split point.
 * Along the meridian (rings) and along ``u`` (strips) the range is cut at the contact
   stations of :mod:`limstab.models.loads`, where the plane becomes tangent to a ring (closed
   form: ``A(s) +- |(B, D)|(s) = z`` is linear in the meridian coordinate), where it crosses a
-  strip's or a sector's edge (bisection), and where it crosses the contact boundary (on rings
+  strip's or a sector's edge (on a sector's turning edge the first and the last of its
+  sampled crossings, :func:`limstab.models.loads.sampled_crossings`; the contact boundary's
+  crossings of the edge likewise), and where it crosses the contact boundary (on rings
   the real roots of a quartic, isolated exactly, :func:`_plane_crossings`; on strips by
   bisection on the plane's segment inside the face, :func:`_line_inside`): the integrals have
   kinks there.
@@ -48,6 +53,7 @@ from .loads import (
     base_loaded,
     bisect_root,
     contact_level,
+    edge_contact_breaks,
     gauss_pieces,
     loads_function,
     normal_velocity,
@@ -57,6 +63,7 @@ from .loads import (
     ring_coefficients,
     ring_columns,
     ring_contact_roots,
+    sampled_crossings,
     sector_sum,
     sorted_network,
     state_symbols,
@@ -87,6 +94,38 @@ def _window(e, lo, hi):
     return ca.fmin(e - TWO_PI * ca.floor((e - lo) / TWO_PI), hi)
 
 
+def _full_ring_window(plo, phi_hi, b, d):
+    """The azimuth window of a ring kernel: a full ring's turned to ``psi - pi .. psi + pi``
+    about the windward azimuth ``psi = atan2(d, b)`` (the integrand is periodic), so that
+    its equal split (:func:`_contact_splits`) falls on ``psi`` and on the leeward meridian,
+    as the unclipped kernel's does (:func:`limstab.models.loads.ring_kernel`); a sector's or
+    a uniform ring's as it is. Splits fixed on the patch (``0`` and ``pi``) left the
+    windward meridian, where ``U.nu`` is largest and the slip direction turns fastest,
+    inside a piece: 1.1e-5 of a cone's clipped loads at 28 deg in clay at 20 m/s, 5e-6 of a
+    slender cone's in pitching motion, converging only with more azimuth points."""
+    amp2 = b**2 + d**2
+    turn = ca.logic_and(phi_hi - plo >= TWO_PI - 1e-9, amp2 > 0)
+    psi = ca.atan2(d, ca.if_else(amp2 > 0, b, 1.0))
+    return ca.if_else(turn, psi - math.pi, plo), ca.if_else(turn, psi + math.pi, phi_hi)
+
+
+def _contact_splits(a, b, d, level, plo, phi_hi, split: int) -> list:
+    """The ``split - 1`` points that cut the contact arc ``a + b cos + d sin > level`` into
+    equal pieces about the windward azimuth ``psi``, as the unclipped kernel cuts it (with
+    ``split = 2``: ``psi``, where the slip direction turns fastest; :func:`_full_ring_window`);
+    a point outside the patch (a sector), or a uniform ring: the patch's own equal pieces."""
+    amp2 = b**2 + d**2
+    varies = amp2 > 0
+    psi = ca.atan2(d, ca.if_else(varies, b, 1.0))
+    th = safe_acos((level - a) / ca.sqrt(amp2 + _EPS**2))  # pi: the whole ring in contact
+    out = []
+    for k in range(1, split):
+        on_arc = _window(psi + th * (2 * k / split - 1), plo, phi_hi)
+        fixed = plo + (phi_hi - plo) * k / split
+        out.append(ca.if_else(ca.logic_and(varies, on_arc < phi_hi), on_arc, fixed))
+    return out
+
+
 def ring_kernel_clipped(friction: str, n: int, split: int = 2) -> ca.Function:
     """Kernel: ``int t dphi`` and ``int R x t dphi`` over the part of one ring in contact and
     below the plane, ``Z >= z`` (module docstring).
@@ -110,6 +149,7 @@ def ring_kernel_clipped(friction: str, n: int, split: int = 2) -> ca.Function:
     u0, u90, u180 = at(0.0)[2], at(math.pi / 2)[2], at(math.pi)[2]
     a, b, d = (u0 + u180) / 2, (u0 - u180) / 2, u90 - (u0 + u180) / 2
     A, B, D = h0 + g[0] * x, r * g[1], r * g[2]
+    plo, phi_hi = _full_ring_window(plo, phi_hi, b, d)
     centre = (plo + phi_hi) / 2
 
     def arc(level, c0, cb, cd):
@@ -128,7 +168,7 @@ def ring_kernel_clipped(friction: str, n: int, split: int = 2) -> ca.Function:
     breaks = [*arc(level, a, b, d), *arc(z, A, B, D)]
     if friction in ("mixed", GENERAL):
         breaks += arc(switch_velocity(mp), a, b, d)
-    breaks += [plo + (phi_hi - plo) * k / split for k in range(1, split)]
+    breaks += _contact_splits(a, b, d, level, plo, phi_hi, split)
     edges = [plo, *sorted_network(ca.fmax(e, plo) for e in breaks), phi_hi]
 
     def f(phi):
@@ -192,17 +232,11 @@ def strip_kernel_clipped(friction: str, n: int) -> ca.Function:
 
 # -- stations ---------------------------------------------------------------------------------
 
-CROSSING_SAMPLES = 8
-"""Samples of :func:`_crossings` (an arc end's ``U.nu`` along an arc patch's meridian, the
-plane's effective ``U.nu`` along a face's segment of its line): two sign changes closer than
-1/8 of the range are missed (their kinks then lie inside a piece)."""
-
-
 def _cut_range(patch, g, h0, z, gyz):
     """``(s_lo, s_hi)``: the meridian range where the plane ``Z = z`` cuts the rings of a
     straight patch, ``A - |(B, D)| <= z <= A + |(B, D)|`` with both sides affine in ``s``
     (closed form; an empty range is ``(s_hi, s_hi)``); ``(0, 1)`` on an arc patch, whose
-    ranges :func:`_crossings` samples whole."""
+    ranges :func:`sampled_crossings` samples whole."""
     if isinstance(patch, ArcPatch):
         return 0.0, 1.0
     (_, x0, x1), (_, r0, r1) = patch.shape_forms()
@@ -216,28 +250,6 @@ def _cut_range(patch, g, h0, z, gyz):
         hi = ca.if_else(ok, ca.if_else(f1 > 0, hi, ca.fmin(hi, root)), hi)
     hi = ca.fmin(ca.fmax(hi, 0.0), 1.0)
     return ca.fmin(ca.fmax(lo, 0.0), hi), hi
-
-
-def _crossings(G, s_lo, s_hi, samples: int = CROSSING_SAMPLES) -> list:
-    """The first and the last root of ``G`` on ``[s_lo, s_hi]`` (a meridian coordinate, each
-    ``s_hi`` where there is none): ``G`` sampled at ``samples + 1`` points, then bisection in
-    the first and in the last sample interval where it changes sign. An arc end of the plane
-    can cross the contact boundary twice along one ring patch (a lee-side wedge
-    out of contact, cut by an oblique plane): one bisection over the whole range found a
-    spurious sign change where the plane misses the rings, and a kink was left inside a piece
-    (7e-4 of a cone's loads in concrete)."""
-    ks = [s_lo + (s_hi - s_lo) * k / samples for k in range(samples + 1)]
-    vals = [G(k) for k in ks]
-    change = [vals[k] * vals[k + 1] < 0 for k in range(samples)]
-    first = last = (s_hi, s_hi)
-    for k in reversed(range(samples)):
-        first = tuple(ca.if_else(change[k], e, f) for e, f in zip((ks[k], ks[k + 1]), first))
-    for k in range(samples):
-        last = tuple(ca.if_else(change[k], e, f) for e, f in zip((ks[k], ks[k + 1]), last))
-    out = []
-    for lo, hi in (first, last):
-        out.append(lo + (hi - lo) * bisect_root(G, lo, hi, KINK_BISECTIONS))
-    return out
 
 
 def _polymul(p, q):
@@ -328,14 +340,12 @@ def _ring_breaks(patch, state, plane):
                 th = safe_acos((z - h0 - g[0] * x) / (gyz * r + _EPS))
                 phi = psig + sign * th
                 return a + b * ca.cos(phi) + d * ca.sin(phi)
-            breaks += _crossings(G, s_lo, s_hi)
+            breaks += sampled_crossings(G, s_lo, s_hi)
     else:
         breaks += _plane_crossings(patch, c0, c1, plane, s_lo, s_hi)
     for e in patch_edges(patch):  # where the contact boundary or the plane crosses an edge
-        breaks.append(bisect_root(lambda s, e=e: normal_velocity(*e(s), state), 0.0, 1.0,
-                                  KINK_BISECTIONS))
-        breaks.append(bisect_root(lambda s, e=e: h0 + ca.dot(g, e(s)[0]) - z, 0.0, 1.0,
-                                  KINK_BISECTIONS))
+        breaks += edge_contact_breaks(e, state)
+        breaks += sampled_crossings(lambda s, e=e: h0 + ca.dot(g, e(s)[0]) - z, 0.0, 1.0)
     return breaks, singular
 
 
@@ -376,7 +386,7 @@ def _strip_breaks(patch: PlanePatch, state, plane):
         return c_mid + c1e * (s_plane(u) - s_mid)
 
     t_lo, t_hi = _line_inside(patch, s_plane, edge_cuts)
-    breaks += [ca.if_else(ok, t, 2.0) for t in _crossings(at_plane, t_lo, t_hi)]
+    breaks += [ca.if_else(ok, t, 2.0) for t in sampled_crossings(at_plane, t_lo, t_hi)]
     return breaks
 
 

@@ -316,6 +316,35 @@ def bisect_root(g, lo, hi, halvings: int = BISECTIONS):
     return ca.if_else(change, (a + b) / 2, 1.0)
 
 
+CROSSING_SAMPLES = 8
+"""Samples of :func:`sampled_crossings` (``U.nu`` along a sector's edge, an arc end's ``U.nu``
+along an arc patch's meridian, the plane's effective ``U.nu`` along a face's segment of its
+line): two sign changes closer than 1/8 of the range are missed (their kinks then lie inside
+a piece)."""
+
+
+def sampled_crossings(G, s_lo, s_hi, samples: int = CROSSING_SAMPLES) -> list:
+    """The first and the last root of ``G`` on ``[s_lo, s_hi]`` (a coordinate along a patch;
+    each ``s_hi`` where there is none): ``G`` sampled at ``samples + 1`` points, then bisection in
+    the first and in the last sample interval where it changes sign. An arc end of the plane
+    can cross the contact boundary twice along one ring patch (a lee-side wedge
+    out of contact, cut by an oblique plane): one bisection over the whole range found a
+    spurious sign change where the plane misses the rings, and a kink was left inside a piece
+    (7e-4 of a cone's loads in concrete)."""
+    ks = [s_lo + (s_hi - s_lo) * k / samples for k in range(samples + 1)]
+    vals = [G(k) for k in ks]
+    change = [vals[k] * vals[k + 1] < 0 for k in range(samples)]
+    first = last = (s_hi, s_hi)
+    for k in reversed(range(samples)):
+        first = tuple(ca.if_else(change[k], e, f) for e, f in zip((ks[k], ks[k + 1]), first))
+    for k in range(samples):
+        last = tuple(ca.if_else(change[k], e, f) for e, f in zip((ks[k], ks[k + 1]), last))
+    out = []
+    for lo, hi in (first, last):
+        out.append(lo + (hi - lo) * bisect_root(G, lo, hi, KINK_BISECTIONS))
+    return out
+
+
 def sorted_network(values):
     """The expressions sorted ascending (a min/max network: continuous in the values)."""
     v = list(values)
@@ -414,6 +443,16 @@ def ring_contact_roots(patch, c0, c1) -> list:
     return [patch.root_to_s(t) for t in roots]
 
 
+def edge_contact_breaks(edge, state) -> list:
+    """Where the contact boundary ``U.nu = 0`` crosses a sector's azimuth ``edge`` (``s ->
+    (P, nu)``, :func:`patch_edges`): the first and the last crossing in the meridian
+    coordinate. A finned body's sector edge turns with ``x`` (the fin's root,
+    ``arccos(1 - x_f/x)``), so ``U.nu`` along it is not affine and can cross twice: one
+    bisection over the whole edge missed both (the same sign at its ends), which left a kink
+    inside a piece (5e-5 of a finned body's clipped loads with Coulomb friction)."""
+    return sampled_crossings(lambda s: normal_velocity(*edge(s), state), 0.0, 1.0)
+
+
 def _ring_stations(patch, res: Resolution, state):
     """Columns ``[x, r, nx, nr, phi_lo, phi_hi]`` and weights ``w dl r`` of a patch's rings,
     the meridian cut at the contact stations of ``state = (U_c, Omega, x_c)`` and where the
@@ -423,8 +462,8 @@ def _ring_stations(patch, res: Resolution, state):
         roots = ring_contact_roots(patch, *ring_coefficients(patch, state))
         breaks = list(roots)
         # where the contact boundary crosses a sector's edge (a kink of the ring integral)
-        breaks += [bisect_root(lambda s, e=e: normal_velocity(*e(s), state), 0.0, 1.0,
-                               KINK_BISECTIONS) for e in patch_edges(patch)]
+        for e in patch_edges(patch):
+            breaks += edge_contact_breaks(e, state)
     sig, wts = axial_rule(res, breaks, [*roots, *patch.branch], axial_points(patch, res))
     return ring_columns(patch, sig, wts)
 

@@ -311,3 +311,28 @@ def test_plane_crossings_of_a_fin_face_contact_line_are_breaks():
     assert ref > 0
     assert np.linalg.norm(out[1] - out[2]) < 1e-13 * ref
     assert np.linalg.norm(out[0] - out[2]) < 1e-8 * ref
+
+
+def test_contact_crossings_of_a_turning_sector_edge_are_breaks():
+    """A finned body's cone sector ends at the fins' roots, whose azimuth turns with ``x``
+    (``arccos(1 - x_f/x)``), so ``U.nu`` along the edge is not affine in the meridian
+    coordinate and can cross zero twice; one bisection over the whole edge saw the same sign
+    at both ends and found neither (models/loads.py ``edge_contact_breaks``, now the first and
+    the last sign change of sampled values). This state of the default-case shape in clay
+    with Coulomb friction, found by a scan of random states and planes: the default rule was
+    off by 5.1e-5 of the loads (1.09 N of that sector's 2.25 kN, 7e-12 after); now both rules
+    converge geometrically and agree with 10 panels x 24 points as the tests above do."""
+    from limstab.models.layered_loads import halfspace_loads_function
+
+    body = FinnedBody(1.0, math.radians(1.69), 4, 0.5, math.radians(80.0))
+    medium = CLAY.with_(friction="coulomb")
+    Uc = np.array([-248.93632443121228, -7.294081603794551, 3.615679732908524])
+    Om = np.array([-0.8173720317133896, 7.566372223816882, -0.18637664687399713])
+    g = np.array([0.9969755567304665, -0.06634778409590575, 0.04046864005053323])
+    out = [np.array(halfspace_loads_function(body, "coulomb", r)(
+        Uc, Om, body.params(), 0.6, medium.params(), g, 0.0, 0.7613819102582017)[0]).ravel()
+        for r in (Resolution(), FINE, Resolution(10, 24, 24, 8))]
+    ref = np.linalg.norm(out[2])
+    assert ref > 0
+    assert np.linalg.norm(out[1] - out[2]) < 1e-13 * ref
+    assert np.linalg.norm(out[0] - out[2]) < 1e-8 * ref
