@@ -183,11 +183,20 @@ def test_a_grazing_cone_is_measured_from_its_first_contact_point():
 def test_peak_accelerations_from_the_integrators_calls(monkeypatch):
     """The accelerations at the steps come from the right-hand sides LSODA evaluated there
     (models/impact.py, ``_step_derivatives``); the second route evaluates the right-hand side
-    again at the accepted states. The call's state is the corrector's last iterate, within a
-    few units of the error test (rtol 1e-8) of the accepted one, so the two differ by rtol
-    times the loads' relative sensitivity to the state (order one: 1.6e-8 measured on the
-    default case): 1e-6 of the largest acceleration allows a sensitivity of 100."""
+    again at the accepted states. The call's state ``X_s`` is the corrector's last iterate,
+    within a few units of the error test (rtol 1e-8) of the accepted ``X``, so the two
+    accelerations differ by the right-hand side's change over ``dX = X_s - X``: to first order
+    ``J dX``, with ``J`` its Jacobian by CasADi's AD (of the symbolic right-hand side, which is
+    the compiled one's source). Where a kink of the loads lies between the two states, the
+    change is a convex combination of the one-sided ``J dX`` (taken at ``X`` and at ``X_s``),
+    so at most their larger; twice that bounds the second-order remainder. A fixed 1e-6 of the
+    largest acceleration failed at the last steps, where the body moves at 1.7 m/s and pitches:
+    which rings are in contact turns on the direction of the velocity there, and a 4.5e-7 m/s
+    difference of the states changed the acceleration by 0.58 m/s^2, as ``J dX`` predicts to
+    three digits."""
     import limstab.models.impact as impact_module
+    from limstab.models.loads import DEFAULT_RESOLUTION
+    from limstab.models.motion import impact_planar_rhs, rhs_jacobian
 
     seen = {}
     recorded = impact_module._step_derivatives
@@ -195,20 +204,31 @@ def test_peak_accelerations_from_the_integrators_calls(monkeypatch):
     def both(sol, calls, scale, f, args):
         Xs, dXs = recorded(sol, calls, scale, f, args)
         X = sol.y.T * scale
-        seen["states"] = (Xs, X, scale)
+        seen["states"] = (Xs, X, scale, args)
         seen["derivatives"] = (dXs, np.array(f.map(len(sol.t))(X.T, *args)).T)
         return Xs, dXs
 
     monkeypatch.setattr(impact_module, "_step_derivatives", both)
     imp = Impact(400.0, obliquity=math.radians(25.0), alpha=math.radians(3.0), omega=5.0)
     r = penetrate(CONE, LAYERED, STEEL, imp)
-    Xs, X, scale = seen["states"]
+    Xs, X, scale, args = seen["states"]
     assert np.max(np.abs(Xs - X) / (1e-9 * scale + 1e-8 * np.abs(X))) < 10
     new, old = seen["derivatives"]
-    acc_new = np.c_[new[:, 3] - Xs[:, 5] * Xs[:, 4], new[:, 4] + Xs[:, 5] * Xs[:, 3]]
-    acc_old = np.c_[old[:, 3] - X[:, 5] * X[:, 4], old[:, 4] + X[:, 5] * X[:, 3]]
+
+    def accelerations(d, S):  # dX/dt -> (along, across) accelerations of C
+        return np.c_[d[:, 3] - S[:, 5] * S[:, 4], d[:, 4] + S[:, 5] * S[:, 3]]
+
+    acc_new, acc_old = accelerations(new, Xs), accelerations(old, X)
     top = np.abs(acc_old).max()
-    assert np.abs(acc_new - acc_old).max() < 1e-6 * top
+    gap = np.abs(acc_new - acc_old).max(axis=1)
+    J = rhs_jacobian(impact_planar_rhs(CONE, DEFAULT_RESOLUTION))
+    for i in np.nonzero(gap > 1e-9 * top)[0]:
+        dX = Xs[i] - X[i]
+        d54 = Xs[i, 5] * Xs[i, 4] - X[i, 5] * X[i, 4]  # the kinematic terms' change
+        d53 = Xs[i, 5] * Xs[i, 3] - X[i, 5] * X[i, 3]
+        first = [np.array(J(S, *args)).dot(dX) for S in (X[i], Xs[i])]
+        bound = max(max(abs(v[3] - d54), abs(v[4] + d53)) for v in first)
+        assert gap[i] <= 2 * bound + 1e-9 * top, (i, gap[i], bound)
     assert r.summary()["peak_deceleration_g"] == pytest.approx(acc_old[:, 0].max() / 9.80665,
                                                                rel=1e-6)
 

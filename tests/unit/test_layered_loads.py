@@ -276,10 +276,16 @@ def test_plane_crossings_of_the_contact_boundary_are_breaks(state, z, medium):
     and converged only algebraically (FINE: 1e-4 and 1.2e-8). With every kink a break the
     rule converges geometrically: FINE and a rule of 10 panels x 24 points agree to 1e-15
     (measured 6e-16), and the default to 6e-10; 1e-8 separates the two behaviours."""
+
+    Uc, Om, g, h0 = (np.asarray(v, float) for v in state)
+    _assert_geometric(BODIES["cone"], medium, Uc, Om, g, h0, z)
+
+
+def _assert_geometric(body, medium, Uc, Om, g, h0, z):
+    """The half-space loads of the default rule, FINE and 10 panels x 24 points: FINE and the
+    finest agree to 1e-13 (geometric convergence, every kink a break), the default to 1e-8."""
     from limstab.models.layered_loads import halfspace_loads_function
 
-    body = BODIES["cone"]
-    Uc, Om, g, h0 = (np.asarray(v, float) for v in state)
     out = [np.array(halfspace_loads_function(body, medium.friction, r)(
         Uc, Om, body.params(), 0.6, medium.params(), g, h0, z)[0]).ravel()
         for r in (Resolution(), FINE, Resolution(10, 24, 24, 8))]
@@ -297,20 +303,13 @@ def test_plane_crossings_of_a_fin_face_contact_line_are_breaks():
     (models/layered_loads.py _line_inside). A two-fin body in frictionless concrete: the
     default rule was off by 2.6e-4 of the loads (1.4 % of that fin face's); now both rules
     converge geometrically (FINE against 10 panels x 24 points: 1e-15; the default: 1e-10)."""
-    from limstab.models.layered_loads import halfspace_loads_function
 
     body = FinnedBody(1.0, math.radians(8.0), 2, 0.3, math.radians(80.0), 0.7)
     medium = CONCRETE.with_(friction="none")
     Uc = np.array([-386.9552985225639, -61.15958383977221, -87.74836543224266])
     Om = np.array([163.86067935026495, 95.03624520015762, 6.232465505638679])
     g = np.array([0.8679662037571313, 0.09378694770529536, -0.48768706931346684])
-    out = [np.array(halfspace_loads_function(body, "none", r)(
-        Uc, Om, body.params(), 0.6, medium.params(), g, 0.0, 0.819063412979822)[0]).ravel()
-        for r in (Resolution(), FINE, Resolution(10, 24, 24, 8))]
-    ref = np.linalg.norm(out[2])
-    assert ref > 0
-    assert np.linalg.norm(out[1] - out[2]) < 1e-13 * ref
-    assert np.linalg.norm(out[0] - out[2]) < 1e-8 * ref
+    _assert_geometric(body, medium, Uc, Om, g, 0.0, 0.819063412979822)
 
 
 def test_contact_crossings_of_a_turning_sector_edge_are_breaks():
@@ -322,17 +321,10 @@ def test_contact_crossings_of_a_turning_sector_edge_are_breaks():
     with Coulomb friction, found by a scan of random states and planes: the default rule was
     off by 5.1e-5 of the loads (1.09 N of that sector's 2.25 kN, 7e-12 after); now both rules
     converge geometrically and agree with 10 panels x 24 points as the tests above do."""
-    from limstab.models.layered_loads import halfspace_loads_function
 
     body = FinnedBody(1.0, math.radians(1.69), 4, 0.5, math.radians(80.0))
     medium = CLAY.with_(friction="coulomb")
     Uc = np.array([-248.93632443121228, -7.294081603794551, 3.615679732908524])
     Om = np.array([-0.8173720317133896, 7.566372223816882, -0.18637664687399713])
     g = np.array([0.9969755567304665, -0.06634778409590575, 0.04046864005053323])
-    out = [np.array(halfspace_loads_function(body, "coulomb", r)(
-        Uc, Om, body.params(), 0.6, medium.params(), g, 0.0, 0.7613819102582017)[0]).ravel()
-        for r in (Resolution(), FINE, Resolution(10, 24, 24, 8))]
-    ref = np.linalg.norm(out[2])
-    assert ref > 0
-    assert np.linalg.norm(out[1] - out[2]) < 1e-13 * ref
-    assert np.linalg.norm(out[0] - out[2]) < 1e-8 * ref
+    _assert_geometric(body, medium, Uc, Om, g, 0.0, 0.7613819102582017)
