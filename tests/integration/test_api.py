@@ -162,3 +162,29 @@ def test_impact_is_the_penetrate_of_models():
     r6 = pen.impact(300.0, target, obliquity=math.radians(15.0), alpha0=math.radians(1.0),
                     attack_plane=0.5)
     assert r6.dof == 6 and abs(r6.position[-1, 1]) > 0  # out of the plane of obliquity
+
+
+def test_one_import_gives_the_public_api():
+    """``import limstab as ls``: every public name of limstab.models and limstab.design, the
+    same objects, imported on first use; an unknown name is an AttributeError."""
+    import limstab as ls
+    import limstab.design
+    import limstab.models
+
+    for pkg in (limstab.models, limstab.design):
+        for name in pkg.__all__:
+            assert getattr(ls, name) is getattr(pkg, name), name
+    assert set(ls.__all__) == set(limstab.models.__all__) | set(limstab.design.__all__)
+    assert set(dir(ls)) >= set(ls.__all__)
+    with pytest.raises(AttributeError, match="no_such_name"):
+        ls.no_such_name  # noqa: B018
+
+
+def test_import_limstab_imports_no_numerics():
+    """The namespace is lazy: ``import limstab`` loads neither CasADi nor matplotlib."""
+    import subprocess
+    import sys
+
+    code = "import limstab, sys; print(sorted(m for m in ('casadi', 'matplotlib', 'scipy') if m in sys.modules))"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]"

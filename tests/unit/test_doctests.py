@@ -1,7 +1,7 @@
 """The examples in the docstrings run (doctest), under the installed module names.
 
-Collected by importing ``limstab.models``, ``limstab.design`` and ``limstab.reports`` module by
-module (not by pytest's ``--doctest-modules``, which would import the folders a second time
+Collected by importing ``limstab`` and ``limstab.models``, ``limstab.design`` and
+``limstab.reports`` module by module (not by pytest's ``--doctest-modules``, which would import the folders a second time
 under their bare names). The scripts in ``design/examples`` run as whole programs in
 tests/integration/test_examples.py.
 """
@@ -17,11 +17,12 @@ import limstab.models
 import limstab.reports
 import pytest
 
-SKIP = ("limstab.design.examples",)
+# design/api is the top-level ``limstab`` (pyproject.toml), collected as itself below
+SKIP = ("limstab.design.examples", "limstab.design.api")
 
 
 def _modules() -> list:
-    names = []
+    names = ["limstab"]
     for pkg in (limstab.models, limstab.design, limstab.reports):
         names.append(pkg.__name__)
         for info in pkgutil.walk_packages(pkg.__path__, pkg.__name__ + "."):
