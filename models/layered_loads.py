@@ -102,22 +102,21 @@ def _full_ring_window(plo, phi_hi, b, d):
     a uniform ring's as it is. Splits fixed on the patch (``0`` and ``pi``) left the
     windward meridian, where ``U.nu`` is largest and the slip direction turns fastest,
     inside a piece: 1.1e-5 of a cone's clipped loads at 28 deg in clay at 20 m/s, 5e-6 of a
-    slender cone's in pitching motion, converging only with more azimuth points."""
-    amp2 = b**2 + d**2
-    turn = ca.logic_and(phi_hi - plo >= TWO_PI - 1e-9, amp2 > 0)
-    psi = ca.atan2(d, ca.if_else(amp2 > 0, b, 1.0))
-    return ca.if_else(turn, psi - math.pi, plo), ca.if_else(turn, psi + math.pi, phi_hi)
+    slender cone's in pitching motion, converging only with more azimuth points. Returns
+    ``(plo, phi_hi, psi, varies)``, ``varies``: the ring is not uniform, ``(b, d) != 0``."""
+    varies = b**2 + d**2 > 0
+    psi = ca.atan2(d, ca.if_else(varies, b, 1.0))
+    turn = ca.logic_and(phi_hi - plo >= TWO_PI - 1e-9, varies)
+    return (ca.if_else(turn, psi - math.pi, plo), ca.if_else(turn, psi + math.pi, phi_hi),
+            psi, varies)
 
 
-def _contact_splits(a, b, d, level, plo, phi_hi, split: int) -> list:
+def _contact_splits(a, b, d, psi, varies, level, plo, phi_hi, split: int) -> list:
     """The ``split - 1`` points that cut the contact arc ``a + b cos + d sin > level`` into
     equal pieces about the windward azimuth ``psi``, as the unclipped kernel cuts it (with
     ``split = 2``: ``psi``, where the slip direction turns fastest; :func:`_full_ring_window`);
     a point outside the patch (a sector), or a uniform ring: the patch's own equal pieces."""
-    amp2 = b**2 + d**2
-    varies = amp2 > 0
-    psi = ca.atan2(d, ca.if_else(varies, b, 1.0))
-    th = safe_acos((level - a) / ca.sqrt(amp2 + _EPS**2))  # pi: the whole ring in contact
+    th = safe_acos((level - a) / ca.sqrt(b**2 + d**2 + _EPS**2))  # pi: the whole ring in contact
     out = []
     for k in range(1, split):
         on_arc = _window(psi + th * (2 * k / split - 1), plo, phi_hi)
@@ -149,7 +148,7 @@ def ring_kernel_clipped(friction: str, n: int, split: int = 2) -> ca.Function:
     u0, u90, u180 = at(0.0)[2], at(math.pi / 2)[2], at(math.pi)[2]
     a, b, d = (u0 + u180) / 2, (u0 - u180) / 2, u90 - (u0 + u180) / 2
     A, B, D = h0 + g[0] * x, r * g[1], r * g[2]
-    plo, phi_hi = _full_ring_window(plo, phi_hi, b, d)
+    plo, phi_hi, psi, varies = _full_ring_window(plo, phi_hi, b, d)
     centre = (plo + phi_hi) / 2
 
     def arc(level, c0, cb, cd):
@@ -168,7 +167,7 @@ def ring_kernel_clipped(friction: str, n: int, split: int = 2) -> ca.Function:
     breaks = [*arc(level, a, b, d), *arc(z, A, B, D)]
     if friction in ("mixed", GENERAL):
         breaks += arc(switch_velocity(mp), a, b, d)
-    breaks += _contact_splits(a, b, d, level, plo, phi_hi, split)
+    breaks += _contact_splits(a, b, d, psi, varies, level, plo, phi_hi, split)
     edges = [plo, *sorted_network(ca.fmax(e, plo) for e in breaks), phi_hi]
 
     def f(phi):
