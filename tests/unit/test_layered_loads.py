@@ -295,6 +295,7 @@ def _assert_geometric(body, medium, Uc, Om, g, h0, z):
     assert np.linalg.norm(out[0] - out[2]) < 1e-8 * ref
 
 
+@pytest.mark.slow  # three rules' graphs of a finned body: 15-30 s (fast tier's budget)
 def test_plane_crossings_of_a_fin_face_contact_line_are_breaks():
     """On a plane strip the plane's line and the contact line cross at one point, a kink of the
     strip integral; it was bisected over the whole ``u`` range, where the plane's line also
@@ -312,6 +313,7 @@ def test_plane_crossings_of_a_fin_face_contact_line_are_breaks():
     _assert_geometric(body, medium, Uc, Om, g, 0.0, 0.819063412979822)
 
 
+@pytest.mark.slow  # three rules' graphs of a finned body: 15-30 s (fast tier's budget)
 def test_contact_crossings_of_a_turning_sector_edge_are_breaks():
     """A finned body's cone sector ends at the fins' roots, whose azimuth turns with ``x``
     (``arccos(1 - x_f/x)``), so ``U.nu`` along the edge is not affine in the meridian
