@@ -15,6 +15,7 @@ from limstab.models.exports import lazy_exports
 
 _EXPORTS = {
     "Penetrator": "penetrator", "Simulation": "penetrator",
+    "Opti": "opti", "OptiSolution": "opti",
     "DesignSpec": "nlp", "FinDesign": "nlp", "solve_fins": "nlp", "OBJECTIVES": "nlp",
     "DesignCase": "case", "SimulationSpec": "case", "load_case": "case",
     "load_design_case": "case",

@@ -46,20 +46,27 @@ from dataclasses import dataclass, field, replace
 import casadi as ca
 import numpy as np
 from limstab.models.bodies import FinnedBody
-from limstab.models.bodies.base import plane_inertia
+from limstab.models.bodies.base import Constraint, plane_inertia
 from limstab.models.bodies.cone import cone_base_area
 from limstab.models.bodies.finned import (
+    FIN_VERTEX_MIN,
+    RIDGE_MARGIN,
     finned_base_area,
     overlap_fin_vertex,
     ridge_fin_vertex,
-    ridge_start,
 )
 from limstab.models.errors import InputError, NumericalError, one_line
 from limstab.models.jit import Bundle, background_compiles, cached_by_key, compiled_by_key
 from limstab.models.loads import Resolution
 from limstab.models.medium import Medium, check_finite
 from limstab.models.motion import linear_system, plane_matrix
-from limstab.models.stability import high_speed_medium, stability_margin, worst_plane
+from limstab.models.stability import (
+    NLP_RESOLUTION,
+    high_speed_medium,
+    margin_expression,
+    stability_margin,
+    worst_plane,
+)
 
 __all__ = ["DesignSpec", "FinDesign", "DesignError", "OBJECTIVES", "solve_fins",
            "margin_expression", "NLP_RESOLUTION"]
@@ -67,16 +74,6 @@ __all__ = ["DesignSpec", "FinDesign", "DesignError", "OBJECTIVES", "solve_fins",
 OBJECTIVES = ("margin", "margin_high_speed", "margin_worst", "margin_robust", "min_span")
 BOX_KEYS = ("A1", "C1", "k")
 """The medium coefficients a robust design's scatter box may bound (section 11)."""
-RIDGE_MARGIN = 1e-3
-"""The ridge must start before ``(1 - RIDGE_MARGIN) L`` (a fin of zero length is no fin)."""
-NLP_RESOLUTION = Resolution(panels=1, n_axial=6, n_azimuth=6, azimuth_split=2,
-                            contact_split=False)
-"""Patch quadrature inside the NLP. In rectilinear motion (where the linear coefficients are
-taken) every surface element is loaded and the integrands are smooth. Measured against a 4x
-finer rule (4, 12, 12, 2) at three designs: this rule gives Delta to 1e-7..2e-6 relative
-(the default rule: 1e-11..4e-10) with 190 000 expression nodes (the default rule: 650 000);
-fewer axial or azimuthal points lose accuracy fast (n_axial = 4: 6e-3; n_azimuth = 5: 1e-4),
-more meridian panels gain nothing. The reported numbers are recomputed at the default rule."""
 WORST_SPEEDS = 6
 IPOPT_OPTIONS = {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes",
                  "ipopt.tol": 1e-10, "ipopt.acceptable_tol": 1e-8, "ipopt.max_iter": 200,
@@ -88,13 +85,6 @@ N = 4, default case, 3 starts): build 0.35 s and solve 2.5 s, against 4.5 s and 
 Hessian's AD were most of a design run); the optimum agrees with the exact-Hessian one to
 1e-11 in Delta and x (tests/integration/test_nlp.py checks it against a brute scan). The
 exact Hessian is not worth its graph: 2 or 3 variables, 8-13 iterations a start."""
-FIN_VERTEX_MIN = 1e-5
-"""The least fin vertex x_f in units of L. At the ribbed end x_f = 0 the derivatives of the
-fin geometry (arccos and sqrt of ``1 - ((x - x_f)/x)^2``) are infinite, and Delta can peak
-there (a cusp); IPOPT needs finite derivatives, so the NLP stops 1e-5 L short of it (the
-active constraint ``fin_vertex_min``); the ribbed body itself is a comparison row."""
-
-
 class DesignError(InputError):
     """The design problem has no solution (message: the constraint and the nearest feasible
     value): infeasible input, exit code 2."""
@@ -247,17 +237,6 @@ class FinDesign:
     IPOPT's multipliers, CasADi AD); for ``margin`` objectives these are dDelta*/dm etc."""
 
 
-def margin_expression(body, friction: str, p, mp, mass, V, chi=0.0,
-                      res: Resolution = NLP_RESOLUTION):
-    """Delta of the homogeneous body with parameters ``p`` (expression), medium parameters
-    ``mp``, mass [kg], speed [m/s], plane roll ``chi`` [rad]: ``J det(A) / (L^3 |Y_a|)``
-    (:func:`limstab.models.stability.stability_margin`)."""
-    _, _, xc, Iyy, Izz, Iyz = body.homogeneous_mass_expressions(p, mass)
-    J = plane_inertia(Iyy, Izz, Iyz, chi)
-    A, coef = linear_system(body, friction, res)(V, chi, p, xc, mp, mass, J)
-    return stability_margin(J, _det(A), p[1], coef[1])
-
-
 def _template(N: int, beta: float) -> FinnedBody:
     """Any valid body of the family and structure (its numbers enter through ``p``): x_f =
     L/2, gamma between eta(L) = 60 deg and the overlap limit 60 deg + 180/N deg."""
@@ -369,40 +348,18 @@ def medium_margin_function(N: int, beta: float, friction: str) -> ca.Function:
     return fn
 
 
-@dataclass(frozen=True)
-class Constraint:
-    """One row of the NLP's constraint table: ``lower <= expr <= upper`` (``expr`` scaled to
-    order one), its ``name`` (reported in ``FinDesign.active`` and in the JSON) and what it
-    says in words (used by the infeasibility message)."""
-
-    name: str
-    expr: object = field(repr=False)
-    lower: float
-    upper: float
-    meaning: str
-
-
-def geometry_constraints(N: int, L, S, z, m, vol, S_b, span, spec: DesignSpec) -> list:
-    """The constraint table of the fin geometry (module docstring), expressions of
-    ``z = (x_f, gamma)`` and the parameters ``m, L, S``: one place, read by the solver, the
-    active-constraint report and the infeasibility message."""
-    x_f, gamma = z[0], z[1]
-    rows = [
-        Constraint("base_area", (S_b - S) / S, 0.0, 0.0, "base area = S"),
-        Constraint("ridge_before_base", ridge_start(x_f, gamma) / L, -ca.inf, 1 - RIDGE_MARGIN,
-                   f"the fin ridge starts before the base, x* <= {1 - RIDGE_MARGIN:g} L"),
-        Constraint("fin_vertex_min", x_f / L, FIN_VERTEX_MIN, ca.inf,
-                   f"x_f >= {FIN_VERTEX_MIN:g} L"),
-        # no overlap, gamma - arccos(1 - x_f/L) <= pi/N, written as x_f >= L (1 - cos(max(
-        # gamma - pi/N, 0))): the same set, C1 (the second derivative jumps at gamma = pi/N)
-        # and finite at the ribbed end x_f = 0 (arccos has an infinite slope there: IPOPT
-        # got NaN derivatives)
-        Constraint("fins_do_not_overlap", (overlap_fin_vertex(N, gamma, L) - x_f) / L,
-                   -ca.inf, 0.0, f"the {N} fins do not overlap at the base"),
-    ]
+def geometry_constraints(body, S, m, spec: DesignSpec) -> list:
+    """The constraint table of the fin design (module docstring): the base area ``S``, the
+    body's own validity (:meth:`limstab.models.FinnedBody.geometry_constraints`) and the
+    spec's span and density bounds, expressions of the ``body``'s decision variables and the
+    parameters ``m``, ``S``: one place, read by the solver, the active-constraint report and
+    the infeasibility message."""
+    rows = [Constraint("base_area", (body.base_area - S) / S, 0.0, 0.0, "base area = S"),
+            *body.geometry_constraints()]
     if spec.span_max is not None:
-        rows.append(Constraint("span_max", span / spec.span_max, -ca.inf, 1.0,
+        rows.append(Constraint("span_max", body.fin_tip_radius / spec.span_max, -ca.inf, 1.0,
                                f"span <= {spec.span_max:g} m"))
+    vol = body.volume
     if spec.density_min is not None:
         rows.append(Constraint("density_min", m / vol / spec.density_min, 1.0, ca.inf,
                                f"density >= {spec.density_min:g} kg/m^3"))
@@ -451,13 +408,11 @@ def build_problem(N: int, beta: float, medium: Medium, V: float, spec: DesignSpe
         return hit
     par = ca.MX.sym("par", 3)
     m, L, S = par[0], par[1], par[2]
-    tmpl = _template(N, beta)
     z = ca.MX.sym("z", 2)
-    x_f, gamma = z[0], z[1]
-    p = ca.vertcat(beta, L, x_f, gamma, 0.0)
-    S_b, vol, *_ = tmpl.homogeneous_mass_expressions(p, m)
-    span = (L - x_f) * math.tan(beta) / ca.cos(gamma)
-    rows = geometry_constraints(N, L, S, z, m, vol, S_b, span, spec)
+    tmpl = FinnedBody(L, beta, N, z[0], z[1])
+    p = tmpl.parameter_vector()
+    span = tmpl.fin_tip_radius
+    rows = geometry_constraints(tmpl, S, m, spec)
     chis = (0.0, math.pi / 2) if N == 2 else (0.0,)
 
     def margins(med, speeds):

@@ -21,8 +21,13 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from limstab.models.bodies.base import MassProperties
-from limstab.models.depth import axial_drag, penetration_depth
+from limstab.models.bodies.base import MassProperties, SymbolicMassProperties
+from limstab.models.depth import (
+    axial_drag,
+    depth_expression,
+    drag_expression,
+    penetration_depth,
+)
 from limstab.models.errors import InputError
 from limstab.models.loads import patch_loads, planar_state
 from limstab.models.medium import Medium
@@ -33,6 +38,7 @@ from limstab.models.stability import (
     SpeedRange,
     linear_stability,
     speed_range,
+    stability_expressions,
     worst_plane,
 )
 
@@ -108,6 +114,13 @@ class Penetrator:
     True
     >>> abs(lin.margin - (lin.static_margin + lin.c / pen.mass)) < 1e-9   # Delta = h + c/m
     True
+
+    A body with decision variables (:class:`limstab.design.opti.Opti`) gives a symbolic
+    penetrator: ``stability(V)`` is then a
+    :class:`~limstab.models.stability.StabilityExpressions`, ``drag(V)`` and ``depth(V0)``
+    expressions, and ``mass_properties`` a
+    :class:`~limstab.models.bodies.base.SymbolicMassProperties`; the other methods need
+    numbers (solve first: ``sol(pen)`` is the numeric penetrator).
     """
 
     body: object
@@ -137,26 +150,46 @@ class Penetrator:
     def mass(self) -> float:
         return self.mass_properties.mass
 
+    @property
+    def symbolic(self) -> bool:
+        """True if the body or its mass holds decision variables."""
+        return isinstance(self.mass_properties, SymbolicMassProperties)
+
+    def _numeric(self, what: str) -> None:
+        if self.symbolic:
+            raise InputError(f"Penetrator.{what} needs numbers; this penetrator holds decision "
+                             "variables: solve first and call it on sol(penetrator)")
+
     def drag(self, V: float) -> float:
-        """Drag [N] in rectilinear motion at speed ``V`` [m/s] (the axial patch load)."""
+        """Drag [N] in rectilinear motion at speed ``V`` [m/s] (the axial patch load; for a
+        symbolic penetrator the closed form ``f(beta, V) S``, an expression)."""
+        if self.symbolic:
+            return drag_expression(self.body, self.medium, V)
         return axial_drag(self.body, self.medium, V, self.mass_properties.x_c)
 
     def depth(self, V0: float) -> float:
         """Rectilinear penetration depth [m] from impact speed ``V0`` [m/s] to rest
-        (:func:`limstab.models.depth.penetration_depth`); raises ``InputError`` where the body
-        never stops."""
+        (:func:`limstab.models.depth.penetration_depth`; for a symbolic penetrator the closed
+        form, an expression); raises ``InputError`` where the body never stops."""
+        if self.symbolic:
+            return depth_expression(self.body, self.medium, self.mass, V0)
         return penetration_depth(self.body, self.medium, self.mass, V0)
 
     def loads(self, V: float, alpha: float = 0.0, omega: float = 0.0):
         """``(F [N], M [N m])``, body axes, moment about C, at speed ``V`` [m/s], angle of
         attack ``alpha`` [rad] and pitch rate ``omega`` [rad/s] (planar state)."""
+        self._numeric("loads")
         F, M = patch_loads(self.body, self.medium, self.mass_properties.x_c,
                            *planar_state(V, alpha, omega))
         return np.asarray(F, float), np.asarray(M, float)
 
     def stability(self, V: float, chi: float | None = None) -> LinearStability:
         """Linear stability of rectilinear motion at ``V`` [m/s]: in the plane at roll ``chi``
-        [rad], or (None) in the worst of the planes that matter (two for N = 2 fins)."""
+        [rad], or (None) in the worst of the planes that matter (two for N = 2 fins). For a
+        symbolic penetrator: :func:`limstab.models.stability.stability_expressions` (the
+        design NLP's quadrature rule)."""
+        if self.symbolic:
+            return stability_expressions(self.body, self.medium, self.mass_properties, V, chi)
         if chi is None:
             return worst_plane(self.body, self.medium, self.mass_properties, V)
         return linear_stability(self.body, self.medium, self.mass_properties, V, chi)
@@ -164,6 +197,7 @@ class Penetrator:
     def speed_range(self, V: float, v_min: float | None = None, n: int = 128) -> SpeedRange:
         """The frozen-coefficient Delta on ``n`` speeds from ``v_min`` [m/s] (default: the
         one default V_min, theory section 7) to ``V``."""
+        self._numeric("speed_range")
         return speed_range(self.body, self.medium, self.mass_properties, V, v_min=v_min, n=n)
 
     def simulate(self, V0: float, alpha0: float = 0.0, omega0: float = 0.0, dof: int = 3,
@@ -172,6 +206,7 @@ class Penetrator:
         pitch rate ``omega0`` [rad/s] to rest, planar (``dof=3``) or spatial (``dof=6``, in
         the plane at ``roll`` [rad]); ``options`` go to
         :func:`limstab.models.simulation.simulate` (``v_stop``, ``v_min``, ``progress``, ...)."""
+        self._numeric("simulate")
         try:
             H = self.depth(V0)
         except InputError:
@@ -192,6 +227,7 @@ class Penetrator:
         3 (planar) or 6; default 3 where the attack is in the plane of obliquity, else 6;
         ``options`` go to :func:`limstab.models.impact.penetrate` (``v_stop``, ...). The
         medium of the penetrator is not used: each layer has its own."""
+        self._numeric("impact")
         from limstab.models.impact import Impact, penetrate
 
         imp = Impact(V0, obliquity, alpha0, attack_plane, omega0, roll)
@@ -202,6 +238,7 @@ class Penetrator:
     def summary(self, V: float) -> dict:
         """The key numbers at speed ``V`` [m/s] as plain data: geometry, mass properties,
         drag, depth (None where the body never stops) and the linear criteria."""
+        self._numeric("summary")
         b, mp = self.body, self.mass_properties
         lin = self.stability(V)
         try:
@@ -229,6 +266,7 @@ class Penetrator:
     def draw(self, filename: str | None = None):
         """Side, top and base views of the body with its main dimensions, and a 3-D view;
         saved to ``filename`` (.png, .pdf, .svg) if given. Returns the matplotlib Figure."""
+        self._numeric("draw")
         from limstab.reports.drawings import body_figure
         from limstab.reports.figures import save_figure
 

@@ -28,6 +28,8 @@ _EXPORTS = {
     "LinearStability": "stability", "linear_stability": "stability",
     "worst_plane": "stability", "speed_range": "stability", "SpeedRange": "stability",
     "stability_margin": "stability", "default_v_min": "stability",
+    "StabilityExpressions": "stability", "stability_expressions": "stability",
+    "Constraint": "bodies.base",
     "Trajectory": "simulation", "simulate": "simulation", "VerdictRules": "simulation",
     "penetration_depth": "depth",
     "Layer": "target", "Target": "target", "half_space": "target",

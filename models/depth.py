@@ -19,7 +19,8 @@ from .errors import InputError
 from .loads import patch_loads, planar_state
 from .quadrature import gauss01
 
-__all__ = ["DEPTH_SPEEDS", "axial_drag", "rectilinear_depth", "penetration_depth", "depth_method"]
+__all__ = ["DEPTH_SPEEDS", "axial_drag", "rectilinear_depth", "penetration_depth", "depth_method",
+           "drag_expression", "depth_expression"]
 
 DEPTH_SPEEDS = 64
 """Gauss speeds of the depth quadrature (:func:`rectilinear_depth`), over all pieces."""
@@ -77,6 +78,37 @@ def penetration_depth(body, medium, mass: float, V0: float) -> float:
     if not is_optimum_body(body):
         H = rectilinear_depth(body, medium, mass, V0)
     return float(H)
+
+
+def _optimum_inclination(body, what: str):
+    """The one loaded inclination of an optimum body with decision variables, or an
+    InputError saying that ``what`` has no closed form for this body."""
+    try:
+        incl = body.loaded_inclinations
+    except (TypeError, RuntimeError, NotImplementedError):
+        incl = ()
+    if len(incl) != 1:
+        raise InputError(f"{what} as an expression needs an optimum body (one loaded "
+                         f"inclination: a cone or a finned body), not a {body.kind}")
+    return incl[0]
+
+
+def drag_expression(body, medium, V):
+    """Drag [N] in rectilinear motion at speed ``V`` [m/s] of an optimum body as a CasADi
+    expression of its decision variables: ``f(beta, V) S``
+    (:func:`limstab.models.optimum.resistance_expr`, theory section 3); it equals
+    :func:`axial_drag` of the numeric body (tested)."""
+    beta = _optimum_inclination(body, "the drag")
+    return optimum.resistance_expr(beta, V, medium.params(), medium.friction) * body.base_area
+
+
+def depth_expression(body, medium, mass, V0):
+    """Depth [m] of rectilinear penetration from ``V0`` [m/s] of an optimum body of ``mass``
+    [kg] as a CasADi expression (the closed form :func:`limstab.models.optimum.depth_expr`);
+    infinite where the body never stops (``C1 = 0`` and friction vanishing at rest)."""
+    beta = _optimum_inclination(body, "the depth")
+    return optimum.depth_expr(beta, V0, mass, body.base_area, medium.params(),
+                              medium.friction)
 
 
 def rectilinear_depth(body, medium, mass: float, V0: float, n: int = DEPTH_SPEEDS) -> float:

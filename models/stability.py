@@ -38,6 +38,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
+import casadi as ca
 import numpy as np
 
 from .jit import compiled_by_key, cores
@@ -46,7 +47,8 @@ from .medium import InputError, Medium, check_finite
 from .motion import compile_key, linear_system
 from .serialize import record
 
-__all__ = ["LinearStability", "linear_stability", "stability_margin", "static_margin", "linear_system_function",
+__all__ = ["LinearStability", "linear_stability", "StabilityExpressions",
+           "stability_expressions", "margin_expression", "NLP_RESOLUTION", "stability_margin", "static_margin", "linear_system_function",
            "mapped_margins", "analysis_planes", "worst_plane",
            "high_speed_medium", "margin_vs_speed", "default_v_min", "SpeedRange", "speed_range"]
 
@@ -179,6 +181,110 @@ def stability_margin(J, det_A, length, Y_a):
     True
     """
     return J * det_A / (length**3 * abs(Y_a))
+
+
+NLP_RESOLUTION = Resolution(panels=1, n_axial=6, n_azimuth=6, azimuth_split=2,
+                            contact_split=False)
+"""Patch quadrature of the linear coefficients inside an optimization (the design NLP and
+:func:`stability_expressions`). In rectilinear motion (where the linear coefficients are
+taken) every surface element is loaded and the integrands are smooth. Measured against a 4x
+finer rule (4, 12, 12, 2) at three designs: this rule gives Delta to 1e-7..2e-6 relative
+(the default rule: 1e-11..4e-10) with 190 000 expression nodes (the default rule: 650 000);
+fewer axial or azimuthal points lose accuracy fast (n_axial = 4: 6e-3; n_azimuth = 5: 1e-4),
+more meridian panels gain nothing. Reported numbers are recomputed at the default rule."""
+
+
+@dataclass(frozen=True)
+class StabilityExpressions:
+    """The linear criteria of a body with decision variables as CasADi expressions (theory
+    section 7), at speed ``V`` [m/s] in the plane at roll ``chi`` [rad]: ``margin`` (Delta),
+    ``static_margin`` (h), ``x_cp`` [m], ``trace`` and ``det`` of A, ``coef`` = ``(d0, Y_a,
+    Y_q, M_a, M_q)`` per ``V^2``. For the worst of two planes (N = 2 fins) ``planes`` holds
+    each plane's expressions, ``margin`` and ``static_margin`` are their ``fmin``, ``trace``
+    their ``fmax`` and ``det`` their ``fmin``; ``chi``, ``x_cp`` and ``coef`` are None there.
+    An optimization wants the epigraph form of a worst plane (a bound on each of ``planes``)
+    rather than the kink of ``fmin``."""
+
+    V: object
+    chi: object
+    margin: object
+    static_margin: object
+    x_cp: object
+    trace: object
+    det: object
+    coef: object
+    planes: tuple = ()
+
+    @classmethod
+    def worst(cls, planes) -> StabilityExpressions:
+        """The worst of ``planes`` (each a :class:`StabilityExpressions`), as above."""
+        def fold(op, name):
+            out = getattr(planes[0], name)
+            for s in planes[1:]:
+                out = op(out, getattr(s, name))
+            return out
+
+        return cls(V=planes[0].V, chi=None, margin=fold(ca.fmin, "margin"),
+                   static_margin=fold(ca.fmin, "static_margin"), x_cp=None,
+                   trace=fold(ca.fmax, "trace"), det=fold(ca.fmin, "det"), coef=None,
+                   planes=tuple(planes))
+
+
+def _plane_expressions(body, friction, p, mp, x_c, mass, J, V, chi, res) -> StabilityExpressions:
+    """The criteria from one call of the linear system (:func:`linear_system`) on
+    expressions."""
+    A, coef = linear_system(body, friction, res)(V, chi, p, x_c, mp, mass, J)
+    L = p[body.PARAM_NAMES.index("length")]
+    det = A[0, 0] * A[1, 1] - A[0, 1] * A[1, 0]
+    return StabilityExpressions(V=V, chi=chi, margin=stability_margin(J, det, L, coef[1]),
+                                static_margin=static_margin(coef[3], L, coef[1]),
+                                x_cp=x_c + coef[3] / coef[1], trace=A[0, 0] + A[1, 1],
+                                det=det, coef=coef)
+
+
+def stability_expressions(body, medium: Medium, mass_props, V, chi: float | None = None,
+                          res: Resolution = NLP_RESOLUTION) -> StabilityExpressions:
+    """The linear criteria at speed ``V`` [m/s] as expressions of the body's decision
+    variables (and of ``V``, the mass and the medium's parameters where those are
+    expressions): in the plane at roll ``chi`` [rad], or (None) in the worst of
+    :func:`analysis_planes`. ``mass_props``: a
+    :class:`~limstab.models.bodies.base.SymbolicMassProperties` (or numeric
+    :class:`~limstab.models.bodies.base.MassProperties`). ``res``: :data:`NLP_RESOLUTION`,
+    the rule of the design NLP.
+
+    Examples
+    --------
+    >>> import casadi as ca, math
+    >>> from limstab.models import FinnedBody, preset
+    >>> clay = preset("clay")
+    >>> x_f = ca.MX.sym("x_f")
+    >>> body = FinnedBody(1.0, math.radians(5.0), 4, x_f, math.radians(80.0))
+    >>> s = stability_expressions(body, clay, body.mass_properties(mass=9.0), 600.0)
+    >>> f = ca.Function("Delta", [x_f], [s.margin])
+    >>> num = FinnedBody(1.0, math.radians(5.0), 4, 0.5, math.radians(80.0))
+    >>> lin = linear_stability(num, clay, num.mass_properties(mass=9.0), 600.0)
+    >>> abs(float(f(0.5)) - lin.margin) < 1e-5 * abs(lin.margin)   # the NLP rule's error
+    True
+    """
+    p = ca.vertcat(*body.params())
+    mp = medium.params()
+    chis = analysis_planes(body) if chi is None else (chi,)
+    planes = [_plane_expressions(body, medium.friction, p, mp, mass_props.x_c, mass_props.mass,
+                                 mass_props.plane_inertia(c), V, c, res) for c in chis]
+    return planes[0] if len(planes) == 1 else StabilityExpressions.worst(planes)
+
+
+def margin_expression(body, friction: str, p, mp, mass, V, chi=0.0,
+                      res: Resolution = NLP_RESOLUTION):
+    """Delta of the homogeneous body of the family and structure of ``body`` with parameters
+    ``p`` (an expression), medium parameters ``mp``, mass [kg], speed [m/s], plane roll
+    ``chi`` [rad]: ``J det(A) / (L^3 |Y_a|)`` (:func:`stability_margin`), the design NLP's
+    objective."""
+    from .bodies.base import plane_inertia
+
+    _, _, xc, Iyy, Izz, Iyz = body.homogeneous_mass_expressions(p, mass)
+    J = plane_inertia(Iyy, Izz, Iyz, chi)
+    return _plane_expressions(body, friction, p, mp, xc, mass, J, V, chi, res).margin
 
 
 COMPILED = "background"

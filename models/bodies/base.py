@@ -15,7 +15,7 @@ import casadi as ca
 import numpy as np
 
 from ..medium import InputError, check_finite
-from ..safe_math import safe_acos
+from ..safe_math import is_symbolic, safe_acos
 
 Expr = object  # a float, numpy value or CasADi expression
 
@@ -286,6 +286,49 @@ def plane_inertia(Iyy, Izz, Iyz, chi):
     return Iyy * s * s + Izz * c * c - 2 * Iyz * s * c
 
 
+@dataclass(frozen=True)
+class Constraint:
+    """One named row of a constraint table: ``lower <= expr <= upper`` (``lower == upper``: an
+    equality), ``expr`` a CasADi expression scaled to order one, ``meaning`` in words (for
+    reports and infeasibility messages). Bodies give their geometric validity as such rows
+    (:meth:`BodyBase.geometry_constraints`), the design NLP adds its own; ``limstab.Opti``
+    takes them by ``subject_to``."""
+
+    name: str
+    expr: object = field(repr=False)
+    lower: float
+    upper: float
+    meaning: str
+
+
+@dataclass(frozen=True)
+class SymbolicMassProperties:
+    """The homogeneous mass properties of a body whose geometry (or mass) holds decision
+    variables, as CasADi expressions: ``mass`` [kg], ``volume`` [m^3], ``x_c`` [m from the
+    vertex], the inertia about C ``I_yy``, ``I_zz``, ``I_yz`` [kg m^2] (theory section 4),
+    ``density = mass / volume`` [kg/m^3]. :class:`MassProperties` is the numeric form."""
+
+    mass: object
+    volume: object
+    x_c: object
+    I_yy: object
+    I_zz: object
+    I_yz: object
+    homogeneous: bool = True
+
+    @property
+    def density(self):
+        return self.mass / self.volume
+
+    @property
+    def J(self):
+        return self.I_zz
+
+    def plane_inertia(self, chi):
+        """Inertia [kg m^2] about the normal of the plane of motion at roll ``chi`` [rad]."""
+        return plane_inertia(self.I_yy, self.I_zz, self.I_yz, chi)
+
+
 def flush_subnormal(body) -> None:
     """Set a body's subnormal fields (``0 < |v| <`` 2.2e-308) to 0, in place: their
     derivatives overflow (terms like 1/v^2) and a NaN spreads through the loads' Jacobian
@@ -338,20 +381,51 @@ class BodyBase:
         _, Iyy, Izz, Iyz = inertia_from_moments(vm, mass / vm.V, x_c)
         return S_b, vm.V, x_c, Iyy, Izz, Iyz
 
+    @property
+    def symbolic(self) -> bool:
+        """True if a geometry field is a CasADi expression (a decision variable of
+        ``limstab.Opti``): then ``base_area``, ``volume``, ``span`` and the mass properties
+        are expressions, and :meth:`geometry_constraints` says where the body is valid."""
+        return is_symbolic(*self.params())
+
+    def parameter_vector(self):
+        """``params()`` as one column: a CasADi expression for a symbolic body, else a list
+        of floats."""
+        return ca.vertcat(*self.params()) if self.symbolic else self.params()
+
+    def geometry_constraints(self) -> list:
+        """The body's validity as named :class:`Constraint` rows of its fields (for a body
+        with decision variables: a numeric body is checked on construction). None by
+        default: a family whose fields are independent has only their ranges, which the
+        variables' bounds give."""
+        return []
+
+    def validate_symbolic(self) -> None:
+        """The checks a body with decision variables gets on construction: its structure
+        (e.g. the fin count) numeric, every symbolic field a scalar. Its numeric fields keep
+        their own checks; the relations between fields are :meth:`geometry_constraints`."""
+        for name, v in zip(self.PARAM_NAMES, self.params()):
+            if is_symbolic(v) and v.numel() != 1:
+                raise InputError(f"body.{name} must be a scalar expression, got shape "
+                                 f"{v.shape}")
+
     def volume_moments(self) -> VolumeMoments:
-        _, m = self._geometry_function()(self.params())
+        _, m = self._geometry_function()(self.parameter_vector())
+        if self.symbolic:
+            return VolumeMoments(*(m[i] for i in range(6)))
         return VolumeMoments(*np.array(m).ravel().tolist())
 
     @property
     def loaded_inclinations(self) -> tuple:
         """Inclinations [rad] of the surfaces loaded in rectilinear motion: ``(beta,)`` for an
         optimum body (its drag law is ``f(beta, V) S``)."""
-        return (float(self.beta),)
+        return (self.beta if is_symbolic(self.beta) else float(self.beta),)
 
     @property
     def base_area(self) -> float:
-        """Base (projected) area S [m^2]."""
-        return float(self._geometry_function()(self.params())[0])
+        """Base (projected) area S [m^2] (an expression for a symbolic body)."""
+        S = self._geometry_function()(self.parameter_vector())[0]
+        return S if self.symbolic else float(S)
 
     @property
     def volume(self) -> float:
@@ -390,9 +464,11 @@ class BodyBase:
         about C (the seed's "C toward the vertex at fixed m and J"); ``J``, ``J_x`` [kg m^2]
         replace the transverse and axial inertia about C.
         """
-        vm = self.volume_moments()
         if (mass is None) == (density is None):
             raise InputError("mass: give exactly one of mass.mass [kg] or mass.density [kg/m^3]")
+        if self.symbolic or is_symbolic(mass, density):
+            return self._symbolic_mass_properties(mass, density, x_c, J, J_x)
+        vm = self.volume_moments()
         if mass is not None:
             mass = check_finite("mass.mass", mass, 0.0, None, lo_open=True)
             density = mass / vm.V
@@ -418,6 +494,23 @@ class BodyBase:
             homogeneous = False
         return MassProperties(mass=float(mass), density=float(density), volume=float(vm.V),
                               x_c=float(x_c), inertia=inertia, homogeneous=homogeneous)
+
+    def _symbolic_mass_properties(self, mass, density, x_c, J, J_x) -> SymbolicMassProperties:
+        """The homogeneous mass properties as expressions (:meth:`mass_properties` where the
+        body or its mass holds decision variables)."""
+        if any(v is not None for v in (x_c, J, J_x)):
+            raise InputError("mass: x_c, J and J_x cannot be prescribed for a body with "
+                             "decision variables; give mass.mass or mass.density alone")
+        p = ca.vertcat(*self.params())
+        if mass is None:
+            if not is_symbolic(density):
+                check_finite("mass.density", density, 0.0, None, lo_open=True)
+            mass = density * self.volume_moments().V
+        elif not is_symbolic(mass):
+            check_finite("mass.mass", mass, 0.0, None, lo_open=True)
+        _, vol, x_c, Iyy, Izz, Iyz = self.homogeneous_mass_expressions(p, mass)
+        return SymbolicMassProperties(mass=mass, volume=vol, x_c=x_c, I_yy=Iyy, I_zz=Izz,
+                                      I_yz=Iyz)
 
     def mesh(self, resolution: int = 64):
         """A watertight triangulated surface (outward normals); see :mod:`models.mesh`."""

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import casadi as ca
 
 from ..medium import InputError, check_finite
-from ..safe_math import backend
+from ..safe_math import backend, is_symbolic
 from .base import BodyBase, RevolutionPatch, flush_subnormal, solid_of_revolution_moments
 
 
@@ -53,6 +53,13 @@ class Cone(BodyBase):
         self.validate()
 
     def validate(self) -> None:
+        if self.symbolic:  # decision variables: the numeric fields' own ranges
+            self.validate_symbolic()
+            for name, v, hi in (("body.length", self.length, None),
+                                ("body.beta", self.beta, math.pi / 2)):
+                if not is_symbolic(v):
+                    check_finite(name, v, 0.0, hi, True, True)
+            return
         check_finite("body.length", self.length, 0.0, None, lo_open=True)
         b = check_finite("body.beta_deg", math.degrees(self.beta), 0.0, 90.0, True, True)
         if b <= 0:
@@ -63,7 +70,8 @@ class Cone(BodyBase):
 
     @property
     def base_radius(self) -> float:
-        return self.length * math.tan(self.beta)
+        """``L tan beta`` [m] (an expression for a symbolic body)."""
+        return self.length * (ca.tan(self.beta) if is_symbolic(self.beta) else math.tan(self.beta))
 
     def family_base_area(self, p):
         return cone_base_area(p[0], p[1])

@@ -35,6 +35,7 @@ from ..quadrature import gauss01
 from ..safe_math import acos_one_minus, backend, is_symbolic, safe_sqrt
 from .base import (
     BodyBase,
+    Constraint,
     PlanePatch,
     RevolutionPatch,
     VolumeMoments,
@@ -44,6 +45,14 @@ from .base import (
 from .cone import cone_base_area
 
 MOMENT_ORDER = 40  # Gauss points over [x*, L] for the fin volume moments
+RIDGE_MARGIN = 1e-3
+"""A fin's ridge must start before ``(1 - RIDGE_MARGIN) L`` (a fin of zero length is no fin)."""
+FIN_VERTEX_MIN = 1e-5
+"""The least fin vertex x_f in units of L for a body with decision variables (the design
+NLP's). At the ribbed end x_f = 0 the derivatives of the fin geometry (arccos and sqrt of
+``1 - ((x - x_f)/x)^2``) are infinite, and Delta can peak there (a cusp); IPOPT needs finite
+derivatives, so an optimization stops 1e-5 L short of it (the constraint ``fin_vertex_min``);
+a numeric ribbed body x_f = 0 is valid."""
 
 
 def ridge_start(x_f, gamma):
@@ -83,6 +92,13 @@ def fin_area(x, beta, x_f, gamma):
     """Fin section area [m^2] at station x, zero where the fin does not exist (x <= x*)."""
     A = fin_section(x, beta, x_f, gamma)[0]
     return ca.if_else(x > ridge_start(x_f, gamma), A, 0.0)
+
+
+def fin_tip_radius(beta, length, x_f, gamma):
+    """The fin tip's radius at the base [m], ``(L - x_f) tan beta / cos gamma`` (floats,
+    arrays or CasADi expressions)."""
+    m = backend(beta, length, x_f, gamma)
+    return (length - x_f) * m.tan(beta) / m.cos(gamma)
 
 
 def overlap_fin_vertex(N: int, gamma, length):
@@ -188,6 +204,8 @@ class FinnedBody(BodyBase):
 
     # -- validity -----------------------------------------------------------------------------
     def validate(self) -> None:
+        if self.symbolic:
+            return self._validate_symbolic()
         L = check_finite("body.length", self.length, 0.0, None, lo_open=True)
         check_finite("body.beta_deg", math.degrees(self.beta), 0.0, 90.0, True, True)
         if not (isinstance(self.fins, int) and (self.fins == 0 or 2 <= self.fins <= 64)):
@@ -214,25 +232,76 @@ class FinnedBody(BodyBase):
                 f"body.fin_gamma_deg = {g:g}: the {self.fins} fins overlap at the base; allowed "
                 f"range ({math.degrees(eta_L):.4g}, {min(gmax, 90.0):.4g}] at fin_vertex = {xf:g} m")
 
+    def _validate_symbolic(self) -> None:
+        """A body with decision variables: the fin count, the phase and every numeric field
+        in range; the relations (the ridge before the base, no overlap) are
+        :meth:`geometry_constraints`."""
+        self.validate_symbolic()
+        if not (isinstance(self.fins, int) and 2 <= self.fins <= 64):
+            raise InputError(f"body.fins = {self.fins!r} must be an integer in [2, 64] for a "
+                             "body with decision variables")
+        if is_symbolic(self.fin_phase):
+            raise InputError("body.fin_phase must be a number (the linear analysis takes its "
+                             "planes from it), not a decision variable")
+        checks = {"length": ("body.length", 0.0, None, True, False),
+                  "beta": ("body.beta", 0.0, math.pi / 2, True, True),
+                  "fin_vertex": ("body.fin_vertex", 0.0, None, False, False),
+                  "fin_gamma": ("body.fin_gamma", 0.0, math.pi / 2, True, True)}
+        for key, (name, lo, hi, lo_open, hi_open) in checks.items():
+            v = getattr(self, key)
+            if not is_symbolic(v):
+                check_finite(name, v, lo, hi, lo_open, hi_open)
+
+    def geometry_constraints(self) -> list:
+        """Where the finned body is valid, as named rows of its fields (each scaled to order
+        one): ``ridge_before_base`` (``x* <= (1 - RIDGE_MARGIN) L``), ``fin_vertex_min``
+        (``x_f >= FIN_VERTEX_MIN L``: finite derivatives) and ``fins_do_not_overlap``
+        (``x_f >= L (1 - cos(max(gamma - pi/N, 0)))``, the smooth form of ``gamma -
+        arccos(1 - x_f/L) <= pi/N``: the same set, C1 and finite at the ribbed end, where the
+        arccos form has an infinite slope). The ranges of the fields themselves (``0 < gamma
+        < pi/2``, ``L > 0``) are the variables' bounds."""
+        L, x_f, gamma, N = self.length, self.fin_vertex, self.fin_gamma, self.fins
+        return [
+            Constraint("ridge_before_base", ridge_start(x_f, gamma) / L, -ca.inf,
+                       1 - RIDGE_MARGIN,
+                       f"the fin ridge starts before the base, x* <= {1 - RIDGE_MARGIN:g} L"),
+            Constraint("fin_vertex_min", x_f / L, FIN_VERTEX_MIN, ca.inf,
+                       f"x_f >= {FIN_VERTEX_MIN:g} L"),
+            Constraint("fins_do_not_overlap", (overlap_fin_vertex(N, gamma, L) - x_f) / L,
+                       -ca.inf, 0.0, f"the {N} fins do not overlap at the base"),
+        ]
+
     # -- derived numbers ----------------------------------------------------------------------
     @property
     def ridge_start(self) -> float:
-        """x* [m]."""
-        return float(ridge_start(self.fin_vertex, self.fin_gamma)) if self.fins else self.length
+        """x* [m] (an expression for a symbolic body)."""
+        if not self.fins:
+            return self.length
+        xs = ridge_start(self.fin_vertex, self.fin_gamma)
+        return xs if self.symbolic else float(xs)
 
     @property
     def span(self) -> float:
-        """Largest radius of the body [m]: the fin tip at the base, ``r_f(L)/cos gamma``."""
-        return float(self.family_max_radius(self.params()))
+        """Largest radius of the body [m]: the fin tip at the base, ``r_f(L)/cos gamma`` (an
+        expression for a symbolic body)."""
+        r = self.family_max_radius(self.params())
+        return r if self.symbolic else float(r)
+
+    @property
+    def fin_tip_radius(self):
+        """The fins' tip radius at the base [m], ``(L - x_f) tan beta / cos gamma`` (the span
+        where the ridge starts before the base; a float, or an expression for a symbolic
+        body)."""
+        return fin_tip_radius(self.beta, self.length, self.fin_vertex, self.fin_gamma)
 
     def family_max_radius(self, p):
-        """The largest radius [m]: the fin tip at the base, ``(L - x_f) tan beta / cos gamma``,
-        or the cone's ``L tan beta`` (no fins)."""
+        """The largest radius [m]: the fin tip at the base (:func:`fin_tip_radius`), or the
+        cone's ``L tan beta`` (no fins)."""
         beta, L, xf, gamma = p[0], p[1], p[2], p[3]
         R = L * ca.tan(beta)
         if not self.fins:
             return R
-        return ca.fmax(R, (L - xf) * ca.tan(beta) / ca.cos(gamma))
+        return ca.fmax(R, fin_tip_radius(beta, L, xf, gamma))
 
     # -- symbolic geometry -------------------------------------------------------------------
     def family_base_area(self, p):

@@ -1,8 +1,11 @@
-"""The shipped examples (design/examples) run as a user runs them, each as its own process.
+"""The shipped examples (``examples/``) run as a user runs them, each as its own process.
 
 margin_vs_mass: the critical mass of the steel cone in clay, 4.949 kg (the seed's value);
 fin_sweep: the best Delta never falls as gamma_max grows (the feasible set only grows, so the
-maximum cannot fall: an invariant that needs no reference); design_penetrator: the report is written.
+maximum cannot fall: an invariant that needs no reference); design_penetrator: the report is
+written; opti_default_design and opti_deepest_body: IPOPT succeeds and the deepest body's
+margin target is the active constraint, met at 300 m/s (the in-process routes of both
+scripts are checked against second routes in test_opti.py).
 """
 
 import math
@@ -16,8 +19,11 @@ import pytest
 pytestmark = pytest.mark.slow
 
 
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+
+
 def _run(module: str, *args, timeout: int = 900) -> str:
-    r = subprocess.run([sys.executable, "-m", f"limstab.design.examples.{module}", *args],
+    r = subprocess.run([sys.executable, str(EXAMPLES / f"{module}.py"), *args],
                        capture_output=True, text=True, env=dict(os.environ), check=False,
                        timeout=timeout)
     assert r.returncode == 0, r.stderr
@@ -46,6 +52,22 @@ def test_fin_sweep(tmp_path):
 def test_design_penetrator(tmp_path):
     _run("design_penetrator", str(tmp_path / "p.pdf"))
     assert (tmp_path / "p.pdf").stat().st_size > 10_000
+
+
+def test_opti_default_design():
+    out = _run("opti_default_design")
+    assert out.startswith("Solve_Succeeded") and "Delta = 0.0667" in out
+
+
+def test_opti_deepest_body():
+    out = _run("opti_deepest_body")
+    assert out.startswith("Solve_Succeeded") and "active: margin_at_300" in out
+    assert "Delta: 0.030000 at 300 m/s" in out
+
+
+def test_every_example_is_run_here():
+    ran = {n[len("test_"):] for n in globals() if n.startswith("test_")}
+    assert {p.stem for p in EXAMPLES.glob("*.py")} <= ran
 
 
 def test_readme_script(tmp_path, monkeypatch):

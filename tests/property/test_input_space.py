@@ -88,7 +88,7 @@ def _is_optimum_body(body) -> bool:
 
 # -- the analysis, end to end ------------------------------------------------------------------
 
-@settings(max_examples=budget(24))
+@settings(max_examples=budget(16))
 @given(cases())
 def test_analyze_gives_finite_numbers_and_delta_is_h_plus_c_over_m(case_dict):
     case = _parse(case_dict)

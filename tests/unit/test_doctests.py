@@ -2,7 +2,7 @@
 
 Collected by importing ``limstab`` and ``limstab.models``, ``limstab.design`` and
 ``limstab.reports`` module by module (not by pytest's ``--doctest-modules``, which would import the folders a second time
-under their bare names). The scripts in ``design/examples`` run as whole programs in
+under their bare names). The scripts in ``examples/`` run as whole programs in
 tests/integration/test_examples.py.
 """
 
@@ -18,7 +18,7 @@ import limstab.reports
 import pytest
 
 # design/api is the top-level ``limstab`` (pyproject.toml), collected as itself below
-SKIP = ("limstab.design.examples", "limstab.design.api")
+SKIP = ("limstab.design.api",)
 
 
 def _modules() -> list:

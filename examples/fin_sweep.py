@@ -3,7 +3,7 @@ count and the thinnest fin allowed (gamma_max), at fixed mass, length and base a
 
 Each point is an IPOPT solve of the fin NLP (one built solver per fin count serves every
 gamma_max, a bound on the variables). Run:
-``python -m limstab.design.examples.fin_sweep [figure.png]`` (about half a minute).
+``python examples/fin_sweep.py [figure.png]`` (about half a minute).
 """
 
 import math

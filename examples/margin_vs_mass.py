@@ -2,7 +2,7 @@
 against its mass (homogeneous: fixed shape, centre of mass and radius of gyration), with the
 critical mass.
 
-Run: ``python -m limstab.design.examples.margin_vs_mass [figure.png]``.
+Run: ``python examples/margin_vs_mass.py [figure.png]``.
 """
 
 import sys

@@ -1,6 +1,6 @@
 """Design the fins of a penetrator for stiff clay, compare, simulate and write the report.
 
-Run: ``python -m limstab.design.examples.design_penetrator [report.pdf]`` (about a minute). The
+Run: ``python examples/design_penetrator.py [report.pdf]`` (about a minute). The
 same as ``limstab design`` with the case built in Python instead of read from a file.
 """
 
@@ -15,7 +15,7 @@ clay = preset("clay")                                    # A1 = 2700 kg/m^3, C1 
 spec = DesignSpec(mass=9.0, length=1.0, base_area=0.005, fins=(3, 4),
                   objective="margin", gamma_max=math.radians(85.0))
 case = DesignCase.create(clay, velocity=600.0, spec=spec, criterion="drag",
-                         source="design/examples/design_penetrator.py")
+                         source="examples/design_penetrator.py")
 result = run_design(case, progress=print)                # NLPs, comparison, studies, motions
 best = result.rows["finned"]
 print(f"{best['fins']} fins, x_f = {best['fin_vertex']:.4f} m, gamma = "
