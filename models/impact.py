@@ -34,11 +34,11 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from .errors import InputError
-from .jit import bound_call, compiled_by_key, compiled_upgraded
+from .jit import bound_call, compile_key, compiled_by_key, compiled_upgraded
 from .layered_loads import target_arrays
 from .loads import DEFAULT_RESOLUTION, Resolution
 from .medium import check_finite
-from .motion import compile_key, impact_planar_rhs, impact_spatial_rhs, quat_matrix, rhs_jacobian
+from .motion import impact_planar_rhs, impact_spatial_rhs, quat_matrix, rhs_jacobian
 from .serialize import record
 from .simulation import IntegrationError
 from .stability import worst_plane

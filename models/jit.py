@@ -1178,3 +1178,14 @@ def cache_clear() -> int:
                 os.remove(os.path.join(d, name))
                 n += 1
     return n
+
+
+def compile_key(name: str, body, friction: str, res) -> tuple:
+    """The key of a compiled Function of the physics in the on-disk cache
+    (:func:`compiled_by_key`): name, body family, structure, friction model and quadrature
+    resolution (a :class:`limstab.models.loads.Resolution`). It lives beside the cache, so the
+    modules that compile (loads, motion, stability, simulation, impact) import it from here
+    and not from each other."""
+    return (name, f"{type(body).__module__}.{type(body).__qualname__}", body.structure(),
+            friction, res.astuple())
+

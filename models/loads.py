@@ -52,7 +52,7 @@ import casadi as ca
 import numpy as np
 
 from .bodies.base import ArcPatch, PlanePatch, RevolutionPatch
-from .jit import compiled_by_key, jit_options
+from .jit import compile_key, compiled_by_key, jit_options
 from .medium import FRICTION_MODELS, GENERAL, InputError, Medium
 from .quadrature import composite01, gauss01, graded_piece
 from .safe_math import safe_acos, safe_sqrt
@@ -687,8 +687,6 @@ def patch_loads(body, medium: Medium, x_c: float, U_c, Omega,
     """
     friction = medium.friction
     if compiled and friction in FRICTION_MODELS:
-        from .motion import compile_key  # motion imports this module
-
         name = f"{body.kind}_loads_{friction}"
         fn = compiled_by_key(compile_key(name, body, friction, res) + (include_base,),
                              lambda: loads_function(body, friction, res, include_base),

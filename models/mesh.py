@@ -72,10 +72,9 @@ from functools import cached_property
 
 import numpy as np
 
-from .bodies.base import VolumeMoments
-from .bodies.finned import ridge_start
 from .files import atomic_output
 from .medium import InputError
+from .moments import VolumeMoments
 
 QUANTUM = 16  # segment ratios l/P are quantized to multiples of 1/QUANTUM
 
@@ -332,7 +331,7 @@ def read_stl(path) -> tuple[np.ndarray, np.ndarray]:
 # Building meshes from rings of contours
 # ----------------------------------------------------------------------------------------------
 
-def _count(n: int, length: float, P: float) -> int:
+def segment_count(n: int, length: float, P: float) -> int:
     """Segment count of a piece of length ``length`` at resolution ``n`` (module docstring)."""
     w = max(1, round(QUANTUM * length / P)) / QUANTUM
     return max(1, int(round(n * w)))
@@ -391,21 +390,21 @@ def mesh_from_rings(rings, weld_tol: float | None = None) -> TriMesh:
     return TriMesh(V, inv.reshape(-1, 3))
 
 
-def _circle(x: float, r: float, phi: np.ndarray) -> np.ndarray:
+def circle_points(x: float, r: float, phi: np.ndarray) -> np.ndarray:
     return np.column_stack([np.full(len(phi), float(x)), r * np.cos(phi), r * np.sin(phi)])
 
 
-def _revolution_rings(stations, radii, M: int, m_base: int):
+def revolution_rings(stations, radii, M: int, m_base: int):
     """Rings of a body of revolution: uniform azimuths, then the base disc rings."""
     phi = 2 * math.pi * np.arange(M) / M
-    rings = [_circle(x, r, phi) for x, r in zip(stations, radii, strict=True)]
+    rings = [circle_points(x, r, phi) for x, r in zip(stations, radii, strict=True)]
     L, Rb = stations[-1], radii[-1]
     for i in range(1, m_base + 1):
-        rings.append(_circle(L, Rb * (1 - i / m_base), phi))
+        rings.append(circle_points(L, Rb * (1 - i / m_base), phi))
     return rings
 
 
-def _stations(breaks, counts):
+def axial_stations(breaks, counts):
     """Stations from the break points (increasing) with ``counts`` segments between them."""
     out = [float(breaks[0])]
     for x0, x1, m in zip(breaks[:-1], breaks[1:], counts, strict=True):
@@ -414,198 +413,17 @@ def _stations(breaks, counts):
     return np.array(out)
 
 
-def _cone_layout(body, n):
-    L, t = float(body.length), math.tan(float(body.beta))
-    R = L * t
-    P = 2 * math.pi * R
-    m = _count(n, L, P)
-    mb = _count(n, R, P)
-    xs = _stations([0.0, L], [m])
-    return dict(kind="cone", M=n, stations=xs, radii=xs * t, m_axial=m, m_base=mb, perimeter=P)
-
-
-def _skirt_layout(body, n):
-    L, t, xs_ = float(body.length), math.tan(float(body.beta)), float(body.skirt_start)
-    Rb = math.sqrt(float(body.base_area_) / math.pi)
-    P = 2 * math.pi * Rb
-    m1, m2 = _count(n, xs_, P), _count(n, L - xs_, P)
-    mb = _count(n, Rb, P)
-    xs = _stations([0.0, xs_, L], [m1, m2])
-    rs = xs_ * t
-    radii = np.where(xs <= xs_, xs * t, rs + (Rb - rs) * (xs - xs_) / (L - xs_))
-    radii[m1] = rs
-    return dict(kind="skirt", M=n, stations=xs, radii=radii, m_axial=m1 + m2, m_base=mb,
-                perimeter=P, junction_index=m1)
-
-
-def _projectile_layout(body, n):
-    """A projectile's rings: the nose outline (an arc uniform in its inclination, or the
-    profile's segments), the shank, the base; the junction and the vertex exactly."""
-    a, L = body.radius, float(body.length)
-    P = 2 * math.pi * a
-    outline = body.meridian_points(1)  # the nose's corners only
-    xs, rs = [0.0], [0.0]
-    if body.nose in ("ogive", "hemisphere"):
-        import casadi as ca
-
-        xO, rO, R, t0, t1 = (float(v) for v in body.nose_arc(ca.DM(body.params())))
-        m = _count(n, R * abs(t0 - t1), P)
-        for t in np.linspace(t0, t1, m + 1)[1:]:
-            xs.append(xO - R * math.sin(t))
-            rs.append(max(rO + R * math.cos(t), 0.0))
-        m_nose = m
-    else:
-        m_nose = 0
-        for (x0, r0), (x1, r1) in zip(outline[:-2], outline[1:-1]):
-            m = _count(n, math.hypot(x1 - x0, r1 - r0), P)
-            for i in range(1, m + 1):
-                xs.append(x0 + (x1 - x0) * i / m)
-                rs.append(r0 + (r1 - r0) * i / m)
-            m_nose += m
-    xs[-1], rs[-1] = body.nose_length_, a
-    m_s = _count(n, L - xs[-1], P)
-    for i in range(1, m_s + 1):
-        xs.append(xs[m_nose] + (L - xs[m_nose]) * i / m_s)
-        rs.append(a)
-    xs[-1] = L
-    return dict(kind="projectile", M=n, stations=np.array(xs), radii=np.array(rs),
-                m_axial=m_nose + m_s, m_base=_count(n, a, P), perimeter=P,
-                junction_index=m_nose)
-
-
-class FinSections:
-    """Section geometry of a finned body (module docstring), numeric: ``d(x) = gamma - eta(x)``,
-    the fin azimuths ``phik`` [rad], ``xstar`` [m]; the drawings read it too."""
-
-    def __init__(self, body):
-        self.L = float(body.length)
-        self.t = math.tan(float(body.beta))
-        self.N = int(body.fins)
-        self.xf = float(body.fin_vertex)
-        self.g = float(body.fin_gamma)
-        self.phase = float(body.fin_phase)
-        self.xstar = float(ridge_start(self.xf, self.g))
-        self.phik = self.phase + 2 * math.pi * np.arange(self.N) / self.N
-
-    def d(self, x):
-        """``gamma - eta(x)`` (>= 0 for x >= x*)."""
-        c = min(max((x - self.xf) / x, -1.0), 1.0)
-        return max(self.g - math.acos(c), 0.0)
-
-    def junction_tip(self, x, k):
-        """Junction points (left, right) and the tip of fin k at station x > x*, (y, z)."""
-        rho, rf = x * self.t, (x - self.xf) * self.t
-        d, p = self.d(x), self.phik[k]
-        jl = rho * np.array([math.cos(p - d), math.sin(p - d)])
-        jr = rho * np.array([math.cos(p + d), math.sin(p + d)])
-        rt = rf / math.cos(self.g)
-        tip = rt * np.array([math.cos(p), math.sin(p)])
-        return jl, jr, tip
-
-
-def _finned_layout(body, n):
-    G = FinSections(body)
-    L, t, N = G.L, G.t, G.N
-    rho_L = L * t
-    jl, jr, tip = G.junction_tip(L, 0)
-    l_face = float(np.linalg.norm(tip - jr))
-    arc = rho_L * max(2 * math.pi / N - 2 * G.d(L), 0.0)
-    P = N * (arc + 2 * l_face)
-    n_f = _count(n, l_face, P)
-    n_a = 2 * _count(n, arc / 2, P)  # even: the arc's midpoint is a vertex (mirror symmetry)
-    M = N * (2 * n_f + n_a)
-    xstar = G.xstar
-    if xstar > 0:
-        m1, m2 = _count(n, xstar, P), _count(n, L - xstar, P)
-        xs = _stations([0.0, xstar, L], [m1, m2])
-        i_star = m1
-    else:
-        m1, m2 = 0, _count(n, L, P)
-        xs = _stations([0.0, L], [m2])
-        i_star = 0
-    r_tip = float(np.linalg.norm(tip))
-    m_out = _count(n, r_tip - rho_L, P)
-    m_in = _count(n, rho_L, P)
-    return dict(kind="finned", M=M, n_f=n_f, n_a=n_a, stations=xs, m_axial=m1 + m2,
-                xstar_index=i_star, m_base=m_out + m_in, m_base_fin=m_out, m_base_disc=m_in,
-                perimeter=P, geometry=G)
-
-
-def _finned_contour(G: FinSections, x: float, n_f: int, n_a: int) -> np.ndarray:
-    """The (M, 3) contour of the finned body at station x (module docstring)."""
-    N = G.N
-    B = 2 * n_f + n_a
-    M = N * B
-    if x <= 0.0:
-        return np.zeros((M, 3))
-    rho = x * G.t
-    loc = np.arange(B)
-    if x <= G.xstar:
-        s = x / G.xstar
-        phi_u = 2 * math.pi * (loc - n_f) / M
-        phi_s = np.where(loc <= 2 * n_f, 0.0, (loc - 2 * n_f) / n_a * 2 * math.pi / N)
-        rel = (1 - s) * phi_u + s * phi_s
-        phi = (G.phik[:, None] + rel[None, :]).ravel()
-        return _circle(x, rho, phi)
-    d = G.d(x)
-    out = np.empty((M, 3))
-    out[:, 0] = x
-    w = np.arange(n_f + 1) / n_f
-    width = max(2 * math.pi / N - 2 * d, 0.0)
-    for k in range(N):
-        jl, jr, tip = G.junction_tip(x, k)
-        blk = out[k * B:(k + 1) * B, 1:]
-        blk[:n_f + 1] = jl[None, :] + w[:, None] * (tip - jl)[None, :]
-        blk[n_f:2 * n_f + 1] = tip[None, :] + w[:, None] * (jr - tip)[None, :]
-        blk[0] = jl
-        blk[n_f] = tip
-        blk[2 * n_f] = jr
-        pa = G.phik[k] + d + width * np.arange(1, n_a) / n_a
-        blk[2 * n_f + 1:, 0] = rho * np.cos(pa)
-        blk[2 * n_f + 1:, 1] = rho * np.sin(pa)
-    return out
-
-
-def _finned_rings(lay):
-    G, n_f, n_a = lay["geometry"], lay["n_f"], lay["n_a"]
-    rings = [_finned_contour(G, x, n_f, n_a) for x in lay["stations"]]
-    base = rings[-1]
-    L = lay["stations"][-1]
-    rho = L * G.t
-    yz = base[:, 1:]
-    r = np.hypot(yz[:, 0], yz[:, 1])
-    u = yz / r[:, None]
-    # the arc and junction vertices lie on the circle: keep them there exactly
-    on_circle = np.isclose(r, rho, rtol=1e-12, atol=0.0)
-    r = np.where(on_circle, rho, r)
-    m_out, m_in = lay["m_base_fin"], lay["m_base_disc"]
-    for i in range(1, m_out + 1):
-        rr = r + (rho - r) * (i / m_out)
-        ring = np.column_stack([np.full(len(r), L), rr[:, None] * u])
-        ring[on_circle, 1:] = yz[on_circle]
-        rings.append(ring)
-    circ = rings[-1][:, 1:].copy()
-    for i in range(1, m_in + 1):
-        rings.append(np.column_stack([np.full(len(r), L), circ * (1 - i / m_in)]))
-    return rings
-
-
 def mesh_layout(body, resolution: int) -> dict:
     """The discretization :func:`body_mesh` uses: ``M`` (contour vertices), ``stations`` (the
     axial stations [m], ``x*`` and ``x_s`` included exactly), ``m_axial``, ``m_base`` (base
-    rings), ``perimeter`` P [m]; finned bodies add ``n_f``, ``n_a``, ``xstar_index``."""
+    rings), ``perimeter`` P [m]; finned bodies add ``n_f``, ``n_a``, ``xstar_index``. Each
+    family owns its layout (its ``mesh_layout(n)``) and its rings (``mesh_rings(layout)``),
+    built from the pieces of this module."""
     n = _check_resolution(resolution)
-    kind = getattr(body, "kind", None)
-    if kind == "cone" or (kind == "finned" and int(body.fins) == 0):
-        return _cone_layout(body, n)
-    if kind == "skirt":
-        return _skirt_layout(body, n)
-    if kind == "finned":
-        return _finned_layout(body, n)
-    if kind == "projectile":
-        return _projectile_layout(body, n)
-    raise InputError(f"body.kind = {kind!r}: no mesh for this family; allowed: 'cone', "
-                     "'finned', 'skirt', 'projectile'")
+    if not hasattr(body, "mesh_layout"):
+        raise InputError(f"body.kind = {getattr(body, 'kind', None)!r}: no mesh for this "
+                         "family; allowed: 'cone', 'finned', 'skirt', 'projectile'")
+    return body.mesh_layout(n)
 
 
 def _num(e) -> float:
@@ -699,10 +517,7 @@ def body_mesh(body, resolution: int) -> TriMesh:
     (2112, True, (2112, 3, 3))
     """
     lay = mesh_layout(body, resolution)
-    if lay["kind"] == "finned":
-        rings = _finned_rings(lay)
-    else:
-        rings = _revolution_rings(lay["stations"], lay["radii"], lay["M"], lay["m_base"])
+    rings = body.mesh_rings(lay)
     scale = float(body.length) + float(getattr(body, "span", 0.0))
     mesh = mesh_from_rings(rings, weld_tol=1e-10 * scale)
     normals = surface_normals(mesh, body.family_patches(body.params()))

@@ -322,9 +322,3 @@ def linear_system(body, friction: str, res: Resolution = DEFAULT_RESOLUTION) -> 
     return _CACHE[key]
 
 
-def compile_key(name: str, body, friction: str, res: Resolution) -> tuple:
-    """The key of a compiled Function of this module in the on-disk cache
-    (:func:`limstab.models.jit.compiled_by_key`): name, body family, structure, friction
-    model, quadrature resolution."""
-    return (name, f"{type(body).__module__}.{type(body).__qualname__}", body.structure(),
-            friction, res.astuple())

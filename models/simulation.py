@@ -48,10 +48,10 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from .errors import InputError, NumericalError
-from .jit import bound_call, compiled_upgraded
+from .jit import bound_call, compile_key, compiled_upgraded
 from .loads import DEFAULT_RESOLUTION, Resolution
 from .medium import check_finite
-from .motion import compile_key, planar_rhs, quat_matrix, rhs_jacobian, spatial_rhs
+from .motion import planar_rhs, quat_matrix, rhs_jacobian, spatial_rhs
 from .stability import default_v_min
 
 __all__ = ["Trajectory", "simulate", "VERDICTS", "VerdictRules", "RULES", "Verdict",

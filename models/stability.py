@@ -41,10 +41,10 @@ from dataclasses import dataclass, field
 import casadi as ca
 import numpy as np
 
-from .jit import compiled_by_key, cores
+from .jit import compile_key, compiled_by_key, cores
 from .loads import DEFAULT_RESOLUTION, Resolution
 from .medium import InputError, Medium, check_finite
-from .motion import compile_key, linear_system
+from .motion import linear_system
 from .serialize import record
 
 __all__ = ["LinearStability", "linear_stability", "StabilityExpressions",
@@ -302,7 +302,7 @@ def linear_system_function(body, friction: str, res: Resolution = DEFAULT_RESOLU
     """The Function ``(V, chi, p, x_c, mp, m, J) -> (A, [d0, Y_a, Y_q, M_a, M_q])`` of
     :func:`limstab.models.motion.linear_system`: in CasADi's virtual machine (``compiled =
     False``) or compiled (``True``, or ``"background"``: :data:`COMPILED`; cached on disk by
-    :func:`limstab.models.motion.compile_key`)."""
+    :func:`limstab.models.jit.compile_key`)."""
     if not compiled:
         return linear_system(body, friction, res)
     return compiled_by_key(compile_key("linear_system", body, friction, res),

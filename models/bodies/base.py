@@ -15,6 +15,8 @@ import casadi as ca
 import numpy as np
 
 from ..medium import InputError, check_finite
+from ..mesh import revolution_rings
+from ..moments import VolumeMoments
 from ..safe_math import is_symbolic, safe_acos
 
 Expr = object  # a float, numpy value or CasADi expression
@@ -191,28 +193,6 @@ class PlanePatch:
     branch: tuple = ()
     """Coordinates ``(u - u0)/(u1 - u0)`` of the square-root branch points of ``s_lo`` or
     ``s_hi`` (expressions, usually outside [0, 1]), as :attr:`RevolutionPatch.branch`."""
-
-
-@dataclass(frozen=True)
-class VolumeMoments:
-    """Geometric moments of the body volume [m^3 .. m^5] (homogeneous unit density).
-
-    ``V = int dV``, ``Sx = int x dV``, ``Sxx = int x^2 dV``, ``Syy = int y^2 dV``,
-    ``Szz = int z^2 dV``, ``Syz = int y z dV``.
-    """
-
-    V: Expr
-    Sx: Expr
-    Sxx: Expr
-    Syy: Expr
-    Szz: Expr
-    Syz: Expr
-
-    def __add__(self, o: VolumeMoments) -> VolumeMoments:
-        return VolumeMoments(*(a + b for a, b in zip(self.astuple(), o.astuple())))
-
-    def astuple(self):
-        return (self.V, self.Sx, self.Sxx, self.Syy, self.Szz, self.Syz)
 
 
 def solid_of_revolution_moments(x0, x1, r0, r1) -> VolumeMoments:
@@ -511,6 +491,13 @@ class BodyBase:
         _, vol, x_c, Iyy, Izz, Iyz = self.homogeneous_mass_expressions(p, mass)
         return SymbolicMassProperties(mass=mass, volume=vol, x_c=x_c, I_yy=Iyy, I_zz=Izz,
                                       I_yz=Iyz)
+
+    def mesh_rings(self, layout: dict) -> list:
+        """The closed contours of the mesh at the stations of ``layout`` (this family's
+        ``mesh_layout(n)``), arrays ``(M, 3)`` [m], then the base rings: a body of revolution's
+        circles by default."""
+        return revolution_rings(layout["stations"], layout["radii"], layout["M"],
+                                layout["m_base"])
 
     def mesh(self, resolution: int = 64):
         """A watertight triangulated surface (outward normals); see :mod:`models.mesh`."""

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 import casadi as ca
 
 from ..medium import InputError, check_finite
+from ..mesh import axial_stations, segment_count
 from ..safe_math import backend, is_symbolic
 from .base import BodyBase, RevolutionPatch, flush_subnormal, solid_of_revolution_moments
 
@@ -24,6 +25,18 @@ def cone_base_area(beta, length):
     0.031627
     """
     return math.pi * (length * backend(beta, length).tan(beta)) ** 2
+
+
+def cone_mesh_layout(length, beta, n: int) -> dict:
+    """The mesh discretization of a cone of ``length`` [m] and half-angle ``beta`` [rad] at
+    resolution ``n`` (:func:`limstab.models.mesh.mesh_layout`)."""
+    L, t = float(length), math.tan(float(beta))
+    R = L * t
+    P = 2 * math.pi * R
+    m = segment_count(n, L, P)
+    mb = segment_count(n, R, P)
+    xs = axial_stations([0.0, L], [m])
+    return dict(kind="cone", M=n, stations=xs, radii=xs * t, m_axial=m, m_base=mb, perimeter=P)
 
 
 @dataclass(frozen=True)
@@ -72,6 +85,10 @@ class Cone(BodyBase):
     def base_radius(self) -> float:
         """``L tan beta`` [m] (an expression for a symbolic body)."""
         return self.length * (ca.tan(self.beta) if is_symbolic(self.beta) else math.tan(self.beta))
+
+    def mesh_layout(self, n: int) -> dict:
+        """The mesh discretization at resolution ``n`` (:func:`cone_mesh_layout`)."""
+        return cone_mesh_layout(self.length, self.beta, n)
 
     def family_base_area(self, p):
         return cone_base_area(p[0], p[1])

@@ -31,6 +31,7 @@ import casadi as ca
 import numpy as np
 
 from ..medium import InputError, check_finite
+from ..mesh import axial_stations, circle_points, segment_count
 from ..quadrature import gauss01
 from ..safe_math import acos_one_minus, backend, is_symbolic, safe_sqrt
 from .base import (
@@ -42,7 +43,7 @@ from .base import (
     flush_subnormal,
     solid_of_revolution_moments,
 )
-from .cone import cone_base_area
+from .cone import cone_base_area, cone_mesh_layout
 
 MOMENT_ORDER = 40  # Gauss points over [x*, L] for the fin volume moments
 RIDGE_MARGIN = 1e-3
@@ -153,6 +154,127 @@ def pyramid_base_area(N: int, beta, length):
 
 def fin_azimuths(N: int, phase):
     return [phase + 2 * math.pi * k / N for k in range(N)]
+
+
+class FinSections:
+    """Section geometry of a finned body (module docstring), numeric: ``d(x) = gamma - eta(x)``,
+    the fin azimuths ``phik`` [rad], ``xstar`` [m]; the drawings read it too."""
+
+    def __init__(self, body):
+        self.L = float(body.length)
+        self.t = math.tan(float(body.beta))
+        self.N = int(body.fins)
+        self.xf = float(body.fin_vertex)
+        self.g = float(body.fin_gamma)
+        self.phase = float(body.fin_phase)
+        self.xstar = float(ridge_start(self.xf, self.g))
+        self.phik = self.phase + 2 * math.pi * np.arange(self.N) / self.N
+
+    def d(self, x):
+        """``gamma - eta(x)`` (>= 0 for x >= x*)."""
+        c = min(max((x - self.xf) / x, -1.0), 1.0)
+        return max(self.g - math.acos(c), 0.0)
+
+    def junction_tip(self, x, k):
+        """Junction points (left, right) and the tip of fin k at station x > x*, (y, z)."""
+        rho, rf = x * self.t, (x - self.xf) * self.t
+        d, p = self.d(x), self.phik[k]
+        jl = rho * np.array([math.cos(p - d), math.sin(p - d)])
+        jr = rho * np.array([math.cos(p + d), math.sin(p + d)])
+        rt = rf / math.cos(self.g)
+        tip = rt * np.array([math.cos(p), math.sin(p)])
+        return jl, jr, tip
+
+
+def finned_mesh_layout(body, n: int) -> dict:
+    """The mesh discretization of a finned body at resolution ``n``
+    (:func:`limstab.models.mesh.mesh_layout`)."""
+    G = FinSections(body)
+    L, t, N = G.L, G.t, G.N
+    rho_L = L * t
+    jl, jr, tip = G.junction_tip(L, 0)
+    l_face = float(np.linalg.norm(tip - jr))
+    arc = rho_L * max(2 * math.pi / N - 2 * G.d(L), 0.0)
+    P = N * (arc + 2 * l_face)
+    n_f = segment_count(n, l_face, P)
+    n_a = 2 * segment_count(n, arc / 2, P)  # even: the arc's midpoint is a vertex (mirror symmetry)
+    M = N * (2 * n_f + n_a)
+    xstar = G.xstar
+    if xstar > 0:
+        m1, m2 = segment_count(n, xstar, P), segment_count(n, L - xstar, P)
+        xs = axial_stations([0.0, xstar, L], [m1, m2])
+        i_star = m1
+    else:
+        m1, m2 = 0, segment_count(n, L, P)
+        xs = axial_stations([0.0, L], [m2])
+        i_star = 0
+    r_tip = float(np.linalg.norm(tip))
+    m_out = segment_count(n, r_tip - rho_L, P)
+    m_in = segment_count(n, rho_L, P)
+    return dict(kind="finned", M=M, n_f=n_f, n_a=n_a, stations=xs, m_axial=m1 + m2,
+                xstar_index=i_star, m_base=m_out + m_in, m_base_fin=m_out, m_base_disc=m_in,
+                perimeter=P, geometry=G)
+
+
+def finned_contour(G: FinSections, x: float, n_f: int, n_a: int) -> np.ndarray:
+    """The (M, 3) contour of the finned body at station x (module docstring)."""
+    N = G.N
+    B = 2 * n_f + n_a
+    M = N * B
+    if x <= 0.0:
+        return np.zeros((M, 3))
+    rho = x * G.t
+    loc = np.arange(B)
+    if x <= G.xstar:
+        s = x / G.xstar
+        phi_u = 2 * math.pi * (loc - n_f) / M
+        phi_s = np.where(loc <= 2 * n_f, 0.0, (loc - 2 * n_f) / n_a * 2 * math.pi / N)
+        rel = (1 - s) * phi_u + s * phi_s
+        phi = (G.phik[:, None] + rel[None, :]).ravel()
+        return circle_points(x, rho, phi)
+    d = G.d(x)
+    out = np.empty((M, 3))
+    out[:, 0] = x
+    w = np.arange(n_f + 1) / n_f
+    width = max(2 * math.pi / N - 2 * d, 0.0)
+    for k in range(N):
+        jl, jr, tip = G.junction_tip(x, k)
+        blk = out[k * B:(k + 1) * B, 1:]
+        blk[:n_f + 1] = jl[None, :] + w[:, None] * (tip - jl)[None, :]
+        blk[n_f:2 * n_f + 1] = tip[None, :] + w[:, None] * (jr - tip)[None, :]
+        blk[0] = jl
+        blk[n_f] = tip
+        blk[2 * n_f] = jr
+        pa = G.phik[k] + d + width * np.arange(1, n_a) / n_a
+        blk[2 * n_f + 1:, 0] = rho * np.cos(pa)
+        blk[2 * n_f + 1:, 1] = rho * np.sin(pa)
+    return out
+
+
+def finned_rings(lay) -> list:
+    """The mesh contours of a finned body at the stations of its layout, then the base
+    rings."""
+    G, n_f, n_a = lay["geometry"], lay["n_f"], lay["n_a"]
+    rings = [finned_contour(G, x, n_f, n_a) for x in lay["stations"]]
+    base = rings[-1]
+    L = lay["stations"][-1]
+    rho = L * G.t
+    yz = base[:, 1:]
+    r = np.hypot(yz[:, 0], yz[:, 1])
+    u = yz / r[:, None]
+    # the arc and junction vertices lie on the circle: keep them there exactly
+    on_circle = np.isclose(r, rho, rtol=1e-12, atol=0.0)
+    r = np.where(on_circle, rho, r)
+    m_out, m_in = lay["m_base_fin"], lay["m_base_disc"]
+    for i in range(1, m_out + 1):
+        rr = r + (rho - r) * (i / m_out)
+        ring = np.column_stack([np.full(len(r), L), rr[:, None] * u])
+        ring[on_circle, 1:] = yz[on_circle]
+        rings.append(ring)
+    circ = rings[-1][:, 1:].copy()
+    for i in range(1, m_in + 1):
+        rings.append(np.column_stack([np.full(len(r), L), circ * (1 - i / m_in)]))
+    return rings
 
 
 @dataclass(frozen=True)
@@ -302,6 +424,19 @@ class FinnedBody(BodyBase):
         if not self.fins:
             return R
         return ca.fmax(R, fin_tip_radius(beta, L, xf, gamma))
+
+    # -- the mesh ------------------------------------------------------------------------------
+    def mesh_layout(self, n: int) -> dict:
+        """The mesh discretization at resolution ``n`` (:func:`finned_mesh_layout`; no fins:
+        the cone's)."""
+        if not self.fins:
+            return cone_mesh_layout(self.length, self.beta, n)
+        return finned_mesh_layout(self, n)
+
+    def mesh_rings(self, layout: dict) -> list:
+        if not self.fins:
+            return super().mesh_rings(layout)
+        return finned_rings(layout)
 
     # -- symbolic geometry -------------------------------------------------------------------
     def family_base_area(self, p):

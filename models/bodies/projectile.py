@@ -35,6 +35,7 @@ import casadi as ca
 import numpy as np
 
 from ..medium import InputError, check_finite
+from ..mesh import segment_count
 from .base import ArcPatch, BodyBase, RevolutionPatch, VolumeMoments, solid_of_revolution_moments
 
 NOSES = ("ogive", "hemisphere", "cone", "flat", "profile")
@@ -323,3 +324,35 @@ class Projectile(BodyBase):
             pts = [(0.0, 0.0)] + [(x1, r1) for _, _, x1, r1 in segs]
         pts.append((float(self.length), self.radius))
         return np.array(pts)
+
+    def mesh_layout(self, n: int) -> dict:
+        """A projectile's mesh discretization at resolution ``n``: its rings: the nose outline (an arc uniform in its inclination, or the
+        profile's segments), the shank, the base; the junction and the vertex exactly."""
+        a, L = self.radius, float(self.length)
+        P = 2 * math.pi * a
+        outline = self.meridian_points(1)  # the nose's corners only
+        xs, rs = [0.0], [0.0]
+        if self.nose in ("ogive", "hemisphere"):
+            xO, rO, R, t0, t1 = (float(v) for v in self.nose_arc(ca.DM(self.params())))
+            m = segment_count(n, R * abs(t0 - t1), P)
+            for t in np.linspace(t0, t1, m + 1)[1:]:
+                xs.append(xO - R * math.sin(t))
+                rs.append(max(rO + R * math.cos(t), 0.0))
+            m_nose = m
+        else:
+            m_nose = 0
+            for (x0, r0), (x1, r1) in zip(outline[:-2], outline[1:-1]):
+                m = segment_count(n, math.hypot(x1 - x0, r1 - r0), P)
+                for i in range(1, m + 1):
+                    xs.append(x0 + (x1 - x0) * i / m)
+                    rs.append(r0 + (r1 - r0) * i / m)
+                m_nose += m
+        xs[-1], rs[-1] = self.nose_length_, a
+        m_s = segment_count(n, L - xs[-1], P)
+        for i in range(1, m_s + 1):
+            xs.append(xs[m_nose] + (L - xs[m_nose]) * i / m_s)
+            rs.append(a)
+        xs[-1] = L
+        return dict(kind="projectile", M=n, stations=np.array(xs), radii=np.array(rs),
+                    m_axial=m_nose + m_s, m_base=segment_count(n, a, P), perimeter=P,
+                    junction_index=m_nose)

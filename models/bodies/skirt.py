@@ -11,8 +11,10 @@ import math
 from dataclasses import dataclass
 
 import casadi as ca
+import numpy as np
 
 from ..medium import check_finite
+from ..mesh import axial_stations, segment_count
 from .base import BodyBase, RevolutionPatch, flush_subnormal, solid_of_revolution_moments
 from .cone import cone_base_area
 
@@ -58,6 +60,21 @@ class SkirtCone(BodyBase):
     @property
     def span(self) -> float:
         return math.sqrt(self.base_area_ / math.pi)
+
+    def mesh_layout(self, n: int) -> dict:
+        """The mesh discretization at resolution ``n`` (:func:`limstab.models.mesh.mesh_layout`):
+        the skirt junction a station."""
+        L, t, xs_ = float(self.length), math.tan(float(self.beta)), float(self.skirt_start)
+        Rb = math.sqrt(float(self.base_area_) / math.pi)
+        P = 2 * math.pi * Rb
+        m1, m2 = segment_count(n, xs_, P), segment_count(n, L - xs_, P)
+        mb = segment_count(n, Rb, P)
+        xs = axial_stations([0.0, xs_, L], [m1, m2])
+        rs = xs_ * t
+        radii = np.where(xs <= xs_, xs * t, rs + (Rb - rs) * (xs - xs_) / (L - xs_))
+        radii[m1] = rs
+        return dict(kind="skirt", M=n, stations=xs, radii=radii, m_axial=m1 + m2, m_base=mb,
+                    perimeter=P, junction_index=m1)
 
     def family_base_area(self, p):
         return p[3] + 0 * p[0]

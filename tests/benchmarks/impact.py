@@ -32,13 +32,13 @@ import numpy as np
 from limstab.design.case import load_penetration_case
 from limstab.models.bodies import Cone
 from limstab.models.impact import Impact, penetrate
-from limstab.models.jit import compiled_by_key
+from limstab.models.jit import compile_key, compiled_by_key
 from limstab.models.layered_loads import target_arrays
 from limstab.models.loads import DEFAULT_RESOLUTION
 from limstab.models.medium import preset
 from limstab.models.mesh import body_mesh
 from limstab.models.mesh_loads import mesh_target_loads
-from limstab.models.motion import compile_key, impact_planar_rhs
+from limstab.models.motion import impact_planar_rhs
 from limstab.models.target import Layer, Target
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))

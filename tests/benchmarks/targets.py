@@ -81,10 +81,10 @@ def finned_rhs() -> float:
     """Time [s] of one call of the finned body's compiled layered planar right-hand side, the
     body half in the target (the state of :mod:`impact`'s part (g))."""
     from limstab.design.case import load_penetration_case
-    from limstab.models.jit import compiled_by_key
+    from limstab.models.jit import compile_key, compiled_by_key
     from limstab.models.layered_loads import target_arrays
     from limstab.models.loads import DEFAULT_RESOLUTION
-    from limstab.models.motion import compile_key, impact_planar_rhs
+    from limstab.models.motion import impact_planar_rhs
 
     case = load_penetration_case(None)
     body = case.body

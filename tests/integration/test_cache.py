@@ -248,8 +248,8 @@ def test_the_compiled_analysis_gives_the_virtual_machines_numbers(tmp_path, monk
     a few ulps; 1e-12 of the largest component leaves room for the cancellation in the
     Jacobian's sums."""
     from limstab.models import Cone, jit, preset
+    from limstab.models.jit import compile_key
     from limstab.models.loads import DEFAULT_RESOLUTION, patch_loads, planar_state
-    from limstab.models.motion import compile_key
     from limstab.models.stability import linear_stability
 
     cache = tmp_path / "cache"

@@ -99,3 +99,82 @@ def test_the_check_sees_the_layers():
     cli = {m for m, _, _ in _imports("design", ROOT / "design" / "cli.py")}
     assert "limstab.models.stress" in loads
     assert {"limstab.design.analysis", "limstab.models.errors"} <= cli
+
+
+def _module_name(path: Path, root: Path) -> str:
+    rel = path.relative_to(root).with_suffix("").parts
+    return ".".join(["limstab", *(rel[:-1] if rel[-1] == "__init__" else rel)])
+
+
+def import_graph(root: Path = ROOT) -> dict:
+    """Module -> the package's modules it imports anywhere in its source (at the top or
+    inside a function: a lazy import is an edge too), ``from X import y`` as an edge to the
+    module ``X.y`` where that is a module, else to ``X``."""
+    paths = {_module_name(p, root): p for _, p in _modules_of(root)}
+    graph = {}
+    for name, path in paths.items():
+        layer = path.relative_to(root).parts[0]
+        out = set()
+        for mod, names, _ in _imports(layer, path, root):
+            subs = [f"{mod}.{n}" for n in names if f"{mod}.{n}" in paths]
+            out.update(subs or ([mod] if mod in paths else []))
+        graph[name] = out - {name}
+    return graph
+
+
+def _modules_of(root: Path):
+    for layer in LAYERS:
+        for path in sorted((root / layer).rglob("*.py")):
+            yield layer, path
+
+
+def import_cycles(graph: dict) -> list:
+    """The strongly connected components of more than one module (Tarjan), each sorted."""
+    index, low, stack, on, out = {}, {}, [], set(), []
+
+    def visit(v):
+        index[v] = low[v] = len(index)
+        stack.append(v)
+        on.add(v)
+        for w in sorted(graph[v]):
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in on:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            comp = []
+            while True:
+                w = stack.pop()
+                on.discard(w)
+                comp.append(w)
+                if w == v:
+                    break
+            if len(comp) > 1:
+                out.append(sorted(comp))
+
+    for v in sorted(graph):
+        if v not in index:
+            visit(v)
+    return out
+
+
+def test_no_import_cycles():
+    """No module imports, even lazily, a module that imports it back (issue 25: the cycles
+    loads <-> motion over compile_key and bodies.base <-> mesh over the families' mesh
+    layouts are gone: compile_key lives in jit, each family owns its mesh layout)."""
+    assert import_cycles(import_graph()) == []
+
+
+def test_a_lazy_import_cycle_is_caught(tmp_path):
+    """The check fails on a cycle closed by an import inside a function, and on a longer
+    one through ``from . import module``."""
+    (tmp_path / "models" / "bodies").mkdir(parents=True)
+    (tmp_path / "models" / "a.py").write_text("from .b import f\n")
+    (tmp_path / "models" / "b.py").write_text("def f():\n    from .a import g\n")
+    (tmp_path / "models" / "bodies" / "c.py").write_text("from .. import a\n")
+    (tmp_path / "models" / "d.py").write_text("from .bodies import c\n")
+    assert import_cycles(import_graph(tmp_path)) == [["limstab.models.a", "limstab.models.b"]]
+    (tmp_path / "models" / "a.py").write_text("from .d import x\n")
+    assert import_cycles(import_graph(tmp_path)) == [
+        ["limstab.models.a", "limstab.models.bodies.c", "limstab.models.d"]]
