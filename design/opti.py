@@ -91,9 +91,9 @@ class Opti(ca.Opti):
         scale = np.broadcast_to(np.asarray(scale, float), init.shape)
         if not np.all(scale > 0) or not np.all(np.isfinite(scale)):
             raise InputError(f"opti.variable: scale = {scale.tolist()} must be positive")
-        for name, b, bad in (("lower_bound", lower_bound, init < np.asarray(lower_bound or 0)),
-                             ("upper_bound", upper_bound, init > np.asarray(upper_bound or 0))):
-            if b is not None and np.any(bad):
+        for name, b, sign in (("lower_bound", lower_bound, 1.0), ("upper_bound", upper_bound,
+                                                                   -1.0)):
+            if b is not None and np.any(sign * (init - np.asarray(b, float)) < 0):
                 raise InputError(f"opti.variable: init_guess = {init.tolist()} is outside "
                                  f"{name} = {np.asarray(b).tolist()}")
         raw = super().variable(init.size)

@@ -181,7 +181,9 @@ def test_opti_rejects_bad_variables_and_names_an_infeasible_row():
         opti.variable(1.0, scale=-1.0)
     with pytest.raises(ls.InputError, match="finite"):
         opti.variable(float("nan"))
-    x = opti.variable([1.0, 2.0], lower_bound=0.0)
+    with pytest.raises(ls.InputError, match="outside upper_bound"):
+        opti.variable([1.0, 2.0], upper_bound=np.array([3.0, 1.5]))
+    x = opti.variable([1.0, 2.0], lower_bound=np.zeros(2))
     assert x.shape == (2, 1)
     opti.subject_to(ls.Constraint("sum_small", (x[0] + x[1]) / 1.0, -math.inf, -1.0,
                                   "x0 + x1 <= -1"))
