@@ -48,7 +48,8 @@ from .motion import linear_system
 from .serialize import record
 
 __all__ = ["LinearStability", "linear_stability", "StabilityExpressions",
-           "stability_expressions", "margin_expression", "NLP_RESOLUTION", "stability_margin", "static_margin", "linear_system_function",
+           "stability_expressions", "margin_expression", "NLP_RESOLUTION", "stability_margin",
+           "static_margin", "linear_system_function",
            "mapped_margins", "analysis_planes", "worst_plane",
            "high_speed_medium", "margin_vs_speed", "default_v_min", "SpeedRange", "speed_range"]
 

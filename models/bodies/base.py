@@ -15,7 +15,7 @@ import casadi as ca
 import numpy as np
 
 from ..medium import InputError, check_finite
-from ..mesh import revolution_rings
+from ..mesh import body_mesh, revolution_rings
 from ..moments import VolumeMoments
 from ..safe_math import is_symbolic, safe_acos
 
@@ -501,5 +501,7 @@ class BodyBase:
 
     def mesh(self, resolution: int = 64):
         """A watertight triangulated surface (outward normals); see :mod:`models.mesh`."""
-        from ..mesh import body_mesh
+        if self.symbolic:
+            raise InputError(f"mesh: the {self.kind} body holds decision variables; mesh the "
+                             "solved body (sol(body))")
         return body_mesh(self, resolution)

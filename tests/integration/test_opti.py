@@ -230,6 +230,8 @@ def test_a_symbolic_penetrator_needs_numbers_for_the_motion():
                  lambda: pen.speed_range(V)):
         with pytest.raises(ls.InputError, match="decision variables"):
             call()
+    with pytest.raises(ls.InputError, match="decision variables"):
+        body.mesh(16)
     with pytest.raises(ls.InputError, match="x_c, J and J_x"):
         ls.Penetrator.of(body, CLAY, mass=9.0, x_c=0.6)
     with pytest.raises(ls.InputError, match="fin_phase"):
