@@ -256,7 +256,7 @@ def _cmd_montecarlo(args) -> int:
     except OSError as e:
         failure = InputError(f"cannot write {args.report!r}: {e.strerror or e}; the rows are "
                              f"in {args.out!r} and the summary is printed")
-    out = {**mc.summary, "seed": args.seed, "out": args.out,
+    out = {**mc.statistics, "seed": args.seed, "out": args.out,
            "report": None if failure else args.report}
     code = 0
     if failure is not None:
@@ -514,6 +514,8 @@ def _cmd_design(args) -> int:
 
 def _print_design(out: dict) -> None:
     """The plain-text summary of ``limstab design`` (the keys of ``--json``)."""
+    from limstab.reports.rows import label
+
     b = out["best"]
     print(f"best: {b['fins']} fins, x_f = {b['fin_vertex']:.5f} m, gamma = "
           f"{b['fin_gamma_deg']:.4f} deg, span = {b['span']:.5f} m")
@@ -523,17 +525,17 @@ def _print_design(out: dict) -> None:
     print(f"  IPOPT: {out['status']}; active: {', '.join(out['active_constraints']) or '-'}")
     for name, r in out["comparison"].items():
         if r.get("error"):
-            print(f"  {name:20s} not computed: {r['error']}")
+            print(f"  {label(name):20s} not computed: {r['error']}")
             continue
-        print(f"  {name:20s} Delta {r['margin']:+.5f}  h {r['static_margin']:+.5f}  "
+        print(f"  {label(name):20s} Delta {r['margin']:+.5f}  h {r['static_margin']:+.5f}  "
               f"drag {r['drag']:10.6g} N  depth {_fmt(r['depth'])} m")
     for name, r in out["simulations"].items():
-        print(f"  simulated {name:20s} {r['verdict']}, depth {r['depth']:.5g} m")
+        print(f"  simulated {label(name):20s} {r['verdict']}, depth {r['depth']:.5g} m")
     for r in (out.get("impact") or {}).get("runs", ()):
         what = (f"not computed: {r['error']}" if r["error"] else
                 f"{r['outcome']}, depth of C {r['depth']:.4g} m, residual "
                 f"{r['residual_speed']:.4g} m/s")
-        print(f"  impact {r['body']:18s} obliquity {r['obliquity_deg']:g} deg, alpha "
+        print(f"  impact {label(r['body']):18s} obliquity {r['obliquity_deg']:g} deg, alpha "
               f"{r['alpha_deg']:g} deg: {what}")
     mc = out.get("montecarlo") or {}
     for name, d in mc.get("designs", {}).items():

@@ -38,6 +38,7 @@ from limstab.models.medium import Medium
 from .nlp import (
     IPOPT_OPTIONS,
     NLP_RESOLUTION,
+    BodyDesign,
     DesignError,
     SolverError,
     margin_expression,
@@ -58,28 +59,21 @@ class MarginUnreachable(DesignError):
 
 
 @dataclass(frozen=True)
-class SkirtDesign:
-    """The skirt NLP's solution: ``body``, IPOPT ``status`` and iterations, the objective
-    value (drag [N] or Delta), Delta at the NLP's quadrature, the ``active`` bounds."""
-
-    body: SkirtCone
-    objective: str
-    objective_value: float
-    margin: float
-    status: str
-    iterations: int
-    active: tuple
+class SkirtDesign(BodyDesign):
+    """The skirt NLP's solution (:class:`~limstab.design.nlp.BodyDesign`): the ``body`` (a
+    :class:`SkirtCone`), the objective value (drag [N] or Delta), Delta at the NLP's
+    quadrature, IPOPT's status and iterations, the ``active`` bounds."""
 
 
 _SOLVERS: dict = {}
 SKIRT_HESSIANS = ({"ipopt.max_iter": 60},
                   {"expand": True, "ipopt.hessian_approximation": "exact"})
 """The skirt NLP's IPOPT options, tried in turn: the fin NLP's (:data:`design.nlp.
-IPOPT_OPTIONS`: the MX graph, L-BFGS; measured on the default case, both skirts in 1.0 s
-against 2.8 s; 8-18 iterations), then the exact Hessian on the expanded graph where L-BFGS
-does not converge in 60 iterations (measured: the best-margin skirt of a base area just above
-the cone's, where Delta is flat in x_s and its maximum on the bound x_s = 0.98 L:
-tests/integration/test_comparison.py)."""
+IPOPT_OPTIONS`: the MX graph, L-BFGS; measured on the default case, both skirts in about a
+third of the time of the exact Hessian, docs: performance; 8-18 iterations), then the exact
+Hessian on the expanded graph where L-BFGS does not converge in 60 iterations (measured: the
+best-margin skirt of a base area just above the cone's, where Delta is flat in x_s and its
+maximum on the bound x_s = 0.98 L: tests/integration/test_comparison.py)."""
 
 
 def _skirt_solver(objective: str, beta: float, medium: Medium, V: float, attempt: int = 0):

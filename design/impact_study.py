@@ -66,6 +66,19 @@ class ImpactStudy:
                 "alphas_deg": list(self.alphas_deg), "dof": self.dof,
                 "runs": [dict(r) for r in self.rows]}
 
+    def summary(self) -> dict:
+        """The headline: per body, the count of each outcome over the grid (``failed``: the
+        runs that could not be computed) and the deepest C [m]."""
+        out = {}
+        for r in self.rows:
+            o = out.setdefault(r["body"], {"outcomes": {}, "failed": 0, "deepest": None})
+            if r["error"]:
+                o["failed"] += 1
+                continue
+            o["outcomes"][r["outcome"]] = o["outcomes"].get(r["outcome"], 0) + 1
+            o["deepest"] = r["depth"] if o["deepest"] is None else max(o["deepest"], r["depth"])
+        return out
+
 
 def default_grid(impact: Impact) -> tuple[tuple, tuple]:
     """``(obliquities_deg, alphas_deg)``: 0, 30, 60 and 75 deg and the case's obliquity;

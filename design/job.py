@@ -28,7 +28,17 @@ from limstab.models.bodies import Cone, FinnedBody, SkirtCone
 from limstab.models.bodies.cone import cone_base_area
 from limstab.models.depth import axial_drag, penetration_depth
 from limstab.models.errors import InputError, NumericalError, one_line
+from limstab.models.serialize import plain
 from limstab.models.stability import worst_plane
+from limstab.reports.rows import (
+    IMPACTED,
+    OGIVE_CRH,
+    SIMULATED,
+    Row,
+    is_ribbed,
+    label,
+    ribbed_key,
+)
 
 from .analysis import young_reference
 from .comparison import MarginUnreachable, pyramid_area, ribbed_body, solve_skirt
@@ -69,6 +79,57 @@ class DesignResult:
     scattered: object = field(repr=False, default=None)
     """The nominal and robust designs' Monte Carlo
     (:class:`limstab.design.robust_study.DesignComparison`), for a case with [dispersion]."""
+    fin_rows: dict = field(repr=False, default_factory=dict)
+    """Fin count -> the :func:`body_summary` row of its optimum (:func:`failed_row` where the
+    analysis failed); fin counts without a solution have none."""
+
+    KEYS = ("fins", "fin_vertex", "fin_gamma_deg", "span", "margin", "static_margin",
+            "critical_mass", "drag", "depth", "base_area", "density", "x_c")
+    """The keys of the ``best`` and ``per_fin_count`` entries of :meth:`to_dict`."""
+
+    def _per_fin_count(self) -> dict:
+        out = {}
+        for N, r in self.per_fin_count.items():
+            if not isinstance(r, FinDesign):
+                out[str(N)] = {"error": r}
+                continue
+            s = self.fin_rows.get(N, {})  # none: a result built without its rows
+            out[str(N)] = {**{k: s.get(k) for k in self.KEYS}, "status": r.status,
+                           "active_constraints": list(r.active), "iterations": r.iterations,
+                           "start_status": list(r.start_status)}
+        return out
+
+    def to_dict(self) -> dict:
+        """The result as plain data (SI units): the JSON of ``limstab design --json``, from
+        what the job computed (nothing is computed here). ``comparison`` is keyed by the row
+        keys (:class:`limstab.reports.rows.Row`, ``ribbed_<N>``); ``simulations`` and
+        ``studies`` are their results' summaries (the arrays are in the report)."""
+        best = self.rows[Row.FINNED]
+        sk = self.rows.get(Row.SKIRT_SAME_MARGIN)
+        skirt = None if sk is None else {k: sk.get(k) for k in (
+            "skirt_start", "skirt_beta_deg", "margin", "static_margin", "drag", "depth")}
+        sims = {name: t.summary() for name, t in self.trajectories.items()}
+        return plain({
+            "status": self.best.status, "objective": self.best.objective,
+            "objective_value": self.best.objective_value,
+            "active_constraints": list(self.best.active),
+            "best": {k: best.get(k) for k in self.KEYS},
+            "per_fin_count": self._per_fin_count(), "skirt": skirt,
+            "comparison": self.rows,
+            "simulations": {k: {kk: v[kk] for kk in ("verdict", "depth", "max_alpha_deg",
+                                                     "final_speed")} for k, v in sims.items()},
+            "sensitivities": _sensitivities(self.best),
+            "studies": _studies_json(self.studies),
+            "notes": list(self.notes), "failures": dict(self.failures),
+            "impact": self.impact, "montecarlo": self.scattered})
+
+    def summary(self) -> dict:
+        """The headline: the best fin count, its geometry and margins, the verdicts of the
+        simulated motions."""
+        d = self.to_dict()
+        return {"status": d["status"], "objective": d["objective"],
+                "objective_value": d["objective_value"], **d["best"],
+                "verdicts": {k: v["verdict"] for k, v in d["simulations"].items()}}
 
 
 def failed_row(kind: str, reason: str, **known) -> dict:
@@ -87,12 +148,6 @@ def _geometry_keys(body) -> dict:
         return {"skirt_start": body.skirt_start,
                 "skirt_beta_deg": math.degrees(body.skirt_beta)}
     return {}
-
-
-OGIVE_CRH = 3.0
-"""The calibre radius head of the conventional penetrator of the comparison (the CRH-3 tangent
-ogive of the published test series, design/cases/validation)."""
-OGIVE_ROW = f"ogive (CRH {OGIVE_CRH:g})"
 
 
 def comparison_ogive(spec):
@@ -185,7 +240,7 @@ def _run(case, say, map_result, parallel: bool = False) -> DesignResult:
     else:
         best = max(solved, key=lambda r: r.objective_value)
     say("comparison bodies ...")
-    bodies = {"finned": best.body, "cone": Cone(spec.length, case.beta)}
+    bodies = {Row.FINNED: best.body, Row.CONE: Cone(spec.length, case.beta)}
     failed = {}  # comparison rows that could not be computed: name -> reason
     notes = []
     sp = spec
@@ -194,29 +249,29 @@ def _run(case, say, map_result, parallel: bool = False) -> DesignResult:
                                  sp.base_area)
     except FAILURES as e:
         best_skirt = None
-        failed["skirt (best Delta)"] = ("skirt", str(e))
+        failed[Row.SKIRT_BEST_MARGIN] = ("skirt", str(e))
     if best_skirt is not None:
         try:
             sk = solve_skirt("least_drag", case.beta, medium, V, sp.mass, sp.length,
                              sp.base_area, best.margin, best=best_skirt)
-            bodies["skirt (same Delta)"] = sk.body
+            bodies[Row.SKIRT_SAME_MARGIN] = sk.body
         except MarginUnreachable as e:  # a comparison outcome, not a failure
             notes.append(str(e))
         except FAILURES as e:
-            failed["skirt (same Delta)"] = ("skirt", str(e))
-        bodies["skirt (best Delta)"] = best_skirt.body
+            failed[Row.SKIRT_SAME_MARGIN] = ("skirt", str(e))
+        bodies[Row.SKIRT_BEST_MARGIN] = best_skirt.body
     for N in spec.fins:
         rb = ribbed_body(N, case.beta, sp.length, sp.base_area)
         if rb is not None:
-            bodies[f"ribbed, {N} ribs"] = rb
+            bodies[ribbed_key(N)] = rb
     ogive = comparison_ogive(sp)
     if ogive is None:
         notes.append(f"no CRH-{OGIVE_CRH:g} tangent ogive of base area S = {sp.base_area:.5g} m^2 "
                      f"fits in the length {sp.length:g} m (its nose alone is "
                      f"{2 * math.sqrt(sp.base_area / math.pi) * math.sqrt(OGIVE_CRH - 0.25):.4g} m)")
     else:
-        bodies[OGIVE_ROW] = ogive
-    if not any(k.startswith("ribbed") for k in bodies):
+        bodies[Row.OGIVE] = ogive
+    if not any(is_ribbed(k) for k in bodies):
         s_pyr = max(pyramid_area(N, case.beta, sp.length) for N in spec.fins)
         notes.append(f"no fin-less optimum body (ribbed body or pyramid, x_f = 0) with "
                      f"{'/'.join(str(n) for n in spec.fins)} ribs has this base area: the "
@@ -231,8 +286,8 @@ def _run(case, say, map_result, parallel: bool = False) -> DesignResult:
     rows.update({name: failed_row(kind, why) for name, (kind, why) in failed.items()})
     for name, r in rows.items():
         if r["error"]:
-            say(f"  {name}: not computed: {r['error']}")
-            notes.append(f"{name}: not computed: {r['error']}")
+            say(f"  {label(name)}: not computed: {r['error']}")
+            notes.append(f"{label(name)}: not computed: {r['error']}")
     if case.criterion == "depth":
         notes.append("noses at the depth-optimum angle: compare the depth column")
     else:
@@ -242,7 +297,7 @@ def _run(case, say, map_result, parallel: bool = False) -> DesignResult:
     say("studies: Delta against mass and centre of mass, the (m, S) map ...")
     studies = run_studies(case, bodies, say, map_result, failures)
     say("simulations ...")
-    sims = {k: bodies[k] for k in ("finned", "cone", "skirt (same Delta)")
+    sims = {k: bodies[k] for k in SIMULATED
             if k in bodies and not rows[k]["error"]}
     trajs = perturbed_motion(sims, medium, V, spec.mass, case.simulation,
                              {k: rows[k]["depth"] for k in sims}, say, failures)
@@ -264,25 +319,38 @@ def _run(case, say, map_result, parallel: bool = False) -> DesignResult:
         notes.append(f"{name}: not computed: {why}")
     return DesignResult(case=case, best=best, per_fin_count=per, rows=rows, bodies=bodies,
                         trajectories=trajs, notes=tuple(notes), studies=studies,
-                        failures=failures, impact=impact, scattered=scattered)
+                        failures=failures, impact=impact, scattered=scattered,
+                        fin_rows=_fin_rows(per, case, best, rows[Row.FINNED]))
 
 
-IMPACT_BODIES = ("finned", "cone", "skirt (same Delta)", "skirt (best Delta)")
-"""The bodies of the impact study: the design, the cone, and the skirt cone of the same Delta
-(or, where no skirt reaches it, the skirt of the best Delta)."""
+def _fin_rows(per: dict, case, best: FinDesign, best_row: dict) -> dict:
+    """The :func:`body_summary` row of each solved fin count (the best one's is the finned
+    comparison row)."""
+    out = {}
+    for N, r in per.items():
+        if not isinstance(r, FinDesign):
+            continue
+        if r is best:
+            out[N] = best_row
+            continue
+        try:
+            out[N] = body_summary(r.body, case)
+        except FAILURES as e:
+            out[N] = failed_row(r.body.kind, str(e), **_geometry_keys(r.body))
+    return out
 
 
 def run_impact_study(case, bodies, rows, say=lambda msg: None, parallel: bool = False):
-    """The designed body, the cone and one skirt cone (:data:`IMPACT_BODIES`), each
+    """The designed body, the cone and one skirt cone (:data:`limstab.reports.rows.IMPACTED`), each
     homogeneous with the case's mass, striking the case's target
     (:func:`limstab.design.impact_study.impact_study`; with ``parallel``, on the machine's
     cores)."""
     from .impact_study import impact_study
 
     chosen = {}
-    for name in IMPACT_BODIES:
+    for name in IMPACTED:
         if name in bodies and not rows[name]["error"]:
-            if name.startswith("skirt") and any(k.startswith("skirt") for k in chosen):
+            if name == Row.SKIRT_BEST_MARGIN and Row.SKIRT_SAME_MARGIN in chosen:
                 continue
             chosen[name] = bodies[name]
     mps = {name: b.mass_properties(mass=case.spec.mass) for name, b in chosen.items()}
@@ -359,7 +427,7 @@ def run_studies(case, bodies, say=lambda msg: None, map_result=None,
             return None
 
     masses = np.geomspace(sp.mass / 10, sp.mass * 10, 41)
-    named = {"designed finned body": bodies["finned"], "optimum cone": bodies["cone"]}
+    named = {"designed finned body": bodies[Row.FINNED], "optimum cone": bodies[Row.CONE]}
     mass = attempt("Delta against mass", lambda: [margin_vs_mass(b, med, V, masses, n)
                                                    for n, b in named.items()])
     xcs = np.linspace(0.3, 0.95, 40) * sp.length
@@ -383,57 +451,19 @@ def _sensitivities(best: FinDesign) -> dict:
 
 
 def _studies_json(st: dict) -> dict | None:
-    """A summary of the studies (the grids are in the report): critical masses [kg], the
-    centres of pressure [m], and the map's extent, feasible points and share with Delta* > 0."""
+    """The studies' summaries (the grids are in the report and in each study's ``to_dict``):
+    critical masses [kg], the centres of pressure [m], and the map's extent, feasible points
+    and share with Delta* > 0."""
     if not st:
         return None
     mm = st["map"]
     return {"critical_mass": (None if st["mass"] is None else
                               {sw.name: sw.critical_mass for sw in st["mass"]}),
             "x_cp": None if st["centre"] is None else {sw.name: sw.x_cp for sw in st["centre"]},
-            "map": None if mm is None else {"masses": [float(mm.masses[0]), float(mm.masses[-1])],
-                    "base_areas": [float(mm.areas[0]), float(mm.areas[-1])],
-                    "points": int(mm.margin.size),
-                    "feasible_points": int(np.isfinite(mm.margin).sum()),
-                    "positive_fraction": mm.positive_fraction,
-                    "least_margin": float(np.nanmin(mm.margin)),
-                    "seconds": mm.elapsed}}
+            "map": None if mm is None else mm.summary()}
 
 
 def result_json(res: DesignResult, report: str | None) -> dict:
-    """The JSON object of ``limstab design --json`` (SI units)."""
-    best = res.rows["finned"]
-    keys = ("fins", "fin_vertex", "fin_gamma_deg", "span", "margin", "static_margin",
-            "critical_mass", "drag", "depth", "base_area", "density", "x_c")
-    per = {}
-    for N, r in res.per_fin_count.items():
-        if isinstance(r, FinDesign):
-            try:
-                s = body_summary(r.body, res.case)
-            except FAILURES as e:
-                s = failed_row(r.body.kind, str(e), **_geometry_keys(r.body))
-            per[str(N)] = {**{k: s.get(k) for k in keys}, "status": r.status,
-                           "active_constraints": list(r.active), "iterations": r.iterations,
-                           "start_status": list(r.start_status)}
-        else:
-            per[str(N)] = {"error": r}
-    sk = res.rows.get("skirt (same Delta)")
-    skirt = None if sk is None else {k: sk.get(k) for k in ("skirt_start", "skirt_beta_deg",
-                                                        "margin", "static_margin", "drag",
-                                                        "depth")}
-    sims = {name: t.summary() for name, t in res.trajectories.items()}
-    return {"status": res.best.status, "objective": res.best.objective,
-            "objective_value": res.best.objective_value,
-            "active_constraints": list(res.best.active),
-            "best": {k: best.get(k) for k in keys},
-            "per_fin_count": per, "skirt": skirt,
-            "comparison": res.rows,
-            "simulations": {k: {kk: v[kk] for kk in ("verdict", "depth", "max_alpha_deg",
-                                                     "final_speed")} for k, v in sims.items()},
-            "sensitivities": _sensitivities(res.best),
-            "studies": _studies_json(res.studies),
-            "notes": list(res.notes),
-            "failures": dict(res.failures),
-            "impact": None if res.impact is None else res.impact.to_dict(),
-            "montecarlo": None if res.scattered is None else res.scattered.to_dict(),
-            "report": report}
+    """The JSON object of ``limstab design --json`` (SI units): :meth:`DesignResult.to_dict`
+    with the report's file name."""
+    return {**res.to_dict(), "report": report}

@@ -30,6 +30,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 from limstab.models.errors import InputError, NumericalError, one_line
 from limstab.models.impact import penetrate
+from limstab.models.serialize import plain
 
 from .dispersion import apply_sample, sample_inputs
 from .engines import connect, run_tasks
@@ -136,14 +137,27 @@ def _batch(shared, indices) -> list:
 @dataclass(frozen=True)
 class MonteCarlo:
     """The rows of a run (sample index -> row, all samples ``0..samples-1``), the number
-    computed by this run, its wall time [s], the seed and the summary
+    computed by this run, its wall time [s], the seed and the ``statistics``
     (:func:`summarize`)."""
 
     rows: dict
     computed: int
     wall_time: float
     seed: int
-    summary: dict
+    statistics: dict
+
+    def to_dict(self) -> dict:
+        """Every field as plain data (``rows`` keyed by the sample index as a string)."""
+        return plain({"rows": self.rows, "computed": self.computed,
+                      "wall_time": self.wall_time, "seed": self.seed,
+                      "statistics": self.statistics})
+
+    def summary(self) -> dict:
+        """The headline: samples, failed ones, the outcome probabilities, the depth's
+        quantiles, P(Delta > 0) and the CEP [m]."""
+        s = self.statistics
+        return {"seed": self.seed, **{k: s[k] for k in (
+            "samples", "failed", "probabilities", "depth", "p_margin_positive", "cep")}}
 
 
 def run_montecarlo(case, samples: int, seed: int = 0, workers: int = 1, out: str | None = None,
@@ -195,7 +209,7 @@ def _run(case, samples, seed, workers, out, batch, progress, client, columns) ->
     wall = time.perf_counter() - t0
     ordered = {i: rows[i] for i in sorted(rows)}
     return MonteCarlo(rows=ordered, computed=len(todo), wall_time=wall, seed=seed,
-                      summary=summarize(list(ordered.values()), wall, len(todo)))
+                      statistics=summarize(list(ordered.values()), wall, len(todo)))
 
 
 def wilson(k: int, n: int, z: float = Z95) -> tuple:

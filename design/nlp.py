@@ -41,7 +41,7 @@ from __future__ import annotations
 import itertools
 import math
 import time
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field, fields, replace
 
 import casadi as ca
 import numpy as np
@@ -60,6 +60,7 @@ from limstab.models.jit import Bundle, background_compiles, cached_by_key, compi
 from limstab.models.loads import Resolution
 from limstab.models.medium import Medium, check_finite
 from limstab.models.motion import linear_system, plane_matrix
+from limstab.models.serialize import record
 from limstab.models.stability import (
     NLP_RESOLUTION,
     high_speed_medium,
@@ -68,7 +69,7 @@ from limstab.models.stability import (
     worst_plane,
 )
 
-__all__ = ["DesignSpec", "FinDesign", "DesignError", "OBJECTIVES", "solve_fins",
+__all__ = ["DesignSpec", "BodyDesign", "FinDesign", "DesignError", "OBJECTIVES", "solve_fins",
            "margin_expression", "NLP_RESOLUTION"]
 
 OBJECTIVES = ("margin", "margin_high_speed", "margin_worst", "margin_robust", "min_span")
@@ -211,20 +212,49 @@ class DesignSpec:
 
 
 @dataclass(frozen=True)
-class FinDesign:
-    """The solution for one fin count: ``body`` (a :class:`FinnedBody`), the objective value,
-    IPOPT's ``status`` and iteration count (summed over the ``starts``), the names of the
-    ``active`` constraints at the solution, the largest constraint violation ``violation``,
-    and the time [s] of finding the starts and solving from all of them (not the build)."""
+class BodyDesign:
+    """What a design NLP found, for any body family: the ``body``, the ``objective`` and its
+    value (Delta [-], span [m], depth [m] or drag [N], by objective), the body's Delta [-] at
+    the design speed, IPOPT's ``status`` and ``iterations``, the names of the ``active``
+    constraints. :class:`FinDesign` and :class:`~limstab.design.comparison.SkirtDesign`
+    extend it.
 
-    fins: int
-    body: FinnedBody
+    Example
+    -------
+    >>> from limstab.design.nlp import BodyDesign
+    >>> from limstab.models.bodies import Cone
+    >>> d = BodyDesign(Cone(1.0, 0.2), "margin", -0.1, -0.1, "Solve_Succeeded", 0, ())
+    >>> d.summary()["margin"], d.to_dict()["body"]["kind"]
+    (-0.1, 'cone')
+    """
+
+    body: object
     objective: str
     objective_value: float
     margin: float
     status: str
     iterations: int
     active: tuple
+
+    SUMMARY = ("objective", "objective_value", "margin", "status", "iterations", "active")
+
+    def to_dict(self) -> dict:
+        """Every field as plain data (the body by its ``to_dict``; SI units, angles in rad)."""
+        return record(self, [f.name for f in fields(self)])
+
+    def summary(self) -> dict:
+        """The headline: objective and value, Delta, IPOPT's status, iterations, active rows."""
+        return record(self, self.SUMMARY)
+
+
+@dataclass(frozen=True, kw_only=True)
+class FinDesign(BodyDesign):
+    """The solution for one fin count: ``body`` (a :class:`FinnedBody`), the objective value,
+    IPOPT's ``status`` and iteration count (summed over the ``starts``), the names of the
+    ``active`` constraints at the solution, the largest constraint violation ``violation``,
+    and the time [s] of finding the starts and solving from all of them (not the build)."""
+
+    fins: int
     violation: float
     solve_time: float
     starts: int = 1
@@ -235,6 +265,8 @@ class FinDesign:
     """d(objective*)/d(mass [kg], length [m], base_area [m^2]) at the optimum: the parametric
     sensitivities by the envelope theorem (the parameter gradient of the Lagrangian with
     IPOPT's multipliers, CasADi AD); for ``margin`` objectives these are dDelta*/dm etc."""
+
+    SUMMARY = ("fins",) + BodyDesign.SUMMARY + ("violation", "solve_time")
 
 
 def _template(N: int, beta: float) -> FinnedBody:

@@ -225,7 +225,11 @@ class OptiSolution:
         """``status``, ``iterations``, ``active`` and ``constraints`` as plain data."""
         return record(self, ("status", "iterations", "active", "constraints"))
 
-    def summary(self) -> str:
-        """One line: IPOPT's status, iterations and the active named rows."""
+    def summary(self) -> dict:
+        """The headline: IPOPT's ``status``, ``iterations`` and the ``active`` named rows
+        (``str(solution)`` says it in one line)."""
+        return record(self, ("status", "iterations", "active"))
+
+    def __str__(self) -> str:
         act = ", ".join(self.active) or "none"
         return f"{self.status} in {self.iterations} iterations; active: {act}"

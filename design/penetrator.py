@@ -83,6 +83,13 @@ class Simulation:
                     "agrees": self.agrees})
         return out
 
+    def summary(self) -> dict:
+        """The headline: the verdict, whether the linear theory agrees, the depth [m], the
+        rectilinear depth H [m], the largest angle of attack [deg] and Delta."""
+        d = self.to_dict()
+        return {k: d[k] for k in ("verdict", "agrees", "depth", "depth_H", "max_alpha_deg",
+                                  "margin")}
+
     def plot(self, filename: str | None = None, title: str = ""):
         """The angle of attack (with the linear envelope), the speed and the path of C; saved
         to ``filename`` (.png, .pdf, .svg) if given. Returns the matplotlib Figure."""

@@ -135,13 +135,21 @@ class DesignComparison:
                          "fin_gamma_deg": math.degrees(b.fin_gamma), "span": b.span,
                          "margin": d.margin, "objective_value": d.objective_value,
                          "worst": self.worst.get(name),
-                         "summary": None if run is None else run.summary}
+                         "summary": None if run is None else run.statistics}
         return {"samples": self.samples, "seed": self.seed,
                 "box": [list(e) for e in self.box],
                 "speeds": None if self.speeds is None else list(self.speeds),
                 "nominal_objective": self.nominal_objective, "box_source": self.box_source,
                 "designs": per, "paired": self.paired, "notes": list(self.notes),
                 "failures": dict(self.failures)}
+
+    def summary(self) -> dict:
+        """The headline: per design its Delta, its worst Delta over the box, and its Monte
+        Carlo run's headline (:meth:`~limstab.design.montecarlo.MonteCarlo.summary`)."""
+        return {name: {"margin": d.margin, "worst": self.worst.get(name),
+                       "montecarlo": None if self.runs.get(name) is None
+                       else self.runs[name].summary()}
+                for name, d in self.designs.items()}
 
 
 FAILURES = (InputError, NumericalError)

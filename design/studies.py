@@ -29,7 +29,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 
 import numpy as np
 from limstab.models.bodies import Cone
@@ -38,6 +38,7 @@ from limstab.models.bodies.finned import finned_base_area, overlap_fin_vertex
 from limstab.models.errors import InputError, NumericalError, one_line
 from limstab.models.jit import cores
 from limstab.models.medium import Medium
+from limstab.models.serialize import record
 from limstab.models.simulation import simulate
 from limstab.models.stability import (
     analysis_planes,
@@ -68,6 +69,14 @@ class MassSweep:
     static_margin: float
     V: float
 
+    def to_dict(self) -> dict:
+        """Every field as plain data (arrays as lists; SI units)."""
+        return record(self, [f.name for f in fields(self)])
+
+    def summary(self) -> dict:
+        """The body's name, its critical mass [kg] and static margin, the speed [m/s]."""
+        return record(self, ("name", "critical_mass", "static_margin", "V"))
+
 
 @dataclass(frozen=True)
 class CentreSweep:
@@ -84,6 +93,16 @@ class CentreSweep:
     x_cp: float
     mass: float
     V: float
+
+    def to_dict(self) -> dict:
+        """Every field as plain data (arrays as lists; SI units)."""
+        return record(self, [f.name for f in fields(self)])
+
+    def summary(self) -> dict:
+        """The body's name, the centre of pressure [m], the homogeneous body's x_c [m] and
+        Delta, the mass [kg] and speed [m/s]."""
+        return record(self, ("name", "x_cp", "x_c_homogeneous", "margin_homogeneous", "mass",
+                             "V"))
 
 
 def _mapped(body, medium, V, xc, mass, J1):
@@ -164,6 +183,32 @@ class MarginMap:
         """Share of the points where an optimum finned body exists that have Delta* > 0."""
         ok = np.isfinite(self.margin)
         return float(np.mean(self.margin[ok] > 0)) if ok.any() else float("nan")
+
+    def to_dict(self) -> dict:
+        """Every field as plain data (the grids as nested lists, NaN as None where no body
+        exists; SI units, ``beta`` and ``gamma_max`` in rad)."""
+        out = record(self, [f.name for f in fields(self) if f.name != "per_fin_count"])
+        out["margin"] = _nan_as_none(self.margin)
+        out["cone_margin"] = _nan_as_none(self.cone_margin)
+        out["per_fin_count"] = {str(N): _nan_as_none(m) for N, m in self.per_fin_count.items()}
+        return out
+
+    def summary(self) -> dict:
+        """The extent (first and last mass [kg] and base area [m^2]), the points, the
+        feasible ones, the share with Delta* > 0, the least Delta*, the time [s]."""
+        ok = np.isfinite(self.margin)
+        return {"masses": [float(self.masses[0]), float(self.masses[-1])],
+                "base_areas": [float(self.areas[0]), float(self.areas[-1])],
+                "points": int(self.margin.size), "feasible_points": int(ok.sum()),
+                "positive_fraction": self.positive_fraction,
+                "least_margin": float(np.min(self.margin[ok])) if ok.any() else None,
+                "seconds": self.elapsed}
+
+
+def _nan_as_none(a) -> list:
+    """A float array as nested lists, NaN as None (JSON has no NaN)."""
+    a = np.asarray(a, float)
+    return np.where(np.isfinite(a), a, None).tolist()
 
 
 def _map_one(N, beta, medium, V, L, areas, masses, gamma_max, K):

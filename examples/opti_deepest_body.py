@@ -29,7 +29,7 @@ opti.maximize(pen.depth(V) / body.length)               # depth from 600 m/s, in
 sol = opti.solve()
 best = sol(pen)
 margins = {v: best.stability(v).margin for v in (300.0, 600.0)}
-print(sol.summary())
+print(sol)
 print(f"x_f = {best.body.fin_vertex:.6f} m, gamma = {math.degrees(best.body.fin_gamma):.4f} deg, "
       f"S = {best.body.base_area:.6g} m^2, depth = {best.depth(V):.4f} m")
 print("Delta: " + ", ".join(f"{d:.6f} at {v:g} m/s" for v, d in margins.items()))

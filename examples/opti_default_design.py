@@ -24,5 +24,5 @@ pen = ls.Penetrator.of(body, clay, mass=9.0)             # homogeneous, 9 kg
 opti.maximize(pen.stability(V).margin)
 sol = opti.solve()
 best = sol(pen)                                          # the numeric penetrator
-print(f"{sol.summary()}\nx_f = {best.body.fin_vertex:.6f} m, gamma = "
+print(f"{sol}\nx_f = {best.body.fin_vertex:.6f} m, gamma = "
       f"{math.degrees(best.body.fin_gamma):.6f} deg, Delta = {best.stability(V).margin:.9f}")

@@ -149,6 +149,12 @@ class LinearStability:
         """The named results as plain data (SI; ``A`` a nested list, eigenvalues ``[re, im]``)."""
         return record(self, self.FIELDS)
 
+    def summary(self) -> dict:
+        """The headline: speed [m/s], plane roll [rad], x_cp [m], h, Delta, m_cr [kg],
+        the verdict."""
+        return record(self, ("V", "chi", "x_cp", "static_margin", "margin", "critical_mass",
+                             "stable"))
+
     def info(self) -> str:
         """A readable summary."""
         ev = ", ".join(f"{e.real:+.4g}{e.imag:+.4g}i" for e in self.eigenvalues)
@@ -292,9 +298,9 @@ COMPILED = "background"
 """How the analyses evaluate the linear system by default (their ``compile_`` argument):
 ``"background"``, the compiled library if the on-disk cache has it, else CasADi's virtual
 machine for this run while the library compiles in a detached process for the next ones
-(:func:`limstab.models.jit.compiled_by_key`; 20-60 s once per body family, structure,
-friction model and resolution; then a call of a finned body's linear system takes ~5 ms
-instead of ~90 ms; ``LIMSTAB_BACKGROUND_COMPILE=0`` keeps the virtual machine); ``True``,
+(:func:`limstab.models.jit.compiled_by_key`; once per body family, structure, friction model
+and resolution; then a call of a finned body's linear system is an order of magnitude faster,
+docs: performance; ``LIMSTAB_BACKGROUND_COMPILE=0`` keeps the virtual machine); ``True``,
 compiled now (waits for gcc); ``False``, the virtual machine."""
 
 

@@ -43,8 +43,8 @@ class Outline:
     def __post_init__(self):
         b = self.body
         self.L = float(b.length)
-        self.t = math.tan(float(b.beta))
         self.finned = getattr(b, "kind", "") == "finned" and int(b.fins) >= 2
+        self.t = math.tan(float(b.beta)) if self.finned else None  # the bow's cone
         lay = mesh_layout(b, 16)
         if self.finned:
             self.G = lay["geometry"]
@@ -306,8 +306,9 @@ def body_figure(body, x_c: float | None = None, radial_scale: float = 2.0):
 
     fig = Figure(figsize=(8.27, 7.0))
     o = Outline(body)
-    fig.text(0.05, 0.975, f"{body.kind} body: L = {body.length:g} m, nose half-angle "
-             f"\u03b2 = {math.degrees(body.beta):.4g}\u00b0, base area "
+    nose = (f"nose half-angle \u03b2 = {math.degrees(body.beta):.4g}\u00b0"
+            if hasattr(body, "beta") else f"{body.nose} nose")  # a projectile has no one beta
+    fig.text(0.05, 0.975, f"{body.kind} body: L = {body.length:g} m, {nose}, base area "
              f"{body.base_area:.5g} m\u00b2, lengths in m", fontsize=9, va="top")
     for k, (view, title) in enumerate((("side", "side view (x, y)"), ("top", "top view (x, z)"))):
         y0 = 0.70 - 0.27 * k

@@ -85,7 +85,7 @@ def write_montecarlo_report(mc, case, sens: dict, path: str, version: str = "") 
 # -- page 1 -------------------------------------------------------------------------------------
 
 def _summary_page(fig, mc, case, rows, sens):
-    s = mc.summary
+    s = mc.statistics
     imp = case.impact
     layers = lay.target_text(case.target)
     y = lay.TOP
@@ -181,7 +181,7 @@ def _spread_page(fig, mc, case, rows, sens):
           "peak deceleration [g]")
     _hist(fig.add_axes([xs[0], ys[2], w, h]), rows, "margin", "\u0394 in the first layer")
     ax = fig.add_axes([xs[1], ys[2], w, h])
-    _rest_points(ax, rows, mc.summary["ellipse"])
+    _rest_points(ax, rows, mc.statistics["ellipse"])
     lay.caption(fig, ys[2] - 0.06, "Figure 1.",
                 "The spread of the results, stacked by outcome (colours as in the legend). "
                 "Depth: of the centre of mass below the surface at the end (at rest, or where "

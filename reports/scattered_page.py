@@ -64,17 +64,17 @@ def draw_scattered_page(fig, cmp, case, figure: int) -> None:
     for key in INDICATORS:
         label = "P(\u0394 > 0) (95 % interval)" if key == "margin_positive" else f"P({key})"
         rows.append([label, *("not computed" if r is None else _p_text(
-            r.summary["margin_positive"] if key == "margin_positive"
-            else r.summary["probabilities"][key]) for r in runs)])
+            r.statistics["margin_positive"] if key == "margin_positive"
+            else r.statistics["probabilities"][key]) for r in runs)])
     for key, label, unit in (("depth", "depth of C", "m"), ("lateral", "lateral offset", "m"),
                              ("peak_deceleration_g", "peak deceleration", "g")):
         rows.append([f"{label}: 5 / 50 / 95 % [{unit}]", *(
-            "n/a" if r is None or r.summary[key] is None else
-            " / ".join(_g(r.summary[key][q], ".3g") for q in ("q05", "q50", "q95"))
+            "n/a" if r is None or r.statistics[key] is None else
+            " / ".join(_g(r.statistics[key][q], ".3g") for q in ("q05", "q50", "q95"))
             for r in runs)])
     rows.append(["CEP of the rest points [m]",
-                 *("n/a" if r is None else _g(r.summary["cep"], ".3g") for r in runs)])
-    rows.append(["failed samples", *("n/a" if r is None else str(r.summary["failed"])
+                 *("n/a" if r is None else _g(r.statistics["cep"], ".3g") for r in runs)])
+    rows.append(["failed samples", *("n/a" if r is None else str(r.statistics["failed"])
                                      for r in runs)])
     y -= lay.table(fig, y, cols, rows, size=7.6, notes=[
         "Intervals: 95 % Wilson score intervals. \u0394: the margin of stability of motion in "
@@ -116,7 +116,7 @@ def _probabilities(ax, cmp, names):
         run = cmp.runs.get(name)
         if run is None:
             continue
-        s = run.summary
+        s = run.statistics
         ps = [s["margin_positive"] if key == "margin_positive" else s["probabilities"][key]
               for key in INDICATORS]
         p = np.array([np.nan if q["p"] is None else q["p"] for q in ps])

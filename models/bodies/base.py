@@ -7,6 +7,7 @@ azimuth ``phi`` measured from ``e_y`` toward ``e_z``, so a point of radius ``r``
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -18,6 +19,7 @@ from ..medium import InputError, check_finite
 from ..mesh import body_mesh, revolution_rings
 from ..moments import VolumeMoments
 from ..safe_math import is_symbolic, safe_acos
+from ..serialize import plain
 
 Expr = object  # a float, numpy value or CasADi expression
 
@@ -336,6 +338,16 @@ class BodyBase:
     def structure(self) -> tuple:
         """Structural (non-differentiable) parameters, e.g. the fin count; () by default."""
         return ()
+
+    def to_dict(self) -> dict:
+        """``kind`` and the constructor's fields as plain data (SI: lengths in m, angles in
+        rad), enough to build the body again: ``type(body)(**{k: v for k, v in d.items()
+        if k != "kind"})``. A symbolic body has no plain form (solve it first)."""
+        if self.symbolic:
+            raise InputError(f"{self.kind}: a body with decision variables has no plain form; "
+                             "call the solution on it first (sol(body))")
+        return {"kind": self.kind, **{f.name: plain(getattr(self, f.name))
+                                      for f in dataclasses.fields(self) if f.init}}
 
     def _geometry_function(self) -> ca.Function:
         """Base area and volume moments as a CasADi Function of ``params()``, cached per

@@ -19,6 +19,7 @@ from limstab.design.impact_study import ROW_KEYS, default_grid, impact_study
 from limstab.models import Cone, InputError, SkirtCone, preset
 from limstab.models.impact import Impact, penetrate
 from limstab.models.target import Layer, Target
+from limstab.reports.rows import Row, ribbed_key
 
 try:
     import tomllib
@@ -147,13 +148,13 @@ def test_the_job_studies_the_design_the_cone_and_one_skirt():
     beta = case.beta
     cone = Cone(1.0, beta)
     bodies = {"finned": FinnedBody(1.0, beta, 4, 0.5, math.radians(80.0)), "cone": cone,
-              "skirt (same Delta)": SkirtCone(1.0, beta, 0.9, 1.2 * cone.base_area),
-              "skirt (best Delta)": SkirtCone(1.0, beta, 0.95, 1.2 * cone.base_area),
-              "ribbed, 4 ribs": FinnedBody(1.0, beta, 4, 0.0, math.radians(40.0))}
+              Row.SKIRT_SAME_MARGIN: SkirtCone(1.0, beta, 0.9, 1.2 * cone.base_area),
+              Row.SKIRT_BEST_MARGIN: SkirtCone(1.0, beta, 0.95, 1.2 * cone.base_area),
+              ribbed_key(4): FinnedBody(1.0, beta, 4, 0.0, math.radians(40.0))}
     rows = {name: {"error": None} for name in bodies}
     rows["cone"] = {"error": "injected"}
     st = run_impact_study(case, bodies, rows)
-    assert [r["body"] for r in st.rows] == ["finned", "skirt (same Delta)"]
+    assert [r["body"] for r in st.rows] == [Row.FINNED, Row.SKIRT_SAME_MARGIN]
     assert all(r["error"] is None and r["outcome"] in ("stopped", "perforated", "capsized",
                                                        "ricochet") for r in st.rows)
     assert st.to_dict()["layers"] == [{"medium": "soft_clay", "thickness": 2.0},

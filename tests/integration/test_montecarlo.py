@@ -88,7 +88,7 @@ def test_a_failed_sample_is_a_row_with_its_reason(monkeypatch):
     monkeypatch.setattr(montecarlo, "penetrate", fail)
     mc = run_montecarlo(_case(), 2, seed=1)
     assert all(r["outcome"] is None and "injected" in r["error"] for r in mc.rows.values())
-    assert mc.summary["failed"] == 2 and mc.summary["probabilities"]["stopped"]["p"] is None
+    assert mc.statistics["failed"] == 2 and mc.statistics["probabilities"]["stopped"]["p"] is None
 
 
 def test_wilson_interval_and_summary():

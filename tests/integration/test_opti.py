@@ -210,7 +210,8 @@ def test_solution_evaluates_containers_and_reports_rows():
     d = sol.to_dict()
     assert d["status"] == "Solve_Succeeded" and set(d["constraints"]) == {"x_at_least_2",
                                                                           "y_is_x"}
-    assert "active: x_at_least_2" in sol.summary()
+    assert "active: x_at_least_2" in str(sol)
+    assert sol.summary()["active"] == ["x_at_least_2"]
 
 
 def test_maximum_iterations_is_a_solver_error():

@@ -13,11 +13,13 @@ from types import SimpleNamespace
 
 import numpy as np
 import pypdf  # noqa: E402  (a declared test dependency: a plain import, never a skip)
+import pytest
 from limstab.design.case import load_design_case
 from limstab.design.job import ROW_KEYS, DesignResult, failed_row
 from limstab.design.nlp import FinDesign
 from limstab.models.bodies import FinnedBody
 from limstab.reports.design_report import SECTIONS, write_design_report
+from limstab.reports.rows import Row
 
 CONE_WHY = "IPOPT failed: Restoration_Failed (injected by the test)"
 SIM_WHY = "the integrator stopped: step size too small (injected)"
@@ -57,7 +59,7 @@ def hand_made_result(finned_fails=False):
                             "nose": "the equal cone"},
                   **geometry}
     rows = {"finned": finned, "cone": failed_row("cone", CONE_WHY),
-            "skirt (best Delta)": failed_row("skirt", "IPOPT failed: Infeasible (injected)")}
+            Row.SKIRT_BEST_MARGIN: failed_row("skirt", "IPOPT failed: Infeasible (injected)")}
     trajs = {} if finned_fails else {"finned": _trajectory(-1.5, "stable")}
     failures = {"simulation: cone": SIM_WHY, "study: (m, S) map": MAP_WHY}
     return DesignResult(case=case, best=best, per_fin_count={3: "infeasible (injected)", 4: best},
@@ -191,3 +193,24 @@ def test_each_drawing_dimensions_its_own_geometry():
             assert labels["$x_s$"] == f"$x_s$ = {body.skirt_start:.4f} m"
         if name == "finned":
             assert labels["$x_f$"] == f"$x_f$ = {body.fin_vertex:.4f} m"
+
+
+def test_every_body_family_draws(tmp_path):
+    """body_figure for each family: written, and the outline's base radius is the body's
+    (at 2 decimals of the drawn stations: the outline interpolates the mesh rings, exact at
+    the base). At 833de82 a projectile (no single nose angle beta) raised AttributeError in
+    Outline, so Penetrator.draw() of one was a traceback."""
+    from limstab.models.bodies import Cone, Projectile, SkirtCone
+    from limstab.reports.drawings import Outline, body_figure
+
+    beta = math.radians(3.0)
+    bodies = [Cone(1.0, beta), FinnedBody(1.0, beta, 4, 0.5, math.radians(80.0)),
+              SkirtCone(1.0, beta, 0.8, 0.01),
+              Projectile(diameter=0.0305, length=0.3048, nose="ogive", crh=3.0),
+              Projectile(diameter=0.05, length=0.4, nose="hemisphere")]
+    for k, body in enumerate(bodies):
+        body_figure(body).savefig(tmp_path / f"{k}.png")
+        assert (tmp_path / f"{k}.png").stat().st_size > 5000
+        if body.kind != "finned":
+            R = math.sqrt(body.base_area / math.pi)
+            assert Outline(body).radius(body.length) == pytest.approx(R, rel=1e-9), body.kind

@@ -283,7 +283,7 @@ def test_the_report_page_of_the_comparison(tmp_path):
                     "residual_speed": None if i % 3 else 50.0, "peak_deceleration_g": 9e3,
                     "margin": shift + 0.002 * (i - 10), "error": ""} for i in range(20)}
         runs[name] = MonteCarlo(rows=rows, computed=20, wall_time=2.0, seed=0,
-                                summary=summarize(list(rows.values()), 2.0, 20))
+                                statistics=summarize(list(rows.values()), 2.0, 20))
     body = FinnedBody(1.0, case.beta, 4, 0.6, math.radians(80.0))
     designs = {n: _design(body, "margin", 0.03) for n in runs}
     cmp = DesignComparison(designs=designs, box=(("C1", 1e4, 3e4),), speeds=(250.0, 350.0),
@@ -298,7 +298,7 @@ def test_the_report_page_of_the_comparison(tmp_path):
     write_design_report(res, str(path))
     pages = [p.extract_text() for p in pypdf.PdfReader(str(path)).pages]
     page = next(p for p in pages if "Scattered impacts: the nominal and the robust design" in p)
-    p_nom = runs["nominal"].summary["margin_positive"]
+    p_nom = runs["nominal"].statistics["margin_positive"]
     assert f"{p_nom['p']:.3f} ({p_nom['low']:.3f}\u2013{p_nom['high']:.3f})" in page
     assert "McNemar" in page and "a note for the page" in page and "Figure 13." in page
     assert "Monte Carlo" in pages[0]  # the contents line
@@ -382,7 +382,7 @@ def test_one_body_for_both_designs_runs_one_monte_carlo(monkeypatch):
     def fake(pc, samples, seed, workers, progress):
         calls.append(pc.body)
         return MonteCarlo(rows=rows, computed=3, wall_time=1.0, seed=seed,
-                          summary=summarize(list(rows.values()), 1.0, 3))
+                          statistics=summarize(list(rows.values()), 1.0, 3))
 
     monkeypatch.setattr(montecarlo, "run_montecarlo", fake)
     monkeypatch.setattr(robust_study, "box_worst", lambda body, medium, spec: {
@@ -414,7 +414,7 @@ def _fake_runs(monkeypatch, calls):
                     "X": 0.0, "Y": 0.0, "residual_speed": None, "peak_deceleration_g": 1e3,
                     "margin": 0.01, "error": ""} for i in range(samples)}
         return MonteCarlo(rows=rows, computed=samples, wall_time=1.0, seed=seed,
-                          summary=summarize(list(rows.values()), 1.0, samples))
+                          statistics=summarize(list(rows.values()), 1.0, samples))
 
     monkeypatch.setattr(montecarlo, "run_montecarlo", fake)
 

@@ -43,6 +43,7 @@ from limstab.models import optimum
 from limstab.models.errors import NumericalError
 from limstab.models.medium import Medium, preset
 from limstab.models.stability import linear_stability, worst_plane
+from limstab.reports.rows import Row, label
 
 from .job_stubs import no_studies
 
@@ -81,7 +82,7 @@ def analyze_json(capsys, path: Path) -> dict:
 
 
 def assert_finite(res: dict, nullable=("critical_mass", "damping_ratio", "wavelength", "young")):
-    """Every number of an analysis is finite (None only where the README allows it)."""
+    """Every number of an analysis is finite (None only where docs/guide/output.md allows it)."""
     for k, v in res.items():
         if isinstance(v, bool) or isinstance(v, str):
             continue
@@ -225,11 +226,11 @@ def test_design_with_a_ribbed_body(design_004):
     L, S, V = 1.0, 0.004, 600.0
     beta = math.radians(cone["beta_deg"])
     rho = L * math.tan(beta)
-    expected = {f"ribbed, {N} ribs" for N in (3, 4, 6)
+    expected = {f"ribbed_{N}" for N in (3, 4, 6)
                 if math.pi * rho**2 < S <= N * rho**2 * math.tan(math.pi / N)}
-    assert expected == {"ribbed, 3 ribs"}
+    assert expected == {"ribbed_3"}
     assert {k for k in rows if k.startswith("ribbed")} == expected
-    rb = rows["ribbed, 3 ribs"]
+    rb = rows["ribbed_3"]
     assert rb["error"] is None and rb["kind"] == "finned"
     for k in ("margin", "static_margin", "drag", "depth", "x_c", "density", "span"):
         assert isinstance(rb[k], float) and math.isfinite(rb[k]), k
@@ -296,18 +297,18 @@ def test_design_keeps_failed_rows_and_studies(capsys, tmp_path, monkeypatch, des
     res = json.loads(out)
     assert res["report"] == str(pdf)
     rows = res["comparison"]
-    sk = rows["skirt (best Delta)"]
+    sk = rows["skirt_best_margin"]
     assert "IPOPT failed" in sk["error"] and sk["kind"] == "skirt"
     assert all(sk[k] is None for k in ROW_KEYS if k != "kind"), sk
-    assert "skirt (same Delta)" not in rows and res["skirt"] is None
-    assert "skirt (same Delta)" not in res["simulations"]
+    assert "skirt_same_margin" not in rows and res["skirt"] is None
+    assert "skirt_same_margin" not in res["simulations"]
     assert set(res["simulations"]) == {"finned", "cone"}
-    assert rows["ribbed, 3 ribs"]["error"] is None
+    assert rows["ribbed_3"]["error"] is None
     assert res["failures"] == {"study: (m, S) map":
                                "(m, S) map: a non-finite margin (injected by the test)"}
     assert res["studies"]["map"] is None
     assert res["studies"]["critical_mass"] is not None and res["studies"]["x_cp"] is not None
-    assert any(n.startswith("skirt (best Delta): not computed:") for n in res["notes"])
+    assert any(n.startswith(f"{label(Row.SKIRT_BEST_MARGIN)}: not computed:") for n in res["notes"])
     assert any(n.startswith("study: (m, S) map: not computed:") for n in res["notes"])
     # the NLPs are the recorded ones (not re-checked here); the best body's analysis, done
     # again in this run, equals the recorded run's (the same deterministic computation)
@@ -344,13 +345,13 @@ def test_design_keeps_a_failed_least_drag_skirt(capsys, tmp_path, monkeypatch, d
     assert pdf.is_file()
     res = json.loads(out)
     assert res["report"] == str(pdf)
-    sk = res["comparison"]["skirt (same Delta)"]
+    sk = res["comparison"]["skirt_same_margin"]
     assert "IPOPT failed" in sk["error"]
     assert all(sk[k] is None for k in ROW_KEYS if k != "kind")
-    assert res["comparison"]["skirt (best Delta)"]["error"] is None
+    assert res["comparison"]["skirt_best_margin"]["error"] is None
     assert res["skirt"] is not None and all(v is None for v in res["skirt"].values())
-    assert "skirt (same Delta)" not in res["simulations"]
-    assert any(n.startswith("skirt (same Delta): not computed:") for n in res["notes"])
+    assert "skirt_same_margin" not in res["simulations"]
+    assert any(n.startswith(f"{label(Row.SKIRT_SAME_MARGIN)}: not computed:") for n in res["notes"])
 
 
 @pytest.mark.slow
