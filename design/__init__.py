@@ -13,15 +13,18 @@ imported on first use.
 
 from limstab.models.exports import lazy_exports
 
-_EXPORTS = {
+HOMES = {  # public name -> the submodule that defines it
     "Penetrator": "penetrator", "Simulation": "penetrator",
     "Opti": "opti", "OptiSolution": "opti",
     "DesignSpec": "nlp", "FinDesign": "nlp", "solve_fins": "nlp", "OBJECTIVES": "nlp",
     "DesignCase": "case", "SimulationSpec": "case", "load_case": "case",
-    "load_design_case": "case",
+    "load_design_case": "case", "load_penetration_case": "case",
+    "loads_penetration_case": "case",
+    "run_montecarlo": "montecarlo", "MonteCarlo": "montecarlo",
+    "read_shots": "calibrate", "Calibration": "calibrate",
     "DesignResult": "job", "run_design": "job",
     "analyze": "analysis",
     "margin_vs_mass": "studies", "margin_vs_centre": "studies", "margin_map": "studies",
 }
-__all__ = sorted(_EXPORTS)
-__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS, globals())
+__all__ = sorted(HOMES)
+__getattr__, __dir__ = lazy_exports(__name__, HOMES, globals())

@@ -84,7 +84,7 @@ else:  # pragma: no cover - python 3.10
     import tomli as tomllib
 
 __all__ = ["Case", "MassSpec", "Motion", "SimulationSpec", "load_case", "loads_case", "parse_case",
-           "default_case_text", "DEFAULT_CASE"]
+           "default_case_text", "DEFAULT_CASE", "load_penetration_case", "loads_penetration_case"]
 
 KINDS = ("cone", "finned", "skirt", "projectile")
 CRITERIA = optimum.CRITERIA
@@ -908,6 +908,30 @@ def _angle_list(table: str, t: dict, key: str):
     from .impact_study import grid_angles
 
     return tuple(sorted(set(grid_angles(key, v))))
+
+
+def loads_penetration_case(text: str, source: str = "<string>") -> PenetrationCase:
+    """Parse and validate the text of an impact case (:func:`load_penetration_case`).
+
+    Example
+    -------
+    >>> from limstab.design.case import loads_penetration_case
+    >>> case = loads_penetration_case('''
+    ... [body]
+    ... kind = "cone"
+    ... length = 1.0
+    ... beta_deg = 8.0
+    ... [mass]
+    ... density = 7850.0
+    ... [[target.layer]]
+    ... preset = "clay"
+    ... [impact]
+    ... velocity = 300.0
+    ... ''')
+    >>> case.target.layers[0].medium.name, case.impact.velocity
+    ('clay', 300.0)
+    """
+    return parse_penetration_case(_parse_toml(text, source), source, text)
 
 
 def parse_penetration_case(data: dict, source: str = "<dict>", text: str = "") -> PenetrationCase:

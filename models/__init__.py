@@ -15,7 +15,7 @@ reports. The names below are the curated public API; they are imported on first 
 
 from .exports import lazy_exports
 
-_EXPORTS = {
+HOMES = {  # public name -> the submodule that defines it
     "Medium": "medium", "preset": "medium", "PRESETS": "medium", "FRICTION_MODELS": "medium",
     "Cone": "bodies", "FinnedBody": "bodies", "SkirtCone": "bodies", "MassProperties": "bodies",
     "Projectile": "bodies", "concrete": "medium", "STRENGTH_LAWS": "medium",
@@ -37,5 +37,5 @@ _EXPORTS = {
     "target_loads": "layered_loads",
     "InputError": "errors", "NumericalError": "errors",
 }
-__all__ = sorted(_EXPORTS)
-__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS, globals())
+__all__ = sorted(HOMES)
+__getattr__, __dir__ = lazy_exports(__name__, HOMES, globals())

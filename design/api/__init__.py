@@ -16,10 +16,14 @@ namespace only re-exports them, so it sits above all three (in the source tree i
 0.75
 """
 
-from limstab.design import __all__ as _design_names
-from limstab.models import __all__ as _model_names
+from limstab.design import HOMES as _DESIGN
+from limstab.models import HOMES as _MODELS
 from limstab.models.exports import lazy_exports
 
-_EXPORTS = {**{n: "models" for n in _model_names}, **{n: "design" for n in _design_names}}
+SAME_NAME = {"calibrate": "design.calibrate"}
+"""Functions named as their module (``limstab.design.calibrate`` is the module, so the
+package cannot export its function): here from the module itself."""
+_EXPORTS = {**{n: f"models.{m}" for n, m in _MODELS.items()},
+            **{n: f"design.{m}" for n, m in _DESIGN.items()}, **SAME_NAME}
 __all__ = sorted(_EXPORTS)
 __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS, globals())

@@ -174,7 +174,10 @@ def test_one_import_gives_the_public_api():
     for pkg in (limstab.models, limstab.design):
         for name in pkg.__all__:
             assert getattr(ls, name) is getattr(pkg, name), name
-    assert set(ls.__all__) == set(limstab.models.__all__) | set(limstab.design.__all__)
+    same_name = {"calibrate"}  # limstab.design.calibrate is the module: ls has the function
+    assert set(ls.__all__) == set(limstab.models.__all__) | set(limstab.design.__all__) | same_name
+    from limstab.design.calibrate import calibrate
+    assert ls.calibrate is calibrate
     assert set(dir(ls)) >= set(ls.__all__)
     with pytest.raises(AttributeError, match="no_such_name"):
         ls.no_such_name  # noqa: B018

@@ -65,6 +65,38 @@ def test_opti_deepest_body():
     assert "Delta: 0.030000 at 300 m/s" in out
 
 
+def test_calibrate_from_shots(tmp_path):
+    """The printed residuals are each shot's (predicted - measured) / measured, and their
+    squares sum to the printed objective (3 significant digits printed); the fitted C1 is the
+    one of the pasted block (4 and 6 digits printed). The fit itself against a scan of its objective:
+    tests/unit/test_calibrate.py."""
+    out = _run("calibrate_from_shots", str(tmp_path / "c.png")).splitlines()
+    assert (tmp_path / "c.png").stat().st_size > 1000
+    c1 = float(out[0].split()[2])
+    objective = float(out[0].rsplit("=", 1)[1])
+    rows = [[float(v) for v in line.split()] for line in out[2:]
+            if line[:1] == " " and line.split()[0][0].isdigit()]
+    assert len(rows) == 10  # the ten shots of Forrestal et al. (1996), Table 6
+    for _v, measured, predicted, r in rows:
+        # printed: the prediction to 5 significant digits (5e-5 relative), r to 5 decimals
+        tol = 5e-6 + 5e-5 * predicted / measured
+        assert r == pytest.approx((predicted - measured) / measured, abs=tol)
+    assert sum(r[3] ** 2 for r in rows) == pytest.approx(objective, rel=2e-3)
+    block = dict(line.split(" = ") for line in out if " = " in line and "+-" not in line)
+    assert float(block["C1"]) == pytest.approx(c1, rel=1e-3)
+
+
+def test_montecarlo_dask(tmp_path):
+    """Two samples on a LocalCluster of two workers: the CSV holds both, and the outcome
+    probabilities sum to one (the same rows as a serial run: tests/integration/
+    test_cluster.py)."""
+    out = _run("montecarlo_dask", "2", str(tmp_path / "mc.csv"))
+    assert out.startswith("2 samples, 0 failed, seed 1")
+    assert len((tmp_path / "mc.csv").read_text().splitlines()) == 3  # the header and two rows
+    p = [float(line.split("=")[1].split()[0]) for line in out.splitlines() if "P(" in line]
+    assert sum(p) == pytest.approx(1.0, abs=0.01)
+
+
 def test_every_example_is_run_here():
     ran = {n[len("test_"):] for n in globals() if n.startswith("test_")}
     assert {p.stem for p in EXAMPLES.glob("*.py")} <= ran
