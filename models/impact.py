@@ -278,8 +278,7 @@ def newton_resolution(res: Resolution) -> Resolution:
     the loads at this quadrature (16 times fewer Gauss points on a ring than the default) is
     near enough: measured on a 4-fin body coming to rest in concrete (150 m/s, soft clay over
     concrete, planar), the rest depth moved by 1.8e-8 relative, LSODA asked for 137 Jacobians
-    instead of 138, and the integration took 26 s instead of 74 s (the -O0 Jacobian: 70 ms a
-    call instead of 420 ms)."""
+    instead of 138, and the integration took about a third of the time (docs: performance)."""
     cap = NEWTON_RESOLUTION
     return Resolution(panels=min(res.panels, cap.panels), n_axial=min(res.n_axial, cap.n_axial),
                       n_azimuth=min(res.n_azimuth, cap.n_azimuth),

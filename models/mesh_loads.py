@@ -2,7 +2,7 @@
 
 For every triangle (centroid ``c``, outward unit normal ``nu``, area ``A``) the traction of
 :func:`models.stress.traction` is evaluated at the centroid (midpoint rule): with
-``R = c - C``, ``C = (x_c, 0, 0)``, ``U = U_c + Omega x R`` [m/s], ``un = U.nu``,
+``R = c - C``, ``C = (x_c, 0, 0)``, ``U = U_c + Omega x R`` [m/s], ``un = U.nu``, ::
 
     sigma_n   = A1 un^2 + C1                                            [Pa]
     sigma_tau = 0 | tau0 | k sigma_n | min(k sigma_n, tau_s)            [Pa]
@@ -94,8 +94,8 @@ def batch_kernel(friction: str, contact: str = "auto", batch: int = 16) -> ca.Fu
     :func:`element_kernel`; output ``dFM`` (6) summed over the batch. Zero-area padding
     elements contribute nothing. Batching divides the per-call overhead of the serial map
     (broadcast copies of the 12 state inputs, 6 outputs written and summed per call) by
-    ``batch``; measured on 21 376 triangles, 2-core Xeon at 2.1 GHz: batch 1 about 1.9 ms,
-    4 about 1.2 ms, 16 about 0.9-1.0 ms, 32 and 64 slower again (code size).
+    ``batch``; measured on 21 376 triangles, 16 is about twice as fast as 1, and 32 and 64
+    are slower again (code size; docs: performance).
     """
     key = (friction, contact, batch)
     if key not in _KERNEL_CACHE:
@@ -122,15 +122,15 @@ def mesh_loads_function(mesh: TriMesh, friction: str, jit: bool = False,
     :data:`BATCH` elements at a time (:func:`batch_kernel`), is mapped ``serial`` over the
     elements with the state inputs broadcast and the sum done by the map (``reduce_out``);
     the mesh data (centroids, normals, areas; zero-area padding to a multiple of the batch)
-    are embedded as constants. Measured on a 19 208-triangle mesh (2 cores): constants and
-    data-as-inputs evaluate equally fast in the virtual machine (~15 ms), but passing numpy
-    data as inputs costs another ~15 ms of conversion per call, and with JIT the embedded
-    constants are compiled in; ``unroll`` is 2x slower, ``thread`` 60x slower, and the pip
-    build of CasADi has no OpenMP.
+    are embedded as constants. Measured on a 19 208-triangle mesh: constants and
+    data-as-inputs evaluate equally fast in the virtual machine, but passing numpy data as
+    inputs doubles the time of a call (conversion), and with JIT the embedded constants are
+    compiled in; ``unroll`` and ``thread`` are slower (docs: performance), and the pip build of
+    CasADi has no OpenMP.
 
     ``jit=True`` compiles the whole Function to machine code (:data:`JIT_OPTIONS`: the
-    ``shell`` compiler, gcc ``-O3 -march=native``); compilation takes ~2 s per 20 000
-    triangles, once per cache entry. Cached per (mesh content digest, friction, jit, contact),
+    ``shell`` compiler, gcc ``-O3 -march=native``); compilation takes seconds (docs:
+    performance), once per cache entry. Cached per (mesh content digest, friction, jit, contact),
     at most 16 entries (least recently used dropped).
     """
     _check(friction, contact)
@@ -208,7 +208,8 @@ def mesh_loads_numpy(mesh: TriMesh, Uc, Omega, x_c, mp, friction: str,
     """The mesh loads by vectorized numpy: ``(F [N], M [N m])`` about ``(x_c, 0, 0)``.
 
     Same formulas and conventions as :func:`mesh_loads_function` (module docstring), written
-    component-wise on the (3, m) element arrays (about 1.3 ms per 20 000 triangles).
+    component-wise on the (3, m) element arrays (a millisecond or two per 20 000 triangles;
+    docs: performance).
     """
     _check(friction, contact)
     if contact == "clip":

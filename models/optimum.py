@@ -91,10 +91,14 @@ def resistance_expr(beta, V, mp, friction: str, smooth: float = 0.0):
 
     Parameters
     ----------
-    beta : surface inclination to the axis [rad], in (0, pi/2).
-    V : speed [m/s].
-    mp : ``[A1, C1, k, tau0, tau_s]`` (:meth:`models.medium.Medium.params`).
-    friction : friction model; ``smooth`` as in :func:`models.medium.tangential_stress`.
+    beta : float or CasADi expression
+        Surface inclination to the axis [rad], in (0, pi/2).
+    V : float or CasADi expression
+        Speed [m/s].
+    mp : vector
+        ``[A1, C1, k, tau0, tau_s]`` (:meth:`models.medium.Medium.params`).
+    friction : str
+        Friction model; ``smooth`` as in :func:`models.medium.tangential_stress`.
     """
     _check_friction(friction)
     s = ca.sin(beta)
@@ -130,10 +134,8 @@ def depth_expr(beta, V0, mass, base_area, mp, friction: str):
     ``V_sw``). Infinite (division by zero) where ``C1 = 0`` and the friction vanishes at zero
     speed; the numeric :func:`depth` rejects that case first.
 
-    Parameters
-    ----------
-    beta [rad], V0 impact speed [m/s], mass [kg], base_area [m^2], mp = Medium.params(),
-    friction.
+    Parameters: beta [rad], V0 impact speed [m/s], mass [kg], base_area [m^2], mp =
+    Medium.params(), friction.
     """
     _check_friction(friction)
     A1, C1, k, tau0, tau_s = (mp[i] for i in range(5))
@@ -237,13 +239,16 @@ def resistance(beta, V, medium: Medium):
 
     Parameters
     ----------
-    beta : float or array, inclination [rad] in (0, pi/2).
-    V : float or array (broadcast with beta), speed [m/s] > 0.
-    medium : Medium.
+    beta : float or array
+        Inclination [rad] in (0, pi/2).
+    V : float or array
+        Speed [m/s] > 0 (broadcast with beta).
+    medium : Medium
 
     Returns
     -------
-    float or ndarray, f [Pa].
+    float or ndarray
+        f [Pa].
     """
     medium = _check_medium(medium)
     _check_beta(beta)
@@ -280,10 +285,15 @@ def depth(beta, V0, mass, base_area, medium: Medium):
 
     Parameters
     ----------
-    beta : float or array, inclination [rad] in (0, pi/2).
-    V0 : float or array, impact speed [m/s] > 0.
-    mass : body mass [kg] > 0.  base_area : base area S [m^2] > 0.
-    medium : Medium.
+    beta : float or array
+        Inclination [rad] in (0, pi/2).
+    V0 : float or array
+        Impact speed [m/s] > 0.
+    mass : float
+        Body mass [kg] > 0.
+    base_area : float
+        Base area S [m^2] > 0.
+    medium : Medium
 
     Raises
     ------
@@ -416,7 +426,9 @@ def drag_optimum_angle(V, medium: Medium) -> float:
 
     Parameters
     ----------
-    V : speed [m/s] > 0.  medium : Medium.
+    V : float
+        Speed [m/s] > 0.
+    medium : Medium
 
     Raises
     ------
@@ -452,7 +464,9 @@ def depth_optimum_angle(V0, medium: Medium) -> float:
 
     Parameters
     ----------
-    V0 : impact speed [m/s] > 0.  medium : Medium.
+    V0 : float
+        Impact speed [m/s] > 0.
+    medium : Medium
 
     Raises
     ------

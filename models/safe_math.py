@@ -7,7 +7,7 @@ output of a Function whose geometry touches such a point: the ribbed bodies and 
 ``Y_a = NaN``. These versions evaluate the function at a harmless point where the argument is
 outside the open domain and select the branch after ("double where"), so both forward and
 reverse derivatives there are 0, the one-sided derivative from inside the domain is the true
-one, and every value is the true (clipped) value:
+one, and every value is the true (clipped) value::
 
     safe_sqrt(y)  = sqrt(max(y, 0)),                 d/dy = 0 for y <= 0
     safe_acos(c)  = arccos(min(max(c, -1), 1)),       d/dc = 0 for |c| >= 1

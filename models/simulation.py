@@ -13,8 +13,9 @@ the mixed-friction switch crosses a patch corner, so a high-order explicit metho
 control would be accurate, but it is not cheap: an unstable slender body settles at
 ``alpha = beta``, where the lee generator is exactly at the contact boundary, and the load has a
 kink there (the lee side loads and unloads). Measured on the unstable steel optimum cone in clay
-(planar, alpha0 = 0.5 deg, V0 = 600 m/s, 2-core Xeon): DOP853 90 000 load evaluations (20 s),
-RK45 23 000 (5 s), LSODA 2 500 (1.4 s, same depth to 1e-7), BDF 3 100, Radau 76 000. So LSODA,
+(planar, alpha0 = 0.5 deg, V0 = 600 m/s): DOP853 90 000 load evaluations, RK45 23 000, LSODA
+2 500 (the fastest by far, same depth to 1e-7), BDF 3 100, Radau 76 000 (the times: docs:
+performance). So LSODA,
 with the Jacobian of the right-hand side from CasADi (compiled at -O0: it is needed a few dozen
 times a run, so a fast compile matters more than fast code). The loads are continuous in the
 state (:mod:`models.loads`: the contact split moves continuously, and a flat face whose normal

@@ -98,7 +98,7 @@ def summary_figure(results: list, lines: list) -> Figure:
 
 
 def write_validation_report(path, results: list, lines: list) -> None:
-    """The PDF: a summary page, then one page per series (``results``: ``to_dict()``s)."""
+    """The PDF: a summary page, then one page per series (``results``: the ``to_dict()`` dicts)."""
     with atomic_output(path, ".pdf") as tmp, PdfPages(tmp) as pdf:
         pdf.savefig(summary_figure(results, lines))
         for d in results:

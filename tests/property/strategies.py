@@ -1,4 +1,4 @@
-"""Hypothesis strategies over the valid input space of a case file (README, "Case files").
+"""Hypothesis strategies over the valid input space of a case file (docs/guide/case-files.md).
 
 Every strategy draws the TOML tables of a case as plain dicts, so a drawn case goes through
 the same reader as a user's file (:func:`design.case.parse_case`). The ranges are those a

@@ -1,4 +1,4 @@
-"""The layering of the package (README, "Architecture"), checked on the source.
+"""The layering of the package (docs/guide/architecture.md), checked on the source.
 
 limstab.models (the physics) imports no other layer and no plotting; limstab.reports (figures
 and PDFs) may read limstab.models but not limstab.design; limstab.design (the design problem,
