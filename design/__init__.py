@@ -11,12 +11,13 @@ imported on first use.
 (3, 4, 6)
 """
 
-from limstab.models.exports import lazy_exports
+from limstab.models.util.exports import lazy_exports
 
 HOMES = {  # public name -> the submodule that defines it
     "Penetrator": "penetrator", "Simulation": "penetrator",
     "Opti": "opti", "OptiSolution": "opti",
     "DesignSpec": "nlp", "FinDesign": "nlp", "solve_fins": "nlp", "OBJECTIVES": "nlp",
+    "Objective": "nlp", "fin_objective": "nlp",
     "DesignCase": "case", "SimulationSpec": "case", "load_case": "case",
     "load_design_case": "case", "load_penetration_case": "case",
     "loads_penetration_case": "case",

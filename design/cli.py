@@ -27,7 +27,7 @@ failure: <message>`` saying what failed and what to change; 4 the Dask cluster o
 ``montecarlo --scheduler`` could not run the work (``limstab: cluster failure: <message>``;
 the rows written stand and the same command resumes); 1 (with a traceback) a bug. No
 traceback for 2, 3 or 4; every input check runs before anything is written, and every file is
-written to a temporary name and renamed (:func:`models.files.atomic_output`).
+written to a temporary name and renamed (:func:`models.util.files.atomic_output`).
 """
 
 from __future__ import annotations
@@ -82,9 +82,9 @@ class _VersionAction(argparse.Action):
 
 
 def _print_json(obj, allow_nan: bool = False) -> None:
-    """Print ``obj`` as one indented JSON object (:func:`limstab.models.serialize.json_ready`:
+    """Print ``obj`` as one indented JSON object (:func:`limstab.models.util.serialize.json_ready`:
     NaN and infinity are refused unless ``allow_nan``)."""
-    from limstab.models.serialize import json_ready
+    from limstab.models.util.serialize import json_ready
 
     print(json.dumps(json_ready(obj), indent=2, allow_nan=allow_nan))
 
@@ -321,7 +321,7 @@ def _montecarlo_default() -> str:
 
 
 def _cmd_cache(args) -> int:
-    from limstab.models.jit import cache_clear, cache_info, cache_max, cache_prune
+    from limstab.models.util.jit import cache_clear, cache_info, cache_max, cache_prune
 
     cache_max()  # a bad $LIMSTAB_CACHE_MAX: exit 2 before anything is removed
     if args.action == "clear":

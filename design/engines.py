@@ -5,7 +5,7 @@ results as they finish (in any order); the caller writes them as they arrive.
 * **Serial** (one worker, or one task): in this process.
 * **Local processes** (``workers > 1``): a ``spawn`` process pool; a worker imports limstab
   once and loads each compiled library once (the compile cache is shared and locked,
-  :mod:`limstab.models.jit`), then runs many tasks.
+  :mod:`limstab.models.util.jit`), then runs many tasks.
 * **Dask** (``scheduler = "tcp://host:port"``): the tasks are submitted to the cluster's
   scheduler through a ``dask.distributed.Client``, each with its copy of ``shared``.
   The workers need the same limstab installed (they import ``fn`` by name). A worker that dies
@@ -41,8 +41,8 @@ class ClusterError(RuntimeError):
 
 def one_thread_per_worker() -> None:
     """A local worker process's initializer: its mapped evaluations run on one thread
-    (:data:`limstab.models.jit.THREADS_ENV`), as the worker processes fill the cores."""
-    from limstab.models.jit import THREADS_ENV
+    (:data:`limstab.models.util.jit.THREADS_ENV`), as the worker processes fill the cores."""
+    from limstab.models.util.jit import THREADS_ENV
 
     os.environ[THREADS_ENV] = "1"
 

@@ -28,8 +28,8 @@ from limstab.models.bodies import Cone, FinnedBody, SkirtCone
 from limstab.models.bodies.cone import cone_base_area
 from limstab.models.depth import axial_drag, penetration_depth
 from limstab.models.errors import InputError, NumericalError, one_line
-from limstab.models.serialize import plain
 from limstab.models.stability import worst_plane
+from limstab.models.util.serialize import plain
 from limstab.reports.rows import (
     IMPACTED,
     OGIVE_CRH,

@@ -30,7 +30,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 from limstab.models.errors import InputError, NumericalError, one_line
 from limstab.models.impact import penetrate
-from limstab.models.serialize import plain
+from limstab.models.util.serialize import plain
 
 from .dispersion import apply_sample, sample_inputs
 from .engines import connect, run_tasks

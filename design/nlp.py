@@ -56,11 +56,9 @@ from limstab.models.bodies.finned import (
     ridge_fin_vertex,
 )
 from limstab.models.errors import InputError, NumericalError, one_line
-from limstab.models.jit import Bundle, background_compiles, cached_by_key, compiled_by_key
 from limstab.models.loads import Resolution
 from limstab.models.medium import Medium, check_finite
 from limstab.models.motion import linear_system, plane_matrix
-from limstab.models.serialize import record
 from limstab.models.stability import (
     NLP_RESOLUTION,
     high_speed_medium,
@@ -68,6 +66,8 @@ from limstab.models.stability import (
     stability_margin,
     worst_plane,
 )
+from limstab.models.util.jit import Bundle, background_compiles, cached_by_key, compiled_by_key
+from limstab.models.util.serialize import record
 
 __all__ = ["DesignSpec", "BodyDesign", "FinDesign", "DesignError", "OBJECTIVES", "solve_fins",
            "margin_expression", "NLP_RESOLUTION"]

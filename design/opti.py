@@ -37,7 +37,7 @@ import casadi as ca
 import numpy as np
 from limstab.models.bodies.base import BodyBase, Constraint
 from limstab.models.errors import InputError, one_line
-from limstab.models.serialize import record
+from limstab.models.util.serialize import record
 
 from .nlp import IPOPT_OPTIONS, DesignError, SolverError
 from .penetrator import Penetrator

@@ -31,7 +31,6 @@ from limstab.models.depth import (
 from limstab.models.errors import InputError
 from limstab.models.loads import patch_loads, planar_state
 from limstab.models.medium import Medium
-from limstab.models.serialize import record
 from limstab.models.simulation import Trajectory, simulate
 from limstab.models.stability import (
     LinearStability,
@@ -41,6 +40,7 @@ from limstab.models.stability import (
     stability_expressions,
     worst_plane,
 )
+from limstab.models.util.serialize import record
 
 __all__ = ["Penetrator", "Simulation"]
 

@@ -36,9 +36,7 @@ from limstab.models.bodies import Cone
 from limstab.models.bodies.cone import cone_base_area
 from limstab.models.bodies.finned import finned_base_area, overlap_fin_vertex
 from limstab.models.errors import InputError, NumericalError, one_line
-from limstab.models.jit import cores
 from limstab.models.medium import Medium
-from limstab.models.serialize import record
 from limstab.models.simulation import simulate
 from limstab.models.stability import (
     analysis_planes,
@@ -46,6 +44,8 @@ from limstab.models.stability import (
     mapped_margins,
     worst_plane,
 )
+from limstab.models.util.jit import cores
+from limstab.models.util.serialize import record
 
 from .nlp import FIN_VERTEX_MIN, fin_vertex_on_curve, margin_terms_function
 

@@ -13,7 +13,7 @@ reports. The names below are the curated public API; they are imported on first 
 0.75
 """
 
-from .exports import lazy_exports
+from .util.exports import lazy_exports
 
 HOMES = {  # public name -> the submodule that defines it
     "Medium": "medium", "preset": "medium", "PRESETS": "medium", "FRICTION_MODELS": "medium",

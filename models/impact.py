@@ -34,14 +34,14 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from .errors import InputError
-from .jit import bound_call, compile_key, compiled_by_key, compiled_upgraded
 from .layered_loads import target_arrays
 from .loads import DEFAULT_RESOLUTION, Resolution
 from .medium import check_finite
 from .motion import impact_planar_rhs, impact_spatial_rhs, quat_matrix, rhs_jacobian
-from .serialize import record
 from .simulation import IntegrationError
 from .stability import worst_plane
+from .util.jit import bound_call, compile_key, compiled_by_key, compiled_upgraded
+from .util.serialize import record
 
 __all__ = ["Impact", "LayerPassage", "Penetration", "penetrate", "newton_resolution",
            "NEWTON_RESOLUTION", "OUTCOMES", "G0",

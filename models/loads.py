@@ -52,11 +52,11 @@ import casadi as ca
 import numpy as np
 
 from .bodies.base import ArcPatch, PlanePatch, RevolutionPatch
-from .jit import compile_key, compiled_by_key, jit_options
 from .medium import FRICTION_MODELS, GENERAL, InputError, Medium
 from .quadrature import composite01, gauss01, graded_piece
 from .safe_math import safe_acos, safe_sqrt
 from .stress import U_CONTACT, planar_state, point_velocity, switch_velocity, traction  # noqa: F401
+from .util.jit import compile_key, compiled_by_key, jit_options
 
 TWO_PI = 2 * math.pi
 _EPS_RHO = 1e-9  # m/s: regularization of sqrt(b^2 + d^2) on a ring
@@ -668,7 +668,7 @@ def patch_loads(body, medium: Medium, x_c: float, U_c, Omega,
     """Numeric force [N] and moment about C [N m] (body axes) by the symbolic patches.
     ``compiled``: the compiled loads if the on-disk cache has them, else CasADi's virtual
     machine for this run while they compile in the background for the next ones
-    (:func:`limstab.models.jit.compiled_by_key`; the numbers agree to round-off, tested);
+    (:func:`limstab.models.util.jit.compiled_by_key`; the numbers agree to round-off, tested);
     False: the virtual machine.
 
     Examples

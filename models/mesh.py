@@ -72,9 +72,9 @@ from functools import cached_property
 
 import numpy as np
 
-from .files import atomic_output
 from .medium import InputError
 from .moments import VolumeMoments
+from .util.files import atomic_output
 
 QUANTUM = 16  # segment ratios l/P are quantized to multiples of 1/QUANTUM
 

@@ -39,11 +39,11 @@ from collections import OrderedDict
 import casadi as ca
 import numpy as np
 
-from .jit import JIT_OPTIONS  # noqa: F401
-from .jit import jit_options as _jit_options
 from .medium import FRICTION_MODELS, InputError
 from .mesh import TriMesh
 from .stress import EPS_UT, U_CONTACT, planar_state, traction  # noqa: F401  (planar_state re-exported)
+from .util.jit import JIT_OPTIONS  # noqa: F401
+from .util.jit import jit_options as _jit_options
 
 CONTACT_MODES = ("auto", "all", "clip")
 MAP_PARALLELIZATION = "serial"

@@ -7,7 +7,7 @@ capsizes (``|alpha| > 90 deg``) or reaches the path limit, and classifies the mo
 Integration: scipy's ``solve_ivp`` with ``LSODA`` (Adams / BDF with automatic stiffness
 switching, tolerances ``rtol``/``atol`` on the state scaled to O(1)) over the compiled CasADi
 right-hand side (generated C, compiled once and cached on disk between runs:
-:func:`models.jit.compiled_by_key`); terminal events locate the stop and capsizing. The loads are the symbolic
+:func:`models.util.jit.compiled_by_key`); terminal events locate the stop and capsizing. The loads are the symbolic
 patches with exact contact clipping: smooth in the state except where a contact boundary or
 the mixed-friction switch crosses a patch corner, so a high-order explicit method with error
 control would be accurate, but it is not cheap: an unstable slender body settles at
@@ -49,11 +49,11 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from .errors import InputError, NumericalError
-from .jit import bound_call, compile_key, compiled_upgraded
 from .loads import DEFAULT_RESOLUTION, Resolution
 from .medium import check_finite
 from .motion import planar_rhs, quat_matrix, rhs_jacobian, spatial_rhs
 from .stability import default_v_min
+from .util.jit import bound_call, compile_key, compiled_upgraded
 
 __all__ = ["Trajectory", "simulate", "VERDICTS", "VerdictRules", "RULES", "Verdict",
            "initial_state", "integrate", "kinematics", "classify", "identified_eigenvalues",

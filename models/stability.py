@@ -41,11 +41,11 @@ from dataclasses import dataclass, field
 import casadi as ca
 import numpy as np
 
-from .jit import compile_key, compiled_by_key, cores
 from .loads import DEFAULT_RESOLUTION, Resolution
 from .medium import InputError, Medium, check_finite
 from .motion import linear_system
-from .serialize import record
+from .util.jit import compile_key, compiled_by_key, cores
+from .util.serialize import record
 
 __all__ = ["LinearStability", "linear_stability", "StabilityExpressions",
            "stability_expressions", "margin_expression", "NLP_RESOLUTION", "stability_margin",

@@ -43,7 +43,7 @@ from dataclasses import dataclass
 
 from .errors import InputError
 from .medium import check_finite
-from .serialize import record
+from .util.serialize import record
 
 __all__ = [
     "FT", "LB", "INCH", "PSI", "YEAR",

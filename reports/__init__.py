@@ -4,7 +4,7 @@ It computes nothing physical and never forces a matplotlib backend: figures are
 :class:`matplotlib.figure.Figure` objects, saved atomically. Names are imported on first use.
 """
 
-from limstab.models.exports import lazy_exports
+from limstab.models.util.exports import lazy_exports
 
 _EXPORTS = {
     "write_design_report": "design_report", "trajectory_figure": "figures",

@@ -13,7 +13,7 @@ import math
 import os
 
 import numpy as np
-from limstab.models.files import atomic_output
+from limstab.models.util.files import atomic_output
 from matplotlib.figure import Figure
 
 FORMATS = (".png", ".pdf", ".svg")

@@ -11,7 +11,7 @@ from __future__ import annotations
 import os
 
 import numpy as np
-from limstab.models.files import atomic_output
+from limstab.models.util.files import atomic_output
 
 COLUMNS = ("t", "path", "x", "y", "z", "depth", "lateral", "speed", "alpha", "alpha_deg", "q")
 FORMATS = (".csv", ".npz")

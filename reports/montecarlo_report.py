@@ -13,7 +13,7 @@ import datetime
 import math
 
 import numpy as np
-from limstab.models.files import atomic_output
+from limstab.models.util.files import atomic_output
 from matplotlib.backends.backend_pdf import PdfPages
 from matplotlib.lines import Line2D
 from matplotlib.patches import Ellipse

@@ -10,7 +10,7 @@ from __future__ import annotations
 import textwrap
 
 import numpy as np
-from limstab.models.files import atomic_output
+from limstab.models.util.files import atomic_output
 from matplotlib.backends.backend_pdf import PdfPages
 from matplotlib.figure import Figure
 

@@ -18,7 +18,7 @@ namespace only re-exports them, so it sits above all three (in the source tree i
 
 from limstab.design import HOMES as _DESIGN
 from limstab.models import HOMES as _MODELS
-from limstab.models.exports import lazy_exports
+from limstab.models.util.exports import lazy_exports
 
 SAME_NAME = {"calibrate": "design.calibrate"}
 """Functions named as their module (``limstab.design.calibrate`` is the module, so the

@@ -19,7 +19,7 @@ from ..medium import InputError, check_finite
 from ..mesh import body_mesh, revolution_rings
 from ..moments import VolumeMoments
 from ..safe_math import is_symbolic, safe_acos
-from ..serialize import plain
+from ..util.serialize import plain
 
 Expr = object  # a float, numpy value or CasADi expression
 

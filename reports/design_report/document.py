@@ -8,7 +8,7 @@ from __future__ import annotations
 import datetime
 import hashlib
 
-from limstab.models.files import atomic_output
+from limstab.models.util.files import atomic_output
 from matplotlib.backends.backend_pdf import PdfPages
 
 from .. import layout as lay

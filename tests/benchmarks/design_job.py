@@ -26,9 +26,9 @@ from limstab.design import nlp
 from limstab.design.case import load_design_case
 from limstab.design.job import MAP_POINTS
 from limstab.design.studies import margin_map
-from limstab.models import jit
 from limstab.models.bodies import FinnedBody
 from limstab.models.stability import linear_stability
+from limstab.models.util import jit
 
 
 def main():

@@ -32,7 +32,6 @@ import numpy as np
 from limstab.design.case import load_penetration_case
 from limstab.models.bodies import Cone
 from limstab.models.impact import Impact, penetrate
-from limstab.models.jit import compile_key, compiled_by_key
 from limstab.models.layered_loads import target_arrays
 from limstab.models.loads import DEFAULT_RESOLUTION
 from limstab.models.medium import preset
@@ -40,6 +39,7 @@ from limstab.models.mesh import body_mesh
 from limstab.models.mesh_loads import mesh_target_loads
 from limstab.models.motion import impact_planar_rhs
 from limstab.models.target import Layer, Target
+from limstab.models.util.jit import compile_key, compiled_by_key
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from run import per_call  # noqa: E402  (the benchmarks' one timer)

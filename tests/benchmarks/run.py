@@ -24,10 +24,10 @@ import time
 import casadi as ca
 import numpy as np
 from limstab.models.bodies import Cone, FinnedBody
-from limstab.models.jit import jit_options
 from limstab.models.loads import Resolution, loads_function, planar_state
 from limstab.models.medium import preset
 from limstab.models.mesh_loads import mesh_loads_function, mesh_loads_numpy
+from limstab.models.util.jit import jit_options
 
 
 def per_call(fn, n_min=20, t_min=0.5):

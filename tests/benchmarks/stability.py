@@ -138,10 +138,10 @@ def loop_overhead(body, medium, mp, alpha0):
     evaluation), each evaluation timed inside compiled code (a 200-fold map of the compiled
     Function, one Python call for 200 evaluations) at the initial state; the Functions the
     simulation uses (the Jacobian at -O1 once its background compile is cached)."""
-    from limstab.models.jit import compile_key, compiled_by_key, compiled_upgraded
     from limstab.models.loads import DEFAULT_RESOLUTION
     from limstab.models.motion import planar_rhs, rhs_jacobian
     from limstab.models.simulation import initial_state
+    from limstab.models.util.jit import compile_key, compiled_by_key, compiled_upgraded
 
     res = DEFAULT_RESOLUTION
     f = compiled_by_key(compile_key("planar_rhs", body, medium.friction, res),

@@ -33,7 +33,7 @@ _CASES = os.path.join(os.path.dirname(__file__), "..", "..", "design", "cases")
 def _warm() -> None:
     """Wait for the background compiles a run started (a warm figure is of the compiled
     code, not of the virtual machine while gcc competes for the cores)."""
-    from limstab.models.jit import cache_dir
+    from limstab.models.util.jit import cache_dir
     from process import wait_for_background
 
     wait_for_background(cache_dir())
@@ -81,10 +81,10 @@ def finned_rhs() -> float:
     """Time [s] of one call of the finned body's compiled layered planar right-hand side, the
     body half in the target (the state of :mod:`impact`'s part (g))."""
     from limstab.design.case import load_penetration_case
-    from limstab.models.jit import compile_key, compiled_by_key
     from limstab.models.layered_loads import target_arrays
     from limstab.models.loads import DEFAULT_RESOLUTION
     from limstab.models.motion import impact_planar_rhs
+    from limstab.models.util.jit import compile_key, compiled_by_key
 
     case = load_penetration_case(None)
     body = case.body

@@ -25,7 +25,7 @@ from limstab.models import (
     resistance,
     worst_plane,
 )
-from limstab.models.serialize import json_ready
+from limstab.models.util.serialize import json_ready
 
 CLAY = preset("clay")
 BETA = drag_optimum_angle(600.0, CLAY)

@@ -1,4 +1,4 @@
-"""The compiled-code cache is safe to share (models/jit.py; issue 13, scope 5).
+"""The compiled-code cache is safe to share (models/util/jit.py; issue 13, scope 5).
 
 * Two processes that need the same library at the same time compile it once (a file lock);
   both get the right values. The cache's compile log counts the compiles.
@@ -30,7 +30,7 @@ pytestmark = pytest.mark.slow
 SCRIPT = """
 import os, sys, time
 import casadi as ca
-from limstab.models import jit
+from limstab.models.util import jit
 x = ca.SX.sym("x", 40)
 e = x
 for k in range(60):  # enough code that the two compiles would overlap (about a second)
@@ -77,7 +77,7 @@ def test_two_processes_compile_a_library_once(tmp_path):
 BY_KEY = """
 import os, sys, time
 import casadi as ca
-from limstab.models import jit
+from limstab.models.util import jit
 x = ca.SX.sym("x", 40)
 
 def build():
@@ -97,7 +97,7 @@ print(g.class_name(), repr(float(g(ca.DM.ones(40)))))
 def test_two_processes_compiling_the_same_key_give_one_library(tmp_path):
     """Issue 27: two processes that miss the same key at once compile it once; both load
     the one library (its sidecar matches it) and give the same number."""
-    from limstab.models import jit
+    from limstab.models.util import jit
 
     cache, go = tmp_path / "cache", tmp_path / "go"
     (a, b) = [o.split() for o in _race(BY_KEY, cache, go)]
@@ -156,7 +156,7 @@ def test_the_process_memory_of_libraries_is_per_cache_directory(tmp_path, monkey
     keyed by the cache's library path, not by the key alone (a CI run failed on that: a
     library loaded under an earlier test's cache hid the compile this test waited for)."""
     import casadi as ca
-    from limstab.models import jit
+    from limstab.models.util import jit
 
     x = ca.SX.sym("x", 3)
     f = ca.Function("memo_t", [x], [ca.sum1(ca.sin(x) * x)])
@@ -178,7 +178,7 @@ def test_the_process_memory_of_libraries_is_per_cache_directory(tmp_path, monkey
 BUILD = """
 import os, sys, time
 import casadi as ca
-from limstab.models import jit
+from limstab.models.util import jit
 x = ca.SX.sym("x", 40)
 
 def build():
@@ -247,10 +247,11 @@ def test_the_compiled_analysis_gives_the_virtual_machines_numbers(tmp_path, monk
     virtual machine: the same expression graph evaluated in the same order, so they agree to
     a few ulps; 1e-12 of the largest component leaves room for the cancellation in the
     Jacobian's sums."""
-    from limstab.models import Cone, jit, preset
-    from limstab.models.jit import compile_key
+    from limstab.models import Cone, preset
     from limstab.models.loads import DEFAULT_RESOLUTION, patch_loads, planar_state
     from limstab.models.stability import linear_stability
+    from limstab.models.util import jit
+    from limstab.models.util.jit import compile_key
 
     cache = tmp_path / "cache"
     monkeypatch.setenv("LIMSTAB_CACHE", str(cache))

@@ -88,7 +88,7 @@ def test_an_upward_import_is_caught(tmp_path):
     assert len(found) == 4, found
     assert any("may not import design" in v for v in found)
     rep = tmp_path / "reports" / "r.py"
-    rep.write_text("from limstab.design.job import run_design\nfrom models.files import x\n")
+    rep.write_text("from limstab.design.job import run_design\nfrom models.util.files import x\n")
     assert len(violations("reports", rep, tmp_path)) == 2
 
 

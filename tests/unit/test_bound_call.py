@@ -1,4 +1,4 @@
-"""``models.jit.bound_call`` (the integrators' copy-free calls) against the plain call of the
+"""``models.util.jit.bound_call`` (the integrators' copy-free calls) against the plain call of the
 same Function: dense and sparse outputs, fixed inputs of every shape, a compiled library and a
 Function of the virtual machine, over random inputs (hypothesis). Both routes run the same
 code on the same numbers, so the results are equal bit for bit."""
@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
-from limstab.models.jit import bound_call
+from limstab.models.util.jit import bound_call
 
 X = ca.SX.sym("x", 3)
 P = ca.SX.sym("p", 2, 2)
@@ -44,7 +44,7 @@ def test_bound_call_checks_the_sizes():
 
 
 def test_bound_call_of_a_compiled_library(tmp_path, monkeypatch):
-    from limstab.models.jit import compiled
+    from limstab.models.util.jit import compiled
 
     monkeypatch.setenv("LIMSTAB_CACHE", str(tmp_path))
     f = FUNCTIONS["sparse Jacobian"]

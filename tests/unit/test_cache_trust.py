@@ -1,4 +1,4 @@
-"""The compiled-code cache loads only what the user can trust (models/jit.py; issue 27).
+"""The compiled-code cache loads only what the user can trust (models/util/jit.py; issue 27).
 
 * Trust (the ssh rule): a library is loaded only if it and its directory (and the
   directories above) are owned by the user or root and writable by no one else; a sticky
@@ -24,14 +24,14 @@ import sys
 import time
 
 import pytest
-from limstab.models import jit
+from limstab.models.util import jit
 
 ME = os.getuid()
 OTHER = 12345 if ME != 12345 else 12346
 
 SCRIPT = """
 import casadi as ca
-from limstab.models import jit
+from limstab.models.util import jit
 x = ca.SX.sym("x")
 f = ca.Function("trust_t", [x], [ca.sin(x)])
 g = jit.compiled_by_key(("trust_t", 1), lambda: f, opt="-O0")

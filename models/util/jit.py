@@ -674,16 +674,17 @@ def compiled(fn, compiler: str = "gcc", opt: str = "-O3"):
 
 
 def source_digest() -> str:
-    """A hash of the source of the ``models`` package, the CasADi version and the compile
-    flags: every Function built by ``models`` is a deterministic function of these and of its
-    build key, so a library cached under this digest is the library of that Function."""
+    """A hash of the source of the ``models`` package (every ``.py`` file under it, this
+    ``util`` subpackage included), the CasADi version and the compile flags: every Function
+    built by ``models`` is a deterministic function of these and of its build key, so a
+    library cached under this digest is the library of that Function."""
     if not _SOURCE:
         import hashlib
 
         import casadi as ca
 
         h = hashlib.sha256(ca.__version__.encode() + " ".join(COMPILE_FLAGS).encode())
-        root = os.path.dirname(os.path.abspath(__file__))
+        root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))  # models/, not util/
         for dirpath, dirnames, filenames in sorted(os.walk(root)):
             dirnames.sort()
             for fname in sorted(filenames):
@@ -1012,7 +1013,7 @@ def cache_max() -> int:
         return DEFAULT_CACHE_MAX
     m = re.fullmatch(r"(\d+(?:\.\d*)?)\s*([KMGT]?)(?:i?B)?", v, re.IGNORECASE)
     if m is None:
-        from .errors import InputError
+        from ..errors import InputError
 
         raise InputError(f"{CACHE_MAX_ENV} = {v!r} is not a size: allowed a number of bytes "
                          f">= 0, or one with a suffix K, M, G or T (powers of 1024, e.g. "
