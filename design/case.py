@@ -769,7 +769,7 @@ def parse_design_case(data: dict, source: str = "<dict>", text: str = "") -> Des
                                  "(impact.velocity, obliquity_deg, alpha_deg, ...)")
     dispersion = {}
     if "dispersion" in tables:
-        from .dispersion import parse_dispersion
+        from .montecarlo.dispersion import parse_dispersion
 
         dispersion = parse_dispersion(tables["dispersion"], len(target.layers), spec.length,
                                       tuple(la.medium for la in target.layers))
@@ -785,7 +785,7 @@ def parse_design_case(data: dict, source: str = "<dict>", text: str = "") -> Des
                       dispersion=dispersion, montecarlo=mc,
                       young=_young("medium", tables["medium"]), target_young=target_young)
     if dispersion:
-        from .robust_box import robust_spec
+        from .montecarlo.robust_box import robust_spec
 
         robust_spec(case)  # the robust design's box and speeds, named before any work
     return case
@@ -976,7 +976,7 @@ def parse_penetration_case(data: dict, source: str = "<dict>", text: str = "") -
                      unit=" [m/s] (below impact.velocity)")
     dispersion = {}
     if "dispersion" in data:
-        from .dispersion import parse_dispersion
+        from .montecarlo.dispersion import parse_dispersion
 
         dispersion = parse_dispersion(data["dispersion"], len(target.layers),
                                       float(body.length),

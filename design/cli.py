@@ -716,7 +716,7 @@ def main(argv=None) -> int:
         print(f"{PROG}: numerical failure: {one_line(e)}", file=sys.stderr)
         return EXIT_NUMERICAL
     except Exception as e:  # the engines module is imported only by the commands using it
-        from .engines import ClusterError
+        from .montecarlo.engines import ClusterError
 
         if not isinstance(e, ClusterError):
             raise

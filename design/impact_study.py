@@ -20,7 +20,7 @@ from dataclasses import dataclass, replace
 from limstab.models.errors import InputError, NumericalError
 from limstab.models.impact import Impact, penetrate
 
-from .engines import one_thread_per_worker
+from .montecarlo.engines import one_thread_per_worker
 
 __all__ = ["ImpactStudy", "impact_study", "default_grid", "OUTCOMES", "ROW_KEYS"]
 

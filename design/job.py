@@ -78,7 +78,8 @@ class DesignResult:
     impact: object = field(repr=False, default=None)
     scattered: object = field(repr=False, default=None)
     """The nominal and robust designs' Monte Carlo
-    (:class:`limstab.design.robust_study.DesignComparison`), for a case with [dispersion]."""
+    (:class:`limstab.design.montecarlo.robust_study.DesignComparison`), for a case with
+    [dispersion]."""
     fin_rows: dict = field(repr=False, default_factory=dict)
     """Fin count -> the :func:`body_summary` row of its optimum (:func:`failed_row` where the
     analysis failed); fin counts without a solution have none."""
@@ -307,7 +308,7 @@ def _run(case, say, map_result, parallel: bool = False) -> DesignResult:
         impact = run_impact_study(case, bodies, rows, say, parallel)
     scattered = None
     if case.dispersion:
-        from .robust_study import compare_designs
+        from .montecarlo.robust_study import compare_designs
 
         say(f"scattered impacts: Monte Carlo of the nominal and the robust designs "
             f"({case.montecarlo.samples} samples each) ...")

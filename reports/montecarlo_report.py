@@ -3,7 +3,8 @@ what scattered, the probability of each outcome with its interval and the quanti
 the spread of the results and the rest points' ellipse (page 2), and what decides the outcome:
 the outcome against the two most influential inputs, their ranking, and the binned rates
 against the six most influential inputs (page 3). It plots the rows and the statistics the design layer computed
-(:func:`limstab.design.montecarlo.summarize`, :func:`~limstab.design.montecarlo.sensitivity`);
+(:func:`limstab.design.montecarlo.run.summarize`,
+:func:`~limstab.design.montecarlo.run.sensitivity`);
 it computes nothing physical. Written to a temporary file and renamed.
 """
 
@@ -63,7 +64,7 @@ def _g(v, spec=".4g", missing="n/a") -> str:
 
 
 def write_montecarlo_report(mc, case, sens: dict, path: str, version: str = "") -> str:
-    """Write the report of ``mc`` (:class:`limstab.design.montecarlo.MonteCarlo`) of ``case``
+    """Write the report of ``mc`` (:class:`limstab.design.montecarlo.run.MonteCarlo`) of ``case``
     with its sensitivity ``sens`` to ``path`` (PDF); returns the path."""
     rows = [r for r in mc.rows.values() if r["outcome"]]
     footer = (f"limstab {version} \u00b7 Monte Carlo report \u00b7 case "

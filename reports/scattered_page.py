@@ -1,9 +1,9 @@
 """The design report's page for a case with ``[dispersion]``: the Monte Carlo of the nominal and
-the robust designs side by side (:class:`limstab.design.robust_study.DesignComparison`): what
-scattered, the two designs and their worst Delta over the robust problem's box, the outcome
-probabilities with their Wilson intervals, the quantiles, the paired comparison, and a figure
-of the probabilities and of the distributions of Delta and depth. It computes nothing
-physical."""
+the robust designs side by side
+(:class:`limstab.design.montecarlo.robust_study.DesignComparison`): what scattered, the two
+designs and their worst Delta over the robust problem's box, the outcome probabilities with
+their Wilson intervals, the quantiles, the paired comparison, and a figure of the
+probabilities and of the distributions of Delta and depth. It computes nothing physical."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""The Monte Carlo on a real Dask cluster (design/engines.py): a ``LocalCluster`` of a
+"""The Monte Carlo on a real Dask cluster (design/montecarlo/engines.py): a ``LocalCluster`` of a
 scheduler and two worker processes on 127.0.0.1, each worker under a nanny that restarts it.
 
 * The rows equal the serial run's bit for bit.
@@ -18,8 +18,8 @@ import sys
 
 import pytest
 from limstab.design.case import parse_penetration_case
-from limstab.design.engines import ClusterError, run_tasks
 from limstab.design.montecarlo import run_montecarlo
+from limstab.design.montecarlo.engines import ClusterError, run_tasks
 from limstab.models.errors import InputError
 
 from .impact_cases import MONTECARLO_CASE as CASE

@@ -1,4 +1,4 @@
-"""The Monte Carlo of impacts (design/montecarlo.py) on a cheap case (a steel cone, 300 m/s,
+"""The Monte Carlo of impacts (design/montecarlo/run.py) on a cheap case (a steel cone, 300 m/s,
 clay over concrete, scattered speed, obliquity, angle of attack and clay strength).
 
 * The rows are the same bit for bit on 1 and 2 worker processes.
@@ -79,7 +79,7 @@ def test_a_run_resumes_and_counts_each_sample_once(tmp_path):
 
 
 def test_a_failed_sample_is_a_row_with_its_reason(monkeypatch):
-    from limstab.design import montecarlo
+    from limstab.design.montecarlo import run as montecarlo
     from limstab.models.simulation import IntegrationError
 
     def fail(*args, **kwargs):

@@ -14,10 +14,10 @@ from limstab.design.comparison import SkirtDesign
 from limstab.design.impact_study import ImpactStudy
 from limstab.design.job import DesignResult
 from limstab.design.montecarlo import MonteCarlo, summarize
+from limstab.design.montecarlo.robust_study import DesignComparison
 from limstab.design.nlp import BodyDesign, FinDesign
 from limstab.design.opti import OptiSolution
 from limstab.design.penetrator import Simulation
-from limstab.design.robust_study import DesignComparison
 from limstab.design.studies import (
     CentreSweep,
     MarginMap,

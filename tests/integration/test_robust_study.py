@@ -1,4 +1,4 @@
-"""The nominal and the robust design under scattered impacts (design/robust_study.py; the
+"""The nominal and the robust design under scattered impacts (design/montecarlo/robust_study.py; the
 design case's [dispersion] and [montecarlo] tables in design/case.py).
 
 * The robust problem's box and speeds: the case's own, else the central 95 % of the
@@ -22,9 +22,9 @@ from math import comb
 
 import pytest
 from limstab.design.case import default_design_case_text, parse_design_case, parse_penetration_case
+from limstab.design.montecarlo.robust_box import CENTRAL, derived_box, derived_speeds, robust_spec
+from limstab.design.montecarlo.robust_study import compare_designs, paired
 from limstab.design.nlp import FinDesign
-from limstab.design.robust_box import CENTRAL, derived_box, derived_speeds, robust_spec
-from limstab.design.robust_study import compare_designs, paired
 from limstab.models import InputError
 from scipy.stats import truncnorm
 
@@ -220,7 +220,7 @@ def test_each_design_runs_what_limstab_montecarlo_runs_for_its_body():
     sample i has the same inputs; the pairs add up."""
     from dataclasses import replace
 
-    from limstab.design import montecarlo
+    from limstab.design.montecarlo import run as montecarlo
 
     case = _case(TARGET + DISPERSION + "[montecarlo]\nsamples = 2\nseed = 5\n")
     bodies = {}
@@ -268,7 +268,7 @@ def test_the_report_page_of_the_comparison(tmp_path):
     contents, and prints each design's probabilities with their intervals."""
     import pypdf
     from limstab.design.montecarlo import MonteCarlo, summarize
-    from limstab.design.robust_study import DesignComparison
+    from limstab.design.montecarlo.robust_study import DesignComparison
     from limstab.models.bodies import FinnedBody
     from limstab.reports.design_report import write_design_report
 
@@ -307,7 +307,7 @@ def test_the_report_page_of_the_comparison(tmp_path):
 def test_a_job_without_a_robust_design_runs_the_nominal_one_alone(monkeypatch):
     """No medium scatter: the comparison has the nominal design and its Monte Carlo, no pairs,
     and the note; a Monte Carlo that fails is a failure entry, not the end of the job."""
-    from limstab.design import montecarlo
+    from limstab.design.montecarlo import run as montecarlo
 
     case = _case(TARGET + '[dispersion]\n"impact.alpha_deg" = { dist = "normal", mean = 0.0, '
                  'std = 2.0 }\n[montecarlo]\nsamples = 2\n')
@@ -369,8 +369,8 @@ def test_one_body_for_both_designs_runs_one_monte_carlo(monkeypatch):
     """The robust optimum on the same body as the nominal one (both on the gamma bound, x_f
     set by the area): one Monte Carlo for both, every pair concordant, and a note. Bodies
     further apart than SAME_BODY are two designs."""
-    from limstab.design import montecarlo, robust_study
-    from limstab.design.montecarlo import MonteCarlo, summarize
+    from limstab.design.montecarlo import MonteCarlo, robust_study, summarize
+    from limstab.design.montecarlo import run as montecarlo
     from limstab.models.bodies import FinnedBody
 
     case = _case(TARGET + DISPERSION + "[montecarlo]\nsamples = 3\n")
@@ -405,8 +405,8 @@ def test_one_body_for_both_designs_runs_one_monte_carlo(monkeypatch):
 def _fake_runs(monkeypatch, calls):
     """run_montecarlo replaced by three stopped samples (the comparison's logic is under
     test, not the impacts)."""
-    from limstab.design import montecarlo
     from limstab.design.montecarlo import MonteCarlo, summarize
+    from limstab.design.montecarlo import run as montecarlo
 
     def fake(pc, samples, seed, workers, progress):
         calls.append(pc.body)
@@ -424,7 +424,7 @@ def test_which_designs_are_solved_and_what_a_failure_leaves(monkeypatch):
     count, the derived box); the case's objective margin_robust: the nominal one is (margin,
     no box). A design that cannot be solved, or whose least Delta cannot be computed, is a
     failure entry, and the rest of the comparison stands."""
-    from limstab.design import robust_study
+    from limstab.design.montecarlo import robust_study
     from limstab.design.nlp import DesignError
     from limstab.models.bodies import FinnedBody
     from limstab.models.simulation import IntegrationError
@@ -483,7 +483,7 @@ def test_the_plain_output_and_the_page_of_one_design(tmp_path, monkeypatch, caps
     import pypdf
     from limstab.design import job
     from limstab.design.cli import main
-    from limstab.design.robust_study import DesignComparison
+    from limstab.design.montecarlo.robust_study import DesignComparison
     from limstab.models.bodies import FinnedBody
 
     from .test_report import hand_made_result

@@ -1,4 +1,5 @@
-"""Scattered inputs (design/dispersion.py): distributions and the counter-based sample stream.
+"""Scattered inputs (design/montecarlo/dispersion.py): distributions and the counter-based
+sample stream.
 
 * Sample i of seed s is a function of (s, i) only: the same values in any order, for any
   set of other samples, and for any order of the table's keys.
@@ -19,7 +20,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from limstab.design.dispersion import parse_dispersion, sample_inputs, valid_range
+from limstab.design.montecarlo.dispersion import parse_dispersion, sample_inputs, valid_range
 from limstab.models.errors import InputError
 from scipy.stats import truncnorm
 
@@ -132,7 +133,7 @@ def _impact_case(extra=DISPERSION_TOML):
 
 
 def test_an_impact_case_carries_its_dispersion_and_a_sample_applies_to_it():
-    from limstab.design.dispersion import apply_sample
+    from limstab.design.montecarlo.dispersion import apply_sample
 
     case = _impact_case()
     assert sorted(case.dispersion) == sorted(

@@ -1,4 +1,4 @@
-"""The statistics of a Monte Carlo's rows (design/montecarlo.py) on synthetic rows whose law is
+"""The statistics of a Monte Carlo's rows (design/montecarlo/run.py) on synthetic rows whose law is
 known: the rest-point ellipse and the binned sensitivity."""
 
 import math

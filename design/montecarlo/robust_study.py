@@ -29,9 +29,9 @@ import numpy as np
 from limstab.models.errors import InputError, NumericalError, one_line
 from limstab.models.stability import worst_plane
 
-from .case import MassSpec, PenetrationCase
-from .impact_study import OUTCOMES
-from .nlp import WORST_SPEEDS, solve_fins
+from ..case import MassSpec, PenetrationCase
+from ..impact_study import OUTCOMES
+from ..nlp import WORST_SPEEDS, solve_fins
 from .robust_box import first_medium_layer, nominal_spec, robust_spec, sources
 
 __all__ = ["box_worst", "penetration_case", "paired", "DesignComparison", "compare_designs",
@@ -145,7 +145,7 @@ class DesignComparison:
 
     def summary(self) -> dict:
         """The headline: per design its Delta, its worst Delta over the box, and its Monte
-        Carlo run's headline (:meth:`~limstab.design.montecarlo.MonteCarlo.summary`)."""
+        Carlo run's headline (:meth:`~limstab.design.montecarlo.run.MonteCarlo.summary`)."""
         return {name: {"margin": d.margin, "worst": self.worst.get(name),
                        "montecarlo": None if self.runs.get(name) is None
                        else self.runs[name].summary()}
@@ -172,7 +172,7 @@ def compare_designs(case, best, say=lambda msg: None, workers: int = 1,
     """The module's comparison for the job's ``best`` FinDesign (``designs``: name ->
     FinDesign to use instead of solving, for a script or a test). A design that cannot be
     solved, or a Monte Carlo that fails, is a ``failures`` entry; the rest stands."""
-    from .montecarlo import run_montecarlo
+    from .run import run_montecarlo
 
     mc = case.montecarlo
     notes, failures = [], {}

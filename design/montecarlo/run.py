@@ -1,5 +1,5 @@
 """A Monte Carlo of impacts (theory section 11): each sample is the case's impact with the
-``[dispersion]`` values of sample ``i`` (:mod:`limstab.design.dispersion`), integrated by
+``[dispersion]`` values of sample ``i`` (:mod:`limstab.design.montecarlo.dispersion`), integrated by
 :func:`limstab.models.impact.penetrate`; the rows go to a CSV file as they are computed.
 
 * **Resumable.** Rows carry their sample index; a run started again with the same case, seed
@@ -8,8 +8,8 @@
   (``fsync``); a torn last line (a run killed mid-write) is dropped on resume.
 * **Any number of workers, on one machine or a cluster.** Sample ``i`` depends only on the
   seed and ``i``, so the rows are the same for 1 or K worker processes or a Dask cluster, in
-  any order (tested bit for bit; :mod:`limstab.design.engines`). A worker lost mid-run loses
-  no sample: its batch runs again elsewhere, and a row is written once (tested).
+  any order (tested bit for bit; :mod:`limstab.design.montecarlo.engines`). A worker lost
+  mid-run loses no sample: its batch runs again elsewhere, and a row is written once (tested).
 * A sample the model rejects (a sampled value out of a medium's range) or a numerical failure
   is a row with its ``error``; the others stand.
 
@@ -164,7 +164,7 @@ def run_montecarlo(case, samples: int, seed: int = 0, workers: int = 1, out: str
                    batch: int = 4, progress=None, scheduler: str | None = None) -> MonteCarlo:
     """Samples ``0..samples-1`` of the case's dispersion (module docstring); ``out``: the CSV
     file to write and resume; ``workers`` local processes, or the Dask cluster whose
-    scheduler is at ``scheduler`` (``tcp://host:port``; :mod:`limstab.design.engines`);
+    scheduler is at ``scheduler`` (``tcp://host:port``; :mod:`limstab.design.montecarlo.engines`);
     ``progress(done, total)`` before the first batch and after each."""
     if not case.dispersion:
         raise InputError("montecarlo: the case has no [dispersion] table: nothing scatters")

@@ -11,7 +11,7 @@ from dataclasses import replace
 
 from limstab.models.errors import InputError
 
-from .nlp import BOX_KEYS
+from ..nlp import BOX_KEYS
 
 __all__ = ["CENTRAL", "robust_spec", "nominal_spec", "derived_box", "derived_speeds",
            "first_medium_layer", "sources"]
