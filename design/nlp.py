@@ -69,7 +69,7 @@ from limstab.models.stability import (
 from limstab.models.util.jit import Bundle, background_compiles, cached_by_key, compiled_by_key
 from limstab.models.util.serialize import record
 
-__all__ = ["DesignSpec", "BodyDesign", "FinDesign", "DesignError", "OBJECTIVES", "solve_fins",
+__all__ = ["DesignSpec", "BodyDesign", "FinDesign", "Objective", "fin_objective", "DesignError", "OBJECTIVES", "solve_fins",
            "margin_expression", "NLP_RESOLUTION"]
 
 OBJECTIVES = ("margin", "margin_high_speed", "margin_worst", "margin_robust", "min_span")
@@ -402,6 +402,125 @@ def geometry_constraints(body, S, m, spec: DesignSpec) -> list:
 
 
 @dataclass(frozen=True)
+class Objective:
+    """What a design objective adds to a problem: its extra decision ``variables`` (a column,
+    empty for most; the epigraph variable ``t`` of the worst-case objectives), the expression
+    to ``minimize``, and its named constraint ``rows``
+    (:class:`~limstab.models.bodies.base.Constraint`)."""
+
+    variables: object
+    minimize: object
+    rows: tuple
+
+
+def _planes(body) -> tuple:
+    """The roll angles [rad] the fin NLP analyses: the fin plane and its normal for N = 2."""
+    return (0.0, math.pi / 2) if body.fins == 2 else (0.0,)
+
+
+def _margins(body, mass, medium, speeds) -> list:
+    """Delta of the symbolic ``body`` (mass [kg]) at each speed [m/s] and plane: inline MX
+    expressions of the mapped load kernels (:data:`IPOPT_OPTIONS`: not expanded)."""
+    p = body.parameter_vector()
+    return [margin_expression(body, medium.friction, p, medium.params(), mass, v, chi)
+            for v in speeds for chi in _planes(body)]
+
+
+def _epigraph(ds, new_variable, name, meaning) -> Objective:
+    """Maximize the least of ``ds``: ``t`` with ``d_k >= t`` (one ``d`` needs no ``t``)."""
+    if len(ds) == 1:
+        return Objective(ca.MX(0, 1), -ds[0], ())
+    t = new_variable()
+    return Objective(t, -t, tuple(Constraint(name(k), d - t, 0.0, ca.inf, meaning(k))
+                                  for k, d in enumerate(ds)))
+
+
+def objective_margin(body, mass, medium, V, spec, new_variable) -> Objective:
+    """``margin``: maximize Delta at ``V`` [m/s] (the worse plane for N = 2)."""
+    return _epigraph(_margins(body, mass, medium, [V]), new_variable,
+                     lambda k: f"margin_plane_{k}", lambda k: f"Delta in plane {k} >= the "
+                     "objective")
+
+
+def objective_margin_high_speed(body, mass, medium, V, spec, new_variable) -> Objective:
+    """``margin_high_speed``: maximize Delta in the high-velocity limit of the medium."""
+    return objective_margin(body, mass, high_speed_medium(medium), V, spec, new_variable)
+
+
+def objective_margin_worst(body, mass, medium, V, spec, new_variable,
+                           media=None) -> Objective:
+    """``margin_worst``: maximize ``t`` with Delta >= t at :data:`WORST_SPEEDS` speeds
+    geometric in ``[spec.speed_min, spec.speed_max]`` (and, given ``media``, in each): calls
+    of one expanded Function at each speed (and corner), inlined, as 24 copies of the margin
+    graph with their exact Hessians did not fit in 24 GB."""
+    speeds = np.geomspace(spec.speed_min, spec.speed_max, WORST_SPEEDS)
+    fn = medium_margin_function(body.fins, float(body.beta), medium.friction)
+    z = ca.vertcat(body.fin_vertex, body.fin_gamma)
+    t = new_variable()
+    rows = []
+    for c, med in enumerate(media or [medium]):
+        at = f"corner_{c}_" if media else ""
+        what = f"medium corner {c} ({med.name}), " if media else ""
+        for k, v in enumerate(speeds):
+            d = fn(z, mass, body.length, float(v), med.params())
+            plane = d.numel() > 1  # N = 2: both planes, each named
+            rows += [Constraint(f"margin_at_{at}speed_{k}" + (f"_plane_{j}" if plane else ""),
+                                d[j] - t, 0.0, ca.inf,
+                                f"Delta at {what}speed {v:.4g} m/s >= the objective")
+                     for j in range(d.numel())]
+    return Objective(t, -t, tuple(rows))
+
+
+def objective_margin_robust(body, mass, medium, V, spec, new_variable) -> Objective:
+    """``margin_robust``: :func:`objective_margin_worst` at every corner of the spec's
+    scatter box of the medium (:meth:`DesignSpec.corner_media`)."""
+    return objective_margin_worst(body, mass, medium, V, spec, new_variable,
+                                  media=spec.corner_media(medium))
+
+
+def objective_min_span(body, mass, medium, V, spec, new_variable) -> Objective:
+    """``min_span``: minimize the span over L subject to Delta >= ``spec.margin_target``."""
+    return Objective(ca.MX(0, 1), body.fin_tip_radius / body.length,
+                     tuple(Constraint(f"margin_target_{k}", d, spec.margin_target, ca.inf,
+                                      f"Delta >= {spec.margin_target:g}")
+                           for k, d in enumerate(_margins(body, mass, medium, [V]))))
+
+
+OBJECTIVE_FUNCTIONS = {"margin": objective_margin,
+                       "margin_high_speed": objective_margin_high_speed,
+                       "margin_worst": objective_margin_worst,
+                       "margin_robust": objective_margin_robust,
+                       "min_span": objective_min_span}
+"""The functions of :data:`OBJECTIVES`: one definition each, used by the built-in NLP and by
+scripts on :class:`limstab.Opti` (:func:`fin_objective`)."""
+
+
+def fin_objective(name: str, body, mass, medium: Medium, V: float, spec=None,
+                  new_variable=None) -> Objective:
+    """The built-in objective ``name`` (:data:`OBJECTIVES`) of the symbolic finned ``body``
+    of ``mass`` [kg] in ``medium`` at the design speed ``V`` [m/s]: its extra variables, the
+    expression to minimize and its named rows (:class:`Objective`). ``spec`` gives the speed
+    range, the scatter box and the margin target where the objective needs them;
+    ``new_variable()`` makes the epigraph variable (``opti.variable(0.0)`` on an Opti).
+
+    Example
+    -------
+    >>> import limstab as ls
+    >>> clay = ls.preset("clay")
+    >>> opti = ls.Opti()
+    >>> body = ls.FinnedBody(1.0, ls.drag_optimum_angle(600.0, clay), 4,
+    ...                      opti.variable(0.5), opti.variable(1.3))
+    >>> obj = ls.fin_objective("margin", body, 9.0, clay, 600.0)
+    >>> obj.variables.numel(), len(obj.rows)
+    (0, 0)
+    """
+    if name not in OBJECTIVE_FUNCTIONS:
+        raise InputError(f"objective = {name!r}: allowed {', '.join(OBJECTIVE_FUNCTIONS)}")
+    return OBJECTIVE_FUNCTIONS[name](body, mass, medium, V, spec,
+                                     new_variable or (lambda: ca.MX.sym("t")))
+
+
+@dataclass(frozen=True)
 class FinProblem:
     """The built NLP of one fin count: the IPOPT ``solver``, its constraint table ``rows``,
     the number of variables ``nx`` (2, or 3 with the epigraph variable), the constraint
@@ -442,55 +561,16 @@ def build_problem(N: int, beta: float, medium: Medium, V: float, spec: DesignSpe
     m, L, S = par[0], par[1], par[2]
     z = ca.MX.sym("z", 2)
     tmpl = FinnedBody(L, beta, N, z[0], z[1])
-    p = tmpl.parameter_vector()
-    span = tmpl.fin_tip_radius
-    rows = geometry_constraints(tmpl, S, m, spec)
-    chis = (0.0, math.pi / 2) if N == 2 else (0.0,)
-
-    def margins(med, speeds):
-        # inline MX expressions of the mapped load kernels (IPOPT_OPTIONS: not expanded)
-        return [margin_expression(tmpl, med.friction, p, med.params(), m, v, chi)
-                for v in speeds for chi in chis]
-
-    t = ca.MX.sym("t")
-    obj = spec.objective
-    if obj in ("margin", "margin_high_speed"):
-        med = medium if obj == "margin" else high_speed_medium(medium)
-        ms = margins(med, [V])
-        x, f = (z, -ms[0]) if len(ms) == 1 else (ca.vertcat(z, t), -t)
-        if len(ms) > 1:  # N = 2: the worse plane, epigraph
-            rows += [Constraint(f"margin_plane_{k}", mk - t, 0.0, ca.inf,
-                                f"Delta in plane {k} >= the objective")
-                     for k, mk in enumerate(ms)]
-    elif obj in ("margin_worst", "margin_robust"):
-        # calls of one expanded Function at each speed (and corner): inlined, 24 copies of
-        # the margin graph with their exact Hessians did not fit in 24 GB
-        speeds = np.geomspace(spec.speed_min, spec.speed_max, WORST_SPEEDS)
-        x, f = ca.vertcat(z, t), -t
-        fn = medium_margin_function(N, beta, medium.friction)
-        robust = obj == "margin_robust"
-        for c, med in enumerate(spec.corner_media(medium) if robust else [medium]):
-            for k, v in enumerate(speeds):
-                d = fn(z, m, L, float(v), med.params())
-                at = f"corner_{c}_" if robust else ""
-                what = f"medium corner {c} ({med.name}), " if robust else ""
-                plane = d.numel() > 1  # N = 2: both planes, each named
-                rows += [Constraint(f"margin_at_{at}speed_{k}" + (f"_plane_{j}" if plane else ""),
-                                    d[j] - t, 0.0, ca.inf,
-                                    f"Delta at {what}speed {v:.4g} m/s >= the objective")
-                         for j in range(d.numel())]
-    else:  # min_span
-        x, f = z, span / L
-        rows += [Constraint(f"margin_target_{k}", mk, spec.margin_target, ca.inf,
-                            f"Delta >= {spec.margin_target:g}")
-                 for k, mk in enumerate(margins(medium, [V]))]
+    objective = fin_objective(spec.objective, tmpl, m, medium, V, spec)
+    rows = [*geometry_constraints(tmpl, S, m, spec), *objective.rows]
+    x, f = ca.vertcat(z, objective.variables), objective.minimize
     g = ca.vertcat(*[r.expr for r in rows])
     nlp = {"x": x, "p": par, "f": f, "g": g}
     opts = {**IPOPT_OPTIONS, "ipopt.bound_relax_factor": 1e-12,
             # a small initial barrier keeps a start near a bound there: Delta along the
             # feasible curve can have its maximum at the ribbed end (see _starts)
             "ipopt.mu_init": 1e-6, "ipopt.bound_push": 1e-9, "ipopt.bound_frac": 1e-9}
-    solver = _compiled_solver(f"fins_{N}_{obj}", (N, beta, medium, V, spec.structure()), nlp,
+    solver = _compiled_solver(f"fins_{N}_{spec.objective}", (N, beta, medium, V, spec.structure()), nlp,
                               opts)
     gfun = ca.Function("g", [x, par], [g])
     # envelope theorem: d f*/d par = d/d par [f + lam_g' g] at the solution (CasADi AD)

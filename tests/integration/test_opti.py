@@ -54,6 +54,31 @@ def test_opti_gives_the_design_jobs_four_fin_optimum():
     assert sol.status == "Solve_Succeeded" and sol.iterations > 0
 
 
+@pytest.mark.slow  # the worst-case objective's expanded margin Function: ~10 s to build
+def test_a_built_in_objective_on_opti_is_the_design_jobs():
+    """The built-in objectives are functions a script composes (ls.fin_objective): the
+    worst-case margin over 300..600 m/s on ls.Opti (variables scaled, their bounds as rows)
+    reaches solve_fins's optimum (bounds as IPOPT's simple bounds, compiled or not) to 1e-6:
+    the same expressions, two formulations (IPOPT tol 1e-10 on each)."""
+    spec = ls.DesignSpec(mass=9.0, length=1.0, base_area=0.005, objective="margin_worst",
+                         speed_min=300.0, speed_max=600.0)
+    job = ls.solve_fins(4, BETA, CLAY, V, spec)
+    opti = ls.Opti()
+    body = ls.FinnedBody(length=1.0, beta=BETA, fins=4, **_fin_variables(opti, 0.5, 84.0))
+    opti.subject_to(body.geometry_constraints())
+    opti.subject_to(body.base_area == spec.base_area)
+    obj = ls.fin_objective("margin_worst", body, spec.mass, CLAY, V, spec,
+                           new_variable=lambda: opti.variable(0.0))
+    opti.subject_to(list(obj.rows))
+    opti.minimize(obj.minimize)
+    sol = opti.solve()
+    assert sol(-obj.minimize) == pytest.approx(job.objective_value, rel=1e-6)
+    assert sol(body.fin_vertex) == pytest.approx(job.body.fin_vertex, rel=1e-6)
+    assert set(job.active) - {"fin_gamma_max"} <= set(sol.active)  # the same speeds bind
+    with pytest.raises(ls.InputError, match="objective = 'deepest'"):
+        ls.fin_objective("deepest", body, spec.mass, CLAY, V, spec)
+
+
 def _deepest(target, speeds=(300.0, 600.0)):
     opti = ls.Opti()
     body = ls.FinnedBody(length=1.0, beta=BETA, fins=4, **_fin_variables(opti, 0.6))
