@@ -29,24 +29,26 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 from limstab.models.bodies import FinnedBody, SkirtCone
+from limstab.models.bodies.base import Constraint
 from limstab.models.bodies.cone import cone_base_area
 from limstab.models.bodies.finned import finned_base_area
 from limstab.models.bodies.finned import pyramid_base_area as pyramid_area
-from limstab.models.loads import loads_function
+from limstab.models.depth import drag_expression
 from limstab.models.medium import Medium
 
 from .nlp import (
     IPOPT_OPTIONS,
-    NLP_RESOLUTION,
     BodyDesign,
     DesignError,
+    Objective,
     SolverError,
     margin_expression,
     recall,
     remember,
 )
 
-__all__ = ["SkirtDesign", "MarginUnreachable", "solve_skirt", "ribbed_body", "pyramid_area", "X_S_MIN", "X_S_MAX"]
+__all__ = ["SkirtDesign", "MarginUnreachable", "solve_skirt", "skirt_objective", "ribbed_body",
+           "pyramid_area", "X_S_MIN", "X_S_MAX"]
 
 X_S_MIN, X_S_MAX = 0.02, 0.98
 """Bounds of the skirt start, in units of L (module docstring)."""
@@ -76,6 +78,41 @@ best-margin skirt of a base area just above the cone's, where Delta is flat in x
 maximum on the bound x_s = 0.98 L: tests/integration/test_comparison.py)."""
 
 
+def _skirt_margin(body, mass, medium, V):
+    """Delta of the homogeneous (symbolic) skirt cone at the NLP's quadrature."""
+    return margin_expression(body, medium.friction, body.parameter_vector(), medium.params(),
+                             mass, V)
+
+
+def skirt_objective(name: str, body, mass, medium: Medium, V: float, target=None) -> Objective:
+    """The comparison's objective ``name`` (:data:`SKIRT_OBJECTIVES`) of a skirt cone whose
+    fields may be decision variables, of ``mass`` [kg] at ``V`` [m/s]: ``least_drag``
+    minimizes the drag over ``A1 V^2 S`` subject to ``Delta - target >= 0`` (the row
+    ``margin_target``); ``best_margin`` maximizes Delta. The skirt NLP below and a script on
+    :class:`limstab.Opti` use the same function.
+
+    Example
+    -------
+    >>> import math
+    >>> import limstab as ls
+    >>> from limstab.design.comparison import skirt_objective
+    >>> clay = ls.preset("clay")
+    >>> opti = ls.Opti()
+    >>> body = ls.SkirtCone(1.0, math.radians(1.69), opti.variable(0.9), 0.005)
+    >>> [r.name for r in skirt_objective("least_drag", body, 9.0, clay, 600.0, 0.05).rows]
+    ['margin_target']
+    """
+    if name not in SKIRT_OBJECTIVES:
+        raise ValueError(f"skirt objective {name!r}: allowed {SKIRT_OBJECTIVES}")
+    delta = _skirt_margin(body, mass, medium, V)
+    if name == "best_margin":
+        return Objective(ca.MX(0, 1), -delta, ())
+    drag0 = body.base_area_ * float(medium.A1) * V**2  # a scale [N]: A1 V^2 S
+    return Objective(ca.MX(0, 1), drag_expression(body, medium, V) / drag0,
+                     (Constraint("margin_target", delta - target, 0.0, ca.inf,
+                                 "Delta >= the designed body's"),))
+
+
 def _skirt_solver(objective: str, beta: float, medium: Medium, V: float, attempt: int = 0):
     key = (objective, beta, medium, V, attempt)
     hit = recall(_SOLVERS, key)
@@ -84,21 +121,14 @@ def _skirt_solver(objective: str, beta: float, medium: Medium, V: float, attempt
     par = ca.MX.sym("par", 4)  # m [kg], L [m], S [m^2], target Delta
     m, L, S, target = par[0], par[1], par[2], par[3]
     xs = ca.MX.sym("x_s")
-    tmpl = SkirtCone(1.0, beta, 0.5, 2.0 * math.pi * math.tan(beta) ** 2)
-    p = ca.vertcat(beta, L, xs, S)
-    _, _, xc, *_ = tmpl.homogeneous_mass_expressions(p, m)
-    delta = margin_expression(tmpl, medium.friction, p, medium.params(), m, V)
-    F, _ = loads_function(tmpl, medium.friction, NLP_RESOLUTION)(
-        ca.DM([-V, 0.0, 0.0]), ca.DM.zeros(3), p, xc, medium.params())
-    drag = F[0]
-    if objective == "least_drag":
-        drag0 = S * float(medium.A1) * V**2  # a scale [N]: A1 V^2 S
-        nlp = {"x": xs, "p": par, "f": drag / drag0, "g": delta - target}
-    else:
-        nlp = {"x": xs, "p": par, "f": -delta, "g": ca.MX.zeros(0, 1)}
+    body = SkirtCone(L, beta, xs, S)
+    obj = skirt_objective(objective, body, m, medium, V, target)
+    g = ca.vertcat(*[r.expr for r in obj.rows]) if obj.rows else ca.MX.zeros(0, 1)
+    nlp = {"x": xs, "p": par, "f": obj.minimize, "g": g}
     solver = ca.nlpsol(f"skirt_{objective}", "ipopt", nlp,
                        {**IPOPT_OPTIONS, **SKIRT_HESSIANS[attempt]})
-    evals = ca.Function("skirt_eval", [xs, par], [delta, drag])
+    evals = ca.Function("skirt_eval", [xs, par], [_skirt_margin(body, m, medium, V),
+                                                   drag_expression(body, medium, V)])
     return remember(_SOLVERS, key, (solver, evals))
 
 

@@ -94,11 +94,24 @@ def _optimum_inclination(body, what: str):
 
 
 def drag_expression(body, medium, V):
-    """Drag [N] in rectilinear motion at speed ``V`` [m/s] of an optimum body as a CasADi
-    expression of its decision variables: ``f(beta, V) S``
-    (:func:`limstab.models.optimum.resistance_expr`, theory section 3); it equals
-    :func:`axial_drag` of the numeric body (tested)."""
-    beta = _optimum_inclination(body, "the drag")
+    """Drag [N] in rectilinear motion at speed ``V`` [m/s] as a CasADi expression of the
+    body's decision variables: for an optimum body the closed form ``f(beta, V) S``
+    (:func:`limstab.models.optimum.resistance_expr`, theory section 3); for any other (the
+    cone with a skirt) the axial patch load at the design NLP's quadrature
+    (:data:`limstab.models.stability.NLP_RESOLUTION`). Both equal :func:`axial_drag` of the
+    numeric body (tested)."""
+    try:
+        beta = _optimum_inclination(body, "the drag")
+    except InputError:
+        import casadi as ca
+
+        from .loads import loads_function
+        from .stability import NLP_RESOLUTION
+
+        F, _ = loads_function(body, medium.friction, NLP_RESOLUTION)(
+            ca.DM([-V, 0.0, 0.0]), ca.DM.zeros(3), body.parameter_vector(),
+            0.5 * body.length, medium.params())
+        return F[0]
     return optimum.resistance_expr(beta, V, medium.params(), medium.friction) * body.base_area
 
 

@@ -15,7 +15,14 @@ import numpy as np
 
 from ..medium import check_finite
 from ..mesh import axial_stations, segment_count
-from .base import BodyBase, RevolutionPatch, flush_subnormal, solid_of_revolution_moments
+from ..safe_math import is_symbolic
+from .base import (
+    BodyBase,
+    Constraint,
+    RevolutionPatch,
+    flush_subnormal,
+    solid_of_revolution_moments,
+)
 from .cone import cone_base_area
 
 
@@ -40,17 +47,45 @@ class SkirtCone(BodyBase):
         return [self.beta, self.length, self.skirt_start, self.base_area_]
 
     def validate(self) -> None:
+        if self.symbolic:  # decision variables: the numeric fields' own ranges
+            self.validate_symbolic()
+            for name, v, hi in (("body.length", self.length, None),
+                                ("body.beta", self.beta, math.pi / 2)):
+                if not is_symbolic(v):
+                    check_finite(name, v, 0.0, hi, True, True)
+            if not is_symbolic(self.skirt_start, self.length):
+                check_finite("body.skirt_start", self.skirt_start, 0.0, self.length, True, True)
+            if not is_symbolic(self.base_area_, self.beta, self.length):
+                check_finite("body.base_area", self.base_area_,
+                             float(cone_base_area(self.beta, self.length)), None, lo_open=True)
+            return
         L = check_finite("body.length", self.length, 0.0, None, lo_open=True)
         check_finite("body.beta_deg", math.degrees(self.beta), 0.0, 90.0, True, True)
         check_finite("body.skirt_start", self.skirt_start, 0.0, L, True, True)
         S_oc = float(cone_base_area(self.beta, L))
         check_finite("body.base_area", self.base_area_, S_oc, None, lo_open=True)
 
+    def geometry_constraints(self) -> list:
+        """The validity of a skirt cone with decision variables: the skirt starts inside the
+        body, ``0 < x_s < L``, and the base is wider than the nose cone's, ``S > pi (L tan
+        beta)^2`` (each row scaled to order one; open bounds held to 1e-9)."""
+        x_s, L = self.skirt_start, self.length
+        S_oc = cone_base_area(self.beta, L)
+        rows = [Constraint("skirt_start_inside", x_s / L, 1e-9, 1 - 1e-9, "0 < x_s < L"),
+                Constraint("base_above_cone", self.base_area_ / S_oc, 1 + 1e-9, ca.inf,
+                           "S > pi (L tan beta)^2")]
+        return [r for r in rows if is_symbolic(r.expr)]  # numeric ones: checked on construction
+
     @property
     def skirt_beta(self) -> float:
-        """beta_s [rad], the skirt's half-angle."""
-        Rb = math.sqrt(self.base_area_ / math.pi)
-        return math.atan((Rb - self.skirt_start * math.tan(self.beta)) / (self.length - self.skirt_start))
+        """beta_s [rad], the skirt's half-angle (an expression for a symbolic body)."""
+        if not self.symbolic:
+            Rb = math.sqrt(self.base_area_ / math.pi)
+            return math.atan((Rb - self.skirt_start * math.tan(self.beta))
+                             / (self.length - self.skirt_start))
+        Rb = ca.sqrt(self.base_area_ / math.pi)
+        return ca.atan((Rb - self.skirt_start * ca.tan(self.beta))
+                       / (self.length - self.skirt_start))
 
     @property
     def loaded_inclinations(self) -> tuple:
@@ -59,6 +94,9 @@ class SkirtCone(BodyBase):
 
     @property
     def span(self) -> float:
+        """The base radius [m], ``sqrt(S / pi)``."""
+        if is_symbolic(self.base_area_):
+            return ca.sqrt(self.base_area_ / math.pi)
         return math.sqrt(self.base_area_ / math.pi)
 
     def mesh_layout(self, n: int) -> dict:

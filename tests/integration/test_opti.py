@@ -264,9 +264,9 @@ def test_a_symbolic_penetrator_needs_numbers_for_the_motion():
         ls.FinnedBody(1.0, BETA, 4, 0.5, 1.3, fin_phase=opti.variable(0.1))
     with pytest.raises(ls.InputError, match="body.fin_gamma"):
         ls.FinnedBody(1.0, BETA, 4, opti.variable(0.5), 2.0)
-    skirt = ls.SkirtCone(1.0, BETA, 0.5, 0.004)
-    with pytest.raises(ls.InputError, match="optimum body"):
-        ls.Penetrator.of(skirt, CLAY, mass=opti.variable(9.0)).drag(V)
+    skirt = ls.SkirtCone(1.0, BETA, 0.5, 0.004)  # its drag is an expression (the quadrature)
+    with pytest.raises(ls.InputError, match="optimum body"):  # its depth has no closed form
+        ls.Penetrator.of(skirt, CLAY, mass=opti.variable(9.0)).depth(V)
 
 
 def test_a_cone_of_variable_length_and_a_density():
@@ -284,3 +284,35 @@ def test_a_cone_of_variable_length_and_a_density():
     unit = ls.Penetrator.of(ls.Cone(1.0, BETA), CLAY, density=7850.0)
     assert best.body.length == pytest.approx(100.0 / unit.depth(V), rel=1e-8)
     assert best.depth(V) == pytest.approx(100.0, rel=1e-8)
+
+
+def test_a_skirt_cone_of_variable_skirt_start_is_the_comparisons():
+    """A skirt cone whose skirt start is a variable: its drag expression is the axial patch
+    load of the numeric body (the NLP quadrature is exact on cones and frustums to
+    round-off, 1e-12), and the comparison's two objectives (skirt_objective, the function
+    the skirt NLP uses) solved on ls.Opti reach solve_skirt's optima to 1e-6 (two
+    formulations of the same expressions, IPOPT tol 1e-10)."""
+    from limstab.design.comparison import skirt_objective, solve_skirt
+    from limstab.models.depth import axial_drag
+
+    S, m = 0.005, 9.0
+    best = solve_skirt("best_margin", BETA, CLAY, V, m, 1.0, S)
+    least = solve_skirt("least_drag", BETA, CLAY, V, m, 1.0, S, 0.5 * best.margin, best=best)
+    for name, ref, target in (("best_margin", best, None),
+                              ("least_drag", least, 0.5 * best.margin)):
+        opti = ls.Opti()
+        x_s = opti.variable(best.body.skirt_start, lower_bound=0.02, upper_bound=0.98)
+        body = ls.SkirtCone(1.0, BETA, x_s, S)
+        opti.subject_to(body.geometry_constraints())
+        obj = skirt_objective(name, body, m, CLAY, V, target)
+        opti.subject_to(list(obj.rows))
+        opti.minimize(obj.minimize)
+        sol = opti.solve()
+        assert sol(x_s) == pytest.approx(ref.body.skirt_start, rel=1e-6), name
+        pen = ls.Penetrator.of(body, CLAY, mass=m)
+        numeric = sol(body)
+        assert sol(pen.drag(V)) == pytest.approx(axial_drag(numeric, CLAY, V), rel=1e-12)
+    assert "margin_target" in sol.active  # the least drag is bought with the whole margin
+    assert [r.name for r in body.geometry_constraints()] == ["skirt_start_inside"]
+    with pytest.raises(ls.InputError, match="body.base_area"):
+        ls.SkirtCone(1.0, BETA, x_s, 1e-6)  # below the nose cone's base area, numeric
