@@ -196,8 +196,8 @@ def case_depth(case) -> tuple[float | None, str]:
 
 
 def simulate_case(case, dof: int | None = None, progress: bool = False):
-    """Simulate a :class:`limstab.design.case.Case` from its ``[simulation]`` initial state at
-    ``motion.velocity``; returns ``(summary dict, Trajectory, LinearStability, H)``.
+    """Simulate a :class:`limstab.design.case.analysis.Case` from its ``[simulation]`` initial
+    state at ``motion.velocity``; returns ``(summary dict, Trajectory, LinearStability, H)``.
 
     The summary is :meth:`limstab.design.penetrator.Simulation.to_dict` (the keys of
     ``limstab simulate --json``).

@@ -149,7 +149,7 @@ class Penetrator:
 
     @classmethod
     def from_case(cls, case) -> Penetrator:
-        """The penetrator of an analysis case (:func:`limstab.design.case.load_case`)."""
+        """The penetrator of an analysis case (:func:`limstab.design.case.analysis.load_case`)."""
         return cls(body=case.body, medium=case.medium, mass_properties=case.mass_properties())
 
     # -- numbers -------------------------------------------------------------------------------

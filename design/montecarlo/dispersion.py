@@ -198,10 +198,10 @@ _IMPACT_FIELDS = {"velocity": ("velocity", 1.0), "obliquity_deg": ("obliquity", 
 
 
 def apply_sample(case, values: dict):
-    """The impact case (:class:`limstab.design.case.PenetrationCase`) with the sampled
-    ``values`` (name -> value, case-file units) in place of its own: the impact state, a
-    layer's medium coefficients, the mass (a sampled ``mass.mass`` replaces a density) and the
-    centre of mass. Every value is checked as in a case file."""
+    """The impact case (:class:`limstab.design.case.penetration.PenetrationCase`) with the
+    sampled ``values`` (name -> value, case-file units) in place of its own: the impact state,
+    a layer's medium coefficients, the mass (a sampled ``mass.mass`` replaces a density) and
+    the centre of mass. Every value is checked as in a case file."""
     from dataclasses import replace
 
     from limstab.models.target import Layer, Target

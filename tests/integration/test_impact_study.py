@@ -1,4 +1,4 @@
-"""Design against impact (design/impact_study.py, design/case.py, design/job.py).
+"""Design against impact (design/impact_study.py, design/case/, design/job.py).
 
 * Case files: a design case may carry ``[[target.layer]]`` and ``[impact]`` (with the grid
   ``obliquities_deg`` and ``alphas_deg``); without ``[[target.layer]]`` the target is a

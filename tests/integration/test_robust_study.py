@@ -1,5 +1,5 @@
-"""The nominal and the robust design under scattered impacts (design/montecarlo/robust_study.py; the
-design case's [dispersion] and [montecarlo] tables in design/case.py).
+"""The nominal and the robust design under scattered impacts (design/montecarlo/robust_study.py;
+the design case's [dispersion] and [montecarlo] tables in design/case/design.py).
 
 * The robust problem's box and speeds: the case's own, else the central 95 % of the
   dispersion, against scipy's truncated normal; no medium scatter and no box: no robust

@@ -1,4 +1,4 @@
-"""Case files (design/case.py): parsing, defaults, overrides and every rejection.
+"""Case files (design/case/): parsing, defaults, overrides and every rejection.
 
 Each rejection must raise InputError whose message names the parameter as ``table.key``
 (and, for numbers, the value and the allowed range).
