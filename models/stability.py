@@ -43,7 +43,7 @@ import numpy as np
 
 from .loads import DEFAULT_RESOLUTION, Resolution
 from .medium import InputError, Medium, check_finite
-from .motion import linear_system
+from .motion import linear_system, plane_matrix
 from .util.jit import compile_key, compiled_by_key, cores
 from .util.serialize import record
 
@@ -51,7 +51,8 @@ __all__ = ["LinearStability", "linear_stability", "StabilityExpressions",
            "stability_expressions", "margin_expression", "NLP_RESOLUTION", "stability_margin",
            "static_margin", "linear_system_function",
            "mapped_margins", "analysis_planes", "worst_plane",
-           "high_speed_medium", "margin_vs_speed", "default_v_min", "SpeedRange", "speed_range"]
+           "high_speed_medium", "margin_vs_speed", "binomial_pieces", "default_v_min", "SpeedRange",
+           "speed_range"]
 
 
 @dataclass(frozen=True)
@@ -395,14 +396,75 @@ def high_speed_medium(medium: Medium) -> Medium:
 def margin_vs_speed(body, medium, mass_props, speeds, chi: float = 0.0,
                     res: Resolution = DEFAULT_RESOLUTION,
                     compile_: bool | str = COMPILED) -> tuple[np.ndarray, np.ndarray]:
-    """Frozen-coefficient ``(Delta(V), tr A(V))`` at the given speeds [m/s], one mapped call of
-    the linear system (``Function.map``; ``compile_`` as in :func:`linear_stability`)."""
+    """Frozen-coefficient ``(Delta(V), tr A(V))`` at the given speeds [m/s] (``compile_`` as
+    in :func:`linear_stability`).
+
+    For a body whose loaded surfaces are cones and planes (:func:`binomial_pieces`) the
+    coefficients per ``V^2`` are ``a + c / V^2`` between the mixed model's switch speeds
+    (theory section 7, "Delta over a speed range, evaluated piecewise"): three evaluations of the linear system a
+    piece give them, the middle one checking the law to :data:`BINOMIAL_CHECK`, and ``A`` at
+    every speed follows from :func:`limstab.models.motion.plane_matrix`. Otherwise (or where
+    the check fails) one mapped call of the linear system at every speed."""
     speeds = np.asarray(speeds, dtype=float).ravel()
     if not (speeds.size and np.all(np.isfinite(speeds)) and np.all(speeds > 0)):
         raise InputError("stability: speeds must be finite and > 0 m/s")
-    delta, _, trace = mapped_margins(body, medium, speeds, chi, mass_props.x_c, mass_props.mass,
-                                     mass_props.plane_inertia(chi), res, compile_)
-    return delta, trace
+    J = mass_props.plane_inertia(chi)
+    coef = _binomial_coefficients(body, medium, speeds, chi, mass_props.x_c, res, compile_)
+    if coef is None:
+        delta, _, trace = mapped_margins(body, medium, speeds, chi, mass_props.x_c,
+                                         mass_props.mass, J, res, compile_)
+        return delta, trace
+    L, m = float(body.length), mass_props.mass
+    A = np.array([np.array(plane_matrix(c, L, m, J)) for c in coef.T])  # (n, 2, 2)
+    det = A[:, 0, 0] * A[:, 1, 1] - A[:, 0, 1] * A[:, 1, 0]
+    return stability_margin(J, det, L, coef[1]), A[:, 0, 0] + A[:, 1, 1]
+
+
+BINOMIAL_CHECK = 1e-9
+"""How closely the middle evaluation of a speed piece must follow the law ``a + c / V^2``
+fitted through the outer two (relative to the coefficient's largest value on the piece, or
+to the largest coefficient of its kind where it is nearly zero): else the sweep evaluates
+every speed."""
+
+
+def binomial_pieces(body, medium, lo: float, hi: float) -> list | None:
+    """The speed intervals in ``[lo, hi]`` [m/s] on which the linear coefficients per ``V^2``
+    are ``a + c / V^2``: cut at the mixed model's switch speed of each loaded inclination
+    (:func:`limstab.models.optimum.switch_speed`). None for a body whose loaded surfaces are
+    not cones and planes (a projectile's curved nose: its switch moves along the meridian
+    with the speed)."""
+    from itertools import pairwise
+
+    from .optimum import switch_speed
+
+    incl = tuple(getattr(body, "loaded_inclinations", ()) or ())
+    if not incl:
+        return None
+    cuts = sorted({v for b in incl for v in (switch_speed(b, medium),) if lo < v < hi})
+    return list(pairwise([lo, *cuts, hi]))
+
+
+def _binomial_coefficients(body, medium, speeds, chi, x_c, res, compile_):
+    """``coef`` (5, n) at ``speeds`` from three evaluations a piece (:func:`margin_vs_speed`),
+    or None where that is no cheaper or the law does not hold."""
+    pieces = binomial_pieces(body, medium, float(speeds.min()), float(speeds.max()))
+    if pieces is None or speeds.size <= 3 * len(pieces) or speeds.min() == speeds.max():
+        return None
+    probes = np.array([v0 * (v1 / v0) ** f for v0, v1 in pieces for f in (0.25, 0.5, 0.75)])
+    n = probes.size
+    f = linear_system_function(body, medium.friction, res, compile_).map(n)
+    _, k = f(probes[None, :], chi, body.params(), x_c, medium.params(), 1.0, 1.0)
+    k = np.array(k).reshape(5, len(pieces), 3)
+    w = probes.reshape(len(pieces), 3) ** -2.0  # 1 / V^2
+    c = (k[:, :, 2] - k[:, :, 0]) / (w[:, 2] - w[:, 0])
+    a = k[:, :, 0] - c * w[:, 0]
+    miss = np.abs(a + c * w[:, 1] - k[:, :, 1])
+    scale = np.maximum(np.abs(k).max(axis=2), 1e-3 * np.abs(k).max(axis=(1, 2))[:, None])
+    if not np.all(miss <= BINOMIAL_CHECK * scale):
+        return None
+    edges = np.array([v1 for _, v1 in pieces[:-1]])
+    j = np.searchsorted(edges, speeds)  # the piece of each speed
+    return a[:, j] + c[:, j] * speeds[None, :] ** -2.0
 
 
 V_MIN_STRENGTH_SHARE = 0.1

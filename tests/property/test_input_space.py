@@ -352,3 +352,29 @@ def test_simulate_gives_a_verdict_and_finite_numbers(case_dict):
             assert math.isfinite(v), (where, v)
     assert np.all(np.isfinite(tr.states))
     assert math.isfinite(lin.margin)
+
+
+# -- the speed sweep --------------------------------------------------------------------------
+
+@settings(max_examples=budget(10))
+@given(cases(attitude=False))
+def test_the_piecewise_speed_sweep_is_the_sweep_at_every_speed(case_dict):
+    """margin_vs_speed from three evaluations a piece of the law ``a + c / V^2`` (theory
+    section 7) against the linear system at every speed: the same numbers to round-off (the
+    fit's error is that of two evaluations, amplified by at most the ratio of the piece's
+    speeds squared: 1e-10 relative to the largest |Delta| of the sweep; measured 2e-15 on the
+    shipped bodies). 16 speeds over 20..2000 m/s."""
+    from limstab.models.stability import binomial_pieces, mapped_margins, margin_vs_speed
+
+    case = _parse(case_dict)
+    if case is None:
+        return
+    body, medium, mp = case.body, case.medium, case.mass_properties()
+    speeds = np.geomspace(20.0, 2000.0, 16)
+    note(f"pieces: {binomial_pieces(body, medium, 20.0, 2000.0)}")
+    d, tr = margin_vs_speed(body, medium, mp, speeds)
+    d_all, _, tr_all = mapped_margins(body, medium, speeds, 0.0, mp.x_c, mp.mass,
+                                      mp.plane_inertia(0.0))
+    assert np.all(np.isfinite(d)) and np.all(np.isfinite(tr))
+    assert np.max(np.abs(d - d_all)) <= 1e-10 * np.max(np.abs(d_all))
+    assert np.max(np.abs(tr - tr_all)) <= 1e-10 * np.max(np.abs(tr_all))
