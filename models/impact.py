@@ -297,7 +297,13 @@ def penetrate(body, target, mass_props, impact: Impact, dof: int = 3,
     6; ``v_stop`` [m/s] (default ``max(0.2, 1e-3 V0)``); ``max_path`` [m] (default 1e4 L);
     ``res``: the loads' quadrature; ``newton_res``: the quadrature of the Newton matrix of
     the stiff steps (default :func:`newton_resolution` of ``res``; ``res`` itself gives the
-    exact Jacobian, the tests' second route)."""
+    exact Jacobian, the tests' second route).
+
+    The steps: the state at first contact (``_entry_state``), the compiled right-hand side and
+    its Jacobian (``_impact_rhs``), the integration with its events (``_integrate``), then the
+    outcome, the motion on the output grid, the state at full immersion and each layer's
+    passage.
+    """
     if dof not in (3, 6):
         raise InputError(f"penetrate.dof = {dof!r} must be 3 or 6")
     if dof == 3 and not impact.planar:
@@ -314,9 +320,40 @@ def penetrate(body, target, mass_props, impact: Impact, dof: int = 3,
         "penetrate.v_stop", v_stop, 0.0, V0, lo_open=True, hi_open=True)
     max_path = 1e4 * L if max_path is None else check_finite("penetrate.max_path", max_path,
                                                              0.0, None, lo_open=True)
-    layers = target.loaded_layers()
-    MP, Zs = target_arrays(target)
     xc = float(mass_props.x_c)
+    X0, scale, pts, rings_along = _entry_state(body, xc, impact, dof)
+    f, fjac, args = _impact_rhs(body, target, mass_props, dof, res, newton_res, jit)
+    measures = _state_measures(dof, pts, rings_along, xc)
+    # An axial impact (planar, normal, no attack, no rate) stays axial: every family is
+    # symmetric under a turn about its axis (N >= 2 fins, or a body of revolution), so the
+    # lateral loads of an axial state vanish, but their quadrature's round-off does not
+    # (1e-16 of the drag); a body unstable to small disturbances left the axis from that noise
+    # alone, and a projectile's shank (loaded with C1 at any lateral speed above 1e-8 m/s,
+    # theory section 5) then chattered until LSODA failed. Its lateral state (X, pitch,
+    # lateral speed, rate) is held at its initial, exact value.
+    axial = dof == 3 and impact.obliquity == 0.0 and impact.alpha == 0.0 and impact.omega == 0.0
+    run = _integrate(f, fjac, args, X0, scale, V0, target, measures, axial, v_stop, max_path,
+                     rtol, atol)
+    _, speed_of, alpha_of = measures
+    te = run.sol.t_events
+    outcome, reason = _outcome(te, run.z_back, v_stop, max_path)
+    passages = _passages(target, run.crossings, te[run.n_fixed:], run.sol, scale, run.T,
+                         speed_of, outcome, body, mass_props, V0)
+    return Penetration(dof=dof, impact=impact, **_motion(run, scale, dof, xc, n_out, f, args),
+                       outcome=outcome, layers=passages,
+                       **_full_immersion(run, scale, dof, L, speed_of, alpha_of),
+                       reason=reason, n_rhs=run.n_rhs, n_jac=run.n_jac,
+                       wall_time=run.wall_time, axial=bool(axial))
+
+
+def _entry_state(body, xc: float, impact: Impact, dof: int):
+    """``(X0, scale, pts, rings_along)``: the state at first contact (SI) and the scale of
+    each component (lengths ``L``, velocities ``V0``, rates ``V0/L``; the integrator works on
+    ``X / scale``), the body's extreme points from C (:func:`_extreme_points`, body axes) and
+    its extreme rings (:func:`_extreme_rings`). The body, C at ``xc`` [m] from the vertex,
+    starts with its deepest point on the surface at the origin."""
+    V0 = impact.velocity
+    L = float(body.length)
     Rb = impact_frame(impact)
     pts = _extreme_points(body) - np.array([xc, 0.0, 0.0])  # from C, body axes
     gz = Rb[2]  # e_Z in body axes
@@ -335,11 +372,25 @@ def penetrate(body, target, mass_props, impact: Impact, dof: int = 3,
         theta = math.atan2(Rb[2, 0], Rb[0, 0])
         X0 = np.array([C0[0], C0[2], theta, U0[0], U0[1], impact.omega])
         scale = np.array([L, L, 1.0, V0, V0, V0 / L])
-        build, inertia = impact_planar_rhs, float(mass_props.J)
     else:
         q0 = _quaternion(Rb)
         X0 = np.r_[C0, q0, U0, 0.0, 0.0, impact.omega]
         scale = np.r_[np.full(3, L), np.ones(4), np.full(3, V0), np.full(3, V0 / L)]
+    return X0, scale, pts, rings_along
+
+
+def _impact_rhs(body, target, mass_props, dof: int, res: Resolution,
+                newton_res: Resolution | None, jit: bool):
+    """``(f, fjac, args)``: the right-hand side of the impact's motion in ``target``
+    (:func:`limstab.models.motion.impact_planar_rhs` or ``impact_spatial_rhs``) at the
+    quadrature ``res``, its Jacobian at ``newton_res`` (default :func:`newton_resolution`),
+    both compiled and cached on disk unless ``jit`` is False, and their inputs after the
+    state."""
+    MP, Zs = target_arrays(target)
+    xc = float(mass_props.x_c)
+    if dof == 3:
+        build, inertia = impact_planar_rhs, float(mass_props.J)
+    else:
         build, inertia = impact_spatial_rhs, np.asarray(mass_props.inertia, float)
     args = (body.params(), xc, MP, Zs, mass_props.mass, inertia)
     name = build.__name__
@@ -359,12 +410,12 @@ def penetrate(body, target, mass_props, impact: Impact, dof: int = 3,
     else:
         f = build(body, res)
         fjac = rhs_jacobian(build(body, jres))
-    f_of, jac_of = bound_call(f, *args), bound_call(fjac, *args)  # ~1 us a call, not ~50 us
-    T = L / V0
-    count = [0, 0]  # right-hand sides, Jacobians
+    return f, fjac, args
 
-    def state(Y):
-        return Y * scale
+
+def _state_measures(dof: int, pts, rings_along, xc: float):
+    """``(extremes, speed_of, alpha_of)``: functions of a state ``X`` (SI): the least and the
+    greatest depth [m] of a body point, the speed [m/s] and the angle of attack [rad]."""
 
     def attitude(X):
         """Rotation body -> target of the state."""
@@ -394,14 +445,44 @@ def penetrate(body, target, mass_props, impact: Impact, dof: int = 3,
         U = X[vel]
         return math.atan2(float(np.linalg.norm(U[1:])), -float(U[0]))
 
-    # An axial impact (planar, normal, no attack, no rate) stays axial: every family is
-    # symmetric under a turn about its axis (N >= 2 fins, or a body of revolution), so the
-    # lateral loads of an axial state vanish, but their quadrature's round-off does not
-    # (1e-16 of the drag); a body unstable to small disturbances left the axis from that noise
-    # alone, and a projectile's shank (loaded with C1 at any lateral speed above 1e-8 m/s,
-    # theory section 5) then chattered until LSODA failed. Its lateral state (X, pitch,
-    # lateral speed, rate) is held at its initial, exact value.
-    axial = dof == 3 and impact.obliquity == 0.0 and impact.alpha == 0.0 and impact.omega == 0.0
+    return extremes, speed_of, alpha_of
+
+
+@dataclass(frozen=True)
+class _Run:
+    """What :func:`_integrate` returns: the dense solution ``sol`` of ``solve_ivp`` (scaled
+    state, time in units of ``T = L/V0`` [s]), the right-hand side's ``calls`` (scaled time ->
+    (state, derivative)), the interface ``crossings`` whose events follow the ``n_fixed``
+    others, the back face ``z_back`` [m] (None for a half-space), the counts of right-hand
+    side and Jacobian evaluations and the wall time [s]."""
+
+    sol: object = field(repr=False)
+    calls: dict = field(repr=False)
+    T: float
+    crossings: list
+    n_fixed: int
+    z_back: float | None
+    n_rhs: int
+    n_jac: int
+    wall_time: float
+
+
+def _integrate(f, fjac, args, X0, scale, V0: float, target, measures, axial: bool,
+               v_stop: float, max_path: float, rtol: float, atol: float) -> _Run:
+    """Integrate from ``X0`` at the speed ``V0`` [m/s] (LSODA with the CasADi Jacobian, module
+    docstring) until the stop, capsizing, ricochet or perforation, or the time of ``max_path``
+    [m] at ``v_stop``, locating full immersion and every interface crossing on the way
+    (``measures``: :func:`_state_measures`; ``axial``: the lateral state held). Raises
+    :class:`IntegrationError` if LSODA fails."""
+    extremes, speed_of, alpha_of = measures
+    L = float(scale[0])
+    f_of, jac_of = bound_call(f, *args), bound_call(fjac, *args)  # ~1 us a call, not ~50 us
+    T = L / V0
+    count = [0, 0]  # right-hand sides, Jacobians
+
+    def state(Y):
+        return Y * scale
+
     mask = np.array([0.0, 1.0, 0.0, 1.0, 0.0, 0.0]) if axial else np.ones(len(X0))
 
     calls = {}  # scaled time -> (state, its derivative) of the last right-hand side there
@@ -419,6 +500,7 @@ def penetrate(body, target, mass_props, impact: Impact, dof: int = 3,
 
     # interfaces below the surface (the surface itself: the start, the full-immersion and
     # ricochet events; an event that is zero at the start cannot be located)
+    layers = target.loaded_layers()
     z_if = [float(z) for z in target.interfaces[1:] if math.isfinite(z)]
     z_back = layers[-1][3] if target.finite else None
 
@@ -452,10 +534,35 @@ def penetrate(body, target, mass_props, impact: Impact, dof: int = 3,
         raise IntegrationError(f"penetrate: LSODA stopped at t = {sol.t[-1] * T:.4g} s: "
                                      f"{sol.message}")
     wall = time.perf_counter() - t0
+    return _Run(sol=sol, calls=calls, T=T, crossings=crossings, n_fixed=n_fixed,
+                z_back=z_back, n_rhs=count[0], n_jac=count[1], wall_time=wall)
+
+
+def _outcome(te, z_back: float | None, v_stop: float, max_path: float) -> tuple:
+    """``(outcome, reason)`` from the event times ``te`` of :func:`_integrate`."""
+    if len(te[1]):
+        outcome, reason = "capsized", "|alpha| exceeded 90 deg"
+    elif len(te[2]):
+        outcome, reason = "ricochet", "the body left the target through the free surface"
+    elif z_back is not None and len(te[4]):
+        outcome, reason = "perforated", f"the body passed the back face at {z_back:g} m"
+    elif len(te[0]):
+        outcome, reason = "stopped", f"the speed fell below v_stop = {v_stop:g} m/s"
+    else:
+        outcome, reason = "stopped", f"the path limit {max_path:g} m was reached"
+    return outcome, reason
+
+
+def _motion(run: _Run, scale, dof: int, xc: float, n_out: int, f, args) -> dict:
+    """The :class:`Penetration` fields of the motion: on ``n_out`` output times (plus the
+    integrator's steps) the position, velocity and axis of C in the target frame, the speed,
+    the angle of attack and the vertex depth; at the steps the axial and lateral
+    accelerations in g (:func:`_step_derivatives`); the final axis angle."""
+    sol, T = run.sol, run.T
     tau = np.unique(np.r_[np.linspace(0.0, sol.t[-1], n_out), sol.t])
     X = sol.sol(tau).T * scale
     t = tau * T
-    Xs, dXs = _step_derivatives(sol, calls, scale, f, args)
+    Xs, dXs = _step_derivatives(sol, run.calls, scale, f, args)
     if dof == 3:
         acc_s = np.c_[dXs[:, 3] - Xs[:, 5] * Xs[:, 4], dXs[:, 4] + Xs[:, 5] * Xs[:, 3]]
     else:
@@ -480,41 +587,29 @@ def penetrate(body, target, mass_props, impact: Impact, dof: int = 3,
         axis_z = axis[:, 2]
         g_x = axis_z
     speed = np.linalg.norm(velocity, axis=1)
+    vel = slice(3, 5) if dof == 3 else slice(7, 10)
     Uv = X[:, vel]
     alpha = np.arctan2(np.linalg.norm(Uv[:, 1:], axis=1), -Uv[:, 0])
     vertex_depth = pos[:, 2] - xc * g_x
-    # outcome
-    te = sol.t_events
-    if len(te[1]):
-        outcome, reason = "capsized", "|alpha| exceeded 90 deg"
-    elif len(te[2]):
-        outcome, reason = "ricochet", "the body left the target through the free surface"
-    elif z_back is not None and len(te[4]):
-        outcome, reason = "perforated", f"the body passed the back face at {z_back:g} m"
-    elif len(te[0]):
-        outcome, reason = "stopped", f"the speed fell below v_stop = {v_stop:g} m/s"
-    else:
-        outcome, reason = "stopped", f"the path limit {max_path:g} m was reached"
-    # full immersion
+    return {"t": t, "position": pos, "velocity": velocity, "axis": axis, "speed": speed,
+            "alpha": alpha, "t_steps": sol.t * T, "axial_g": axial_s, "lateral_g": lateral_s,
+            "vertex_depth": vertex_depth,
+            "axis_angle": float(math.acos(np.clip(-axis_z[-1], -1.0, 1.0)))}
+
+
+def _full_immersion(run: _Run, scale, dof: int, L: float, speed_of, alpha_of) -> dict:
+    """The :class:`Penetration` fields of the state at full immersion (None if never)."""
+    te, T = run.sol.t_events, run.T
     t_full = alpha_full = q_full = body_state_full = None
     if len(te[3]):
-        Xf = sol.sol(te[3][0]) * scale
+        Xf = run.sol.sol(te[3][0]) * scale
         t_full, alpha_full = float(te[3][0] * T), alpha_of(Xf)
         w_f = Xf[5] if dof == 3 else float(np.linalg.norm(Xf[11:13]))
         q_full = float(w_f * L / speed_of(Xf))
         body_state_full = ((np.r_[Xf[3:5], 0.0], np.array([0.0, 0.0, Xf[5]])) if dof == 3
                            else (Xf[7:10].copy(), Xf[10:13].copy()))
-    passages = _passages(target, crossings, te[n_fixed:], sol, scale, T, speed_of, outcome,
-                         body, mass_props, V0)
-    return Penetration(dof=dof, impact=impact, t=t, position=pos, velocity=velocity, axis=axis,
-                       speed=speed, alpha=alpha, t_steps=sol.t * T, axial_g=axial_s,
-                       lateral_g=lateral_s,
-                       vertex_depth=vertex_depth, outcome=outcome, layers=passages,
-                       t_full=t_full, alpha_full=alpha_full, q_full=q_full,
-                       body_state_full=body_state_full,
-                       axis_angle=float(math.acos(np.clip(-axis_z[-1], -1.0, 1.0))),
-                       reason=reason, n_rhs=count[0], n_jac=count[1], wall_time=wall,
-                       axial=bool(axial))
+    return {"t_full": t_full, "alpha_full": alpha_full, "q_full": q_full,
+            "body_state_full": body_state_full}
 
 
 def _step_derivatives(sol, calls, scale, f, args):
