@@ -591,7 +591,7 @@ machine 2.3-2.5 s."""
 
 def _nlp_source() -> str:
     """A hash of this module's source: a compiled NLP is a function of it, of the models
-    source (:func:`limstab.models.jit.source_digest`, in every key) and of its key."""
+    source (:func:`limstab.models.util.jit.source_digest`, in every key) and of its key."""
     if not _NLP_SOURCE:
         import hashlib
 
@@ -608,7 +608,7 @@ def _compiled_solver(name: str, key: tuple, nlp: dict, opts: dict):
     derivatives (:data:`NLP_EXPORTS`) from a compiled library of the on-disk cache where it
     has one for this ``key`` (the NLP's structure and numbers) and this source; otherwise on
     the MX graph in CasADi's virtual machine, and the library compiles in the background for
-    the next run (:func:`limstab.models.jit.compiled_by_key`, ``LIMSTAB_BACKGROUND_COMPILE``).
+    the next run (:func:`limstab.models.util.jit.compiled_by_key`, ``LIMSTAB_BACKGROUND_COMPILE``).
     Both evaluate the same expressions; the tests check their optima agree to round-off."""
     key = ("fin_nlp", name, repr(key), _nlp_source())
     fns = cached_by_key(key, NLP_OPT, NLP_EXPORTS)

@@ -299,7 +299,7 @@ COMPILED = "background"
 """How the analyses evaluate the linear system by default (their ``compile_`` argument):
 ``"background"``, the compiled library if the on-disk cache has it, else CasADi's virtual
 machine for this run while the library compiles in a detached process for the next ones
-(:func:`limstab.models.jit.compiled_by_key`; once per body family, structure, friction model
+(:func:`limstab.models.util.jit.compiled_by_key`; once per body family, structure, friction model
 and resolution; then a call of a finned body's linear system is an order of magnitude faster,
 docs: performance; ``LIMSTAB_BACKGROUND_COMPILE=0`` keeps the virtual machine); ``True``,
 compiled now (waits for gcc); ``False``, the virtual machine."""
@@ -310,7 +310,7 @@ def linear_system_function(body, friction: str, res: Resolution = DEFAULT_RESOLU
     """The Function ``(V, chi, p, x_c, mp, m, J) -> (A, [d0, Y_a, Y_q, M_a, M_q])`` of
     :func:`limstab.models.motion.linear_system`: in CasADi's virtual machine (``compiled =
     False``) or compiled (``True``, or ``"background"``: :data:`COMPILED`; cached on disk by
-    :func:`limstab.models.jit.compile_key`)."""
+    :func:`limstab.models.util.jit.compile_key`)."""
     if not compiled:
         return linear_system(body, friction, res)
     return compiled_by_key(compile_key("linear_system", body, friction, res),
