@@ -97,6 +97,26 @@ def test_montecarlo_dask(tmp_path):
     assert sum(p) == pytest.approx(1.0, abs=0.01)
 
 
+def test_fins_against_skirt():
+    """The same Delta (to the printed 5 decimals), the margin target the skirt's active row,
+    and the skirt's drag above the fins': an optimum body has the least drag for its base
+    area (theory section 3), an invariant that needs no reference; the fins' drag is
+    f(beta, V) S."""
+    import limstab as ls
+    from limstab.models import optimum
+
+    out = _run("fins_against_skirt").splitlines()
+    rows = {line.split()[0]: line.split() for line in out[:2]}
+    assert rows["fins"][3] == rows["skirt"][3]  # Delta, 5 decimals
+    drag = {k: float(r[6]) for k, r in rows.items()}
+    assert drag["skirt"] > drag["fins"]
+    clay = ls.preset("clay")
+    beta = ls.drag_optimum_angle(600.0, clay)
+    assert drag["fins"] == pytest.approx(optimum.resistance(beta, 600.0, clay) * 0.005,
+                                         rel=1e-5)  # 6 significant digits printed
+    assert "active: margin_target" in out[2]
+
+
 def test_every_example_is_run_here():
     ran = {n[len("test_"):] for n in globals() if n.startswith("test_")}
     assert {p.stem for p in EXAMPLES.glob("*.py")} <= ran
