@@ -46,6 +46,7 @@ from limstab.models.stability import (
 )
 from limstab.models.util.jit import cores
 from limstab.models.util.serialize import record
+from limstab.reports.rows import label
 
 from .nlp import FIN_VERTEX_MIN, fin_vertex_on_curve, margin_terms_function
 
@@ -335,9 +336,10 @@ def perturbed_motion(bodies: dict, medium: Medium, V: float, mass: float, simula
                 raise
             failures[f"simulation: {name}"] = one_line(e)
             if progress:
-                progress(f"  {name}: simulation failed: {e}")
+                progress(f"  {label(name)}: simulation failed: {e}")
             continue
         if progress:
-            progress(f"  {name}: {out[name].verdict}, depth {out[name].final_depth:.4g} m")
+            progress(f"  {label(name)}: {out[name].verdict}, depth "
+                     f"{out[name].final_depth:.4g} m")
     return out
 
