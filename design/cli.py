@@ -353,15 +353,11 @@ def _cmd_cache(args) -> int:
 # -- output ---------------------------------------------------------------------------------------
 
 def _fmt(v) -> str:
-    if v is None:
-        return "null"
-    if isinstance(v, bool):
-        return "yes" if v else "no"
-    if isinstance(v, float):
-        return f"{v:.6g}"
-    if isinstance(v, (list, tuple)):
-        return "(" + ", ".join(_fmt(x) for x in v) + ")"
-    return str(v)
+    """The plain-text form of a JSON value (:func:`limstab.reports.numbers.fmt`: six
+    significant digits, ``null`` where there is none)."""
+    from limstab.reports.numbers import fmt
+
+    return fmt(v, 6, "null")
 
 
 _LABELS = {

@@ -24,10 +24,10 @@ plots of the simulated motions that the summary and the simulation page both dra
 
 from __future__ import annotations
 
+from ..numbers import KEY_FORMATS
 from .common import BAD, GOOD, NEUTRAL, NOT_COMPUTED
 from .document import PAGES, SECTIONS, SHORT, write_design_report
 from .formulas import FORMULAS, MATRIX
-from .numbers import KEY_FORMATS
 from .simulation import ALPHA_FLOOR
 from .summary import summary_rows
 

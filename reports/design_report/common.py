@@ -8,8 +8,8 @@ from __future__ import annotations
 import numpy as np
 
 from .. import layout as lay
+from ..numbers import KEY_FORMATS, num
 from ..rows import label
-from .numbers import KEY_FORMATS, num
 
 NOT_COMPUTED = "not computed"
 GOOD, BAD, NEUTRAL = "#1b7837", "#b2182b", "0.35"

@@ -6,9 +6,9 @@ from __future__ import annotations
 
 from .. import layout as lay
 from ..layout import Column
+from ..numbers import fmt, num, sig
 from ..rows import Row, label
 from .common import BAD, GOOD, NOT_COMPUTED
-from .numbers import fmt, num, sig
 
 
 def _young_lines(rows: dict) -> list:

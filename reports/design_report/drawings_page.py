@@ -8,8 +8,8 @@ import math
 
 from .. import layout as lay
 from ..drawings import Outline, draw_3d, draw_base, draw_view, frame_view
+from ..numbers import num
 from ..rows import Row
-from .numbers import num
 
 
 def drawings_page(doc):

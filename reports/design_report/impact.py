@@ -8,9 +8,9 @@ import math
 
 from .. import layout as lay
 from ..layout import Column
+from ..numbers import sig
 from ..rows import label
 from .common import NOT_COMPUTED
-from .numbers import sig
 
 
 def _layers_text(study) -> str:

@@ -10,9 +10,9 @@ import numpy as np
 
 from .. import layout as lay
 from ..layout import Column
+from ..numbers import fmt, num
 from ..rows import Row
 from .common import NOT_COMPUTED, critical_mass_text, study_reason
-from .numbers import fmt, num
 
 
 def inputs_page(doc):

@@ -10,9 +10,9 @@ import numpy as np
 
 from .. import layout as lay
 from ..layout import Column
+from ..numbers import num
 from ..rows import SIMULATED, label
 from .common import BAD, NOT_COMPUTED, alpha_linear, path_plot
-from .numbers import num
 
 ALPHA_FLOOR = 1e-3
 """The log plots of ``|alpha|`` stop at this fraction of the initial perturbation alpha0: below it

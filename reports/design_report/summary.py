@@ -10,9 +10,9 @@ import math
 from .. import layout as lay
 from ..drawings import Outline, draw_3d, draw_view, frame_view
 from ..layout import Column
+from ..numbers import KEY_FORMATS, num
 from ..rows import Row
 from .common import BAD, GOOD, NEUTRAL, NOT_COMPUTED, alpha_linear, critical_mass_text, path_plot
-from .numbers import KEY_FORMATS, num
 
 
 def summary_rows(res):

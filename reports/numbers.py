@@ -1,10 +1,7 @@
-"""The report's number formats, in one place: the summary and the tests read the same
-precision (:data:`KEY_FORMATS`), and every page prints its numbers with :func:`sig`,
-:func:`num` or :func:`fmt`.
-
-The command line (``design/cli.py``) keeps its own ``_fmt``: it prints the JSON's words and
-precision (``null`` for a missing value, six significant digits, tuples in parentheses),
-where the report's :func:`fmt` prints ``none`` and four digits.
+"""Number formats, in one place for the reports and the command line: the design report's
+summary and its tests read the same precision (:data:`KEY_FORMATS`), every page prints its
+numbers with :func:`sig`, :func:`num` or :func:`fmt`, and ``limstab``'s plain-text output
+uses :func:`fmt` with the JSON's words and precision (``fmt(v, 6, "null")``).
 """
 
 from __future__ import annotations
@@ -38,11 +35,21 @@ def num(v, spec: str, missing: str = "n/a") -> str:
     return format(v, spec)
 
 
-def fmt(v, nd=4):
+def fmt(v, nd: int = 4, missing: str = "none") -> str:
+    """``v`` for a reader: a float to ``nd`` significant digits, a bool as yes/no, a list or
+    tuple in parentheses (each item so), ``missing`` for None, anything else by ``str``.
+
+    Example
+    -------
+    >>> fmt(0.0512345), fmt(None), fmt((1.5, None, True), 6, "null")
+    ('0.05123', 'none', '(1.5, null, yes)')
+    """
     if v is None:
-        return "none"
+        return missing
     if isinstance(v, bool):
         return "yes" if v else "no"
     if isinstance(v, float):
         return f"{v:.{nd}g}"
+    if isinstance(v, (list, tuple)):
+        return "(" + ", ".join(fmt(x, nd, missing) for x in v) + ")"
     return str(v)
