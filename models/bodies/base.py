@@ -392,14 +392,20 @@ class BodyBase:
         variables' bounds give."""
         return []
 
-    def validate_symbolic(self) -> None:
+    def validate_symbolic(self, ranges: dict | None = None) -> None:
         """The checks a body with decision variables gets on construction: its structure
-        (e.g. the fin count) numeric, every symbolic field a scalar. Its numeric fields keep
-        their own checks; the relations between fields are :meth:`geometry_constraints`."""
+        (e.g. the fin count) numeric, every symbolic field a scalar, and each numeric field
+        named in ``ranges`` (field -> ``(name, lo, hi, lo_open, hi_open)`` of
+        :func:`~limstab.models.medium.check_finite`) in its range. The relations between
+        fields are :meth:`geometry_constraints`."""
         for name, v in zip(self.PARAM_NAMES, self.params()):
             if is_symbolic(v) and v.numel() != 1:
                 raise InputError(f"body.{name} must be a scalar expression, got shape "
                                  f"{v.shape}")
+        for key, (name, lo, hi, lo_open, hi_open) in (ranges or {}).items():
+            v = getattr(self, key)
+            if not is_symbolic(v):
+                check_finite(name, v, lo, hi, lo_open, hi_open)
 
     def volume_moments(self) -> VolumeMoments:
         _, m = self._geometry_function()(self.parameter_vector())

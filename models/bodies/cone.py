@@ -39,6 +39,12 @@ def cone_mesh_layout(length, beta, n: int) -> dict:
     return dict(kind="cone", M=n, stations=xs, radii=xs * t, m_axial=m, m_base=mb, perimeter=P)
 
 
+NOSE_RANGES = {"length": ("body.length", 0.0, None, True, False),
+               "beta": ("body.beta", 0.0, math.pi / 2, True, True)}
+"""The ranges of a cone's numeric fields where others are decision variables [m, rad]
+(:meth:`~limstab.models.bodies.base.BodyBase.validate_symbolic`)."""
+
+
 @dataclass(frozen=True)
 class Cone(BodyBase):
     """Circular cone, vertex at the origin. ``beta`` [rad] half-angle, ``length`` [m].
@@ -67,11 +73,7 @@ class Cone(BodyBase):
 
     def validate(self) -> None:
         if self.symbolic:  # decision variables: the numeric fields' own ranges
-            self.validate_symbolic()
-            for name, v, hi in (("body.length", self.length, None),
-                                ("body.beta", self.beta, math.pi / 2)):
-                if not is_symbolic(v):
-                    check_finite(name, v, 0.0, hi, True, True)
+            self.validate_symbolic(NOSE_RANGES)
             return
         check_finite("body.length", self.length, 0.0, None, lo_open=True)
         b = check_finite("body.beta_deg", math.degrees(self.beta), 0.0, 90.0, True, True)

@@ -43,7 +43,7 @@ from .base import (
     flush_subnormal,
     solid_of_revolution_moments,
 )
-from .cone import cone_base_area, cone_mesh_layout
+from .cone import NOSE_RANGES, cone_base_area, cone_mesh_layout
 
 MOMENT_ORDER = 40  # Gauss points over [x*, L] for the fin volume moments
 RIDGE_MARGIN = 1e-3
@@ -358,21 +358,15 @@ class FinnedBody(BodyBase):
         """A body with decision variables: the fin count, the phase and every numeric field
         in range; the relations (the ridge before the base, no overlap) are
         :meth:`geometry_constraints`."""
-        self.validate_symbolic()
         if not (isinstance(self.fins, int) and 2 <= self.fins <= 64):
             raise InputError(f"body.fins = {self.fins!r} must be an integer in [2, 64] for a "
                              "body with decision variables")
         if is_symbolic(self.fin_phase):
             raise InputError("body.fin_phase must be a number (the linear analysis takes its "
                              "planes from it), not a decision variable")
-        checks = {"length": ("body.length", 0.0, None, True, False),
-                  "beta": ("body.beta", 0.0, math.pi / 2, True, True),
-                  "fin_vertex": ("body.fin_vertex", 0.0, None, False, False),
-                  "fin_gamma": ("body.fin_gamma", 0.0, math.pi / 2, True, True)}
-        for key, (name, lo, hi, lo_open, hi_open) in checks.items():
-            v = getattr(self, key)
-            if not is_symbolic(v):
-                check_finite(name, v, lo, hi, lo_open, hi_open)
+        self.validate_symbolic({**NOSE_RANGES,
+                                "fin_vertex": ("body.fin_vertex", 0.0, None, False, False),
+                                "fin_gamma": ("body.fin_gamma", 0.0, math.pi / 2, True, True)})
 
     def geometry_constraints(self) -> list:
         """Where the finned body is valid, as named rows of its fields (each scaled to order

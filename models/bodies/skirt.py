@@ -23,7 +23,7 @@ from .base import (
     flush_subnormal,
     solid_of_revolution_moments,
 )
-from .cone import cone_base_area
+from .cone import NOSE_RANGES, cone_base_area
 
 
 @dataclass(frozen=True)
@@ -48,11 +48,7 @@ class SkirtCone(BodyBase):
 
     def validate(self) -> None:
         if self.symbolic:  # decision variables: the numeric fields' own ranges
-            self.validate_symbolic()
-            for name, v, hi in (("body.length", self.length, None),
-                                ("body.beta", self.beta, math.pi / 2)):
-                if not is_symbolic(v):
-                    check_finite(name, v, 0.0, hi, True, True)
+            self.validate_symbolic(NOSE_RANGES)
             if not is_symbolic(self.skirt_start, self.length):
                 check_finite("body.skirt_start", self.skirt_start, 0.0, self.length, True, True)
             if not is_symbolic(self.base_area_, self.beta, self.length):
