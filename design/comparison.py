@@ -34,6 +34,7 @@ from limstab.models.bodies.cone import cone_base_area
 from limstab.models.bodies.finned import finned_base_area
 from limstab.models.bodies.finned import pyramid_base_area as pyramid_area
 from limstab.models.depth import drag_expression
+from limstab.models.errors import InputError
 from limstab.models.medium import Medium
 
 from .nlp import (
@@ -103,7 +104,9 @@ def skirt_objective(name: str, body, mass, medium: Medium, V: float, target=None
     ['margin_target']
     """
     if name not in SKIRT_OBJECTIVES:
-        raise ValueError(f"skirt objective {name!r}: allowed {SKIRT_OBJECTIVES}")
+        raise InputError(f"skirt objective = {name!r}: allowed {', '.join(SKIRT_OBJECTIVES)}")
+    if name == "least_drag" and target is None:
+        raise InputError("skirt objective = 'least_drag' needs the target Delta (target)")
     delta = _skirt_margin(body, mass, medium, V)
     if name == "best_margin":
         return Objective(ca.MX(0, 1), -delta, ())

@@ -316,3 +316,7 @@ def test_a_skirt_cone_of_variable_skirt_start_is_the_comparisons():
     assert [r.name for r in body.geometry_constraints()] == ["skirt_start_inside"]
     with pytest.raises(ls.InputError, match="body.base_area"):
         ls.SkirtCone(1.0, BETA, x_s, 1e-6)  # below the nose cone's base area, numeric
+    with pytest.raises(ls.InputError, match="skirt objective = 'lightest'"):
+        skirt_objective("lightest", body, m, CLAY, V)
+    with pytest.raises(ls.InputError, match="needs the target"):
+        skirt_objective("least_drag", body, m, CLAY, V)
